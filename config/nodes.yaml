@@ -1,0 +1,37 @@
+# ros__parameters of the neuroarm nodes: the one place for their defaults.
+# The nodes read their defaults from here; `--ros-args --params-file FILE` (or
+# `neuroarm run --params FILE`) overrides any of them. Units as in each node's
+# parameter description (`ros2 param describe /plant command_timeout`).
+
+/**:
+  ros__parameters:
+    mode: realtime          # realtime | lockstep (all nodes: the networks wait in lockstep)
+    body_config: ''         # path of a body YAML; '' = config/body.yaml
+    network_config: ''      # path of a network YAML; '' = config/network.yaml
+
+plant:
+  ros__parameters:
+    command_timeout: 0.05   # s wall: no new motor command for this long -> stale, y = 0
+    lockstep_timeout: 1.0   # s wall: lockstep wait for a tick's command before stepping on
+    resend_period: 0.1      # s wall: lockstep re-publishes the waiting tick this often
+    real_time_factor: 1.0   # realtime: simulation s per wall s (1 = 200 Hz)
+    duration: 0.0           # s simulation: stop stepping here; 0 = never
+    marker_rate: 30.0       # Hz wall, at most 30
+
+posture_network:
+  ros__parameters:
+    max_goal_rate: 10.0     # Hz wall: goals coming faster are refused
+    input_timeout: 0.25     # s wall: lockstep wait for the previous tick's motor command
+
+motoneuron_network:
+  ros__parameters: {}
+
+goal_publisher:
+  ros__parameters:
+    goal: []                # [x, z] m in frame shoulder; [] = the sequence of goals_file
+    goals_file: ''          # path of a goals YAML; '' = config/goals.yaml
+    tolerance: 0.01         # m
+    settle_time: 0.3        # s simulation
+    timeout: 5.0            # s simulation
+    loop: false
+    exit_when_done: false

@@ -1,0 +1,68 @@
+# Copyright 2026 The neuroarm_ros authors
+# SPDX-License-Identifier: Apache-2.0
+"""Entry point of ``neuroarm``: dispatches to one module a verb.
+
+Each verb module under ``neuroarm_ros.cli`` offers ``HELP`` (one line),
+``add_arguments(parser)`` and ``run(args) -> int`` (the exit status).
+Verb modules are imported only when their verb is used, so ``neuroarm
+analyze`` works where rclpy is not installed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+__all__ = ['main', 'VERBS']
+
+#: verb name -> module under neuroarm_ros.cli, in the order ``--help`` lists them.
+VERBS = {
+    'run': 'run',
+    'reference': 'reference',
+    'analyze': 'analyze',
+    'inspect': 'inspect',
+    'bag': 'bag',
+    'bench': 'bench',
+}
+
+
+def _build_parser(argv: list[str]) -> tuple[argparse.ArgumentParser, dict]:
+    parser = argparse.ArgumentParser(
+        prog='neuroarm',
+        description='Simulate, record and analyse the Ogihara & Yamazaki arm model.')
+    sub = parser.add_subparsers(dest='verb', metavar='VERB')
+    sub.required = True
+    modules = {}
+    wanted = next((a for a in argv if not a.startswith('-')), None)
+    for verb, modname in VERBS.items():
+        if wanted in VERBS and verb != wanted:
+            # Only import the verb in use; others get a bare entry for --help.
+            sub.add_parser(verb)
+            continue
+        try:
+            module = importlib.import_module(f'neuroarm_ros.cli.{modname}')
+        except ImportError as exc:
+            if wanted == verb:
+                raise SystemExit(f'neuroarm {verb}: cannot start: {exc}') from None
+            sub.add_parser(verb, help=f'(unavailable: {exc})')
+            continue
+        verb_parser = sub.add_parser(verb, help=module.HELP, description=module.HELP)
+        module.add_arguments(verb_parser)
+        modules[verb] = module
+    return parser, modules
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run ``neuroarm``; return the exit status."""
+    argv = sys.argv[1:] if argv is None else list(argv)
+    parser, modules = _build_parser(argv)
+    args = parser.parse_args(argv)
+    try:
+        return int(modules[args.verb].run(args) or 0)
+    except KeyboardInterrupt:
+        return 130
+
+
+if __name__ == '__main__':
+    sys.exit(main())

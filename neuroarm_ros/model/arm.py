@@ -1,0 +1,221 @@
+# Copyright 2026 The neuroarm_ros authors
+# SPDX-License-Identifier: Apache-2.0
+"""The whole arm: skeleton, passive joints, muscles and the two networks, from config/.
+
+:class:`Arm` is what nodes and solvers hold. Its ``*_step`` methods advance one
+part of the model by one RK4 step with the other parts' signals held, which is
+exactly what each node of the graph computes per tick.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from neuroarm_ros.model.config import (
+    BodyConfig, JOINTS, load_body, load_network, NetworkConfig)
+from neuroarm_ros.model.errors import GoalError, ModelError
+from neuroarm_ros.model.integrate import rk4_step
+from neuroarm_ros.model.motoneuron import MotoneuronNetwork, motor_command
+from neuroarm_ros.model.muscles import MuscleSet
+from neuroarm_ros.model.passive_torque import PassiveJoints
+from neuroarm_ros.model.posture import PostureNetwork
+from neuroarm_ros.model.skeleton import Skeleton
+
+__all__ = ['Arm', 'PlantOutputs', 'PlantState', 'load_arm']
+
+#: Velocities above this (rad/s) mean the integration has diverged.
+DIVERGED_SPEED = 200.0
+
+
+class PlantState(NamedTuple):
+    """The plant's 14 states: joint angles q, velocities qd (rad, rad/s), activations a."""
+
+    q: np.ndarray
+    qd: np.ndarray
+    a: np.ndarray
+
+
+class PlantOutputs(NamedTuple):
+    """What the plant reports of a state."""
+
+    hand: np.ndarray     #: (2,) m, x forward, z up
+    F: np.ndarray        #: (8,) N, muscle forces
+    T: np.ndarray        #: (3,) N m, muscle torques -G^T F
+    joints: np.ndarray   #: (4, 2) m, shoulder, elbow, wrist, hand points
+
+
+class Arm:
+    """The neuro-musculo-skeletal model of the paper, built from validated config."""
+
+    joint_names = JOINTS
+
+    def __init__(self, body: BodyConfig, network: NetworkConfig):
+        """Assemble the model parts from a body and a network configuration."""
+        self.body = body
+        self.network = network
+        self.skeleton = Skeleton(body.segments, body.gravity)
+        self.passive = PassiveJoints(body.joints)
+        self.muscles = MuscleSet(body.muscles, self.passive.neutral, body.max_velocity,
+                                 body.activation_time_constant)
+        self.posture = PostureNetwork(network, self.skeleton, self.passive)
+        self.motoneuron = MotoneuronNetwork(network, self.muscles)
+        self.muscle_names = self.muscles.names
+        self.dt = network.dt
+        self.soft_range = np.stack((self.passive.k3, self.passive.k6), axis=-1)   # (3, 2)
+        self._rest = None
+        self._workspace = None
+
+    # --- plant: Eq. 1-6 ---------------------------------------------------------------------
+    def plant_rate(self, q: np.ndarray, qd: np.ndarray, a: np.ndarray,
+                   y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(dq/dt, d2q/dt2, da/dt) from Eq. 1 and 6 with motor command y."""
+        forces = self.muscles.forces(a, q, qd)
+        tau = self.muscles.torque(forces) + self.passive.alpha(q) - self.passive.beta(qd)
+        return qd, self.skeleton.forward_dynamics(q, qd, tau), self.muscles.activation_rate(a, y)
+
+    def plant_step(self, state: PlantState, y: np.ndarray, dt: float | None = None) -> PlantState:
+        """One RK4 step of Eq. 1 and 6 over ``dt`` with the motor command y held."""
+        dt = self.dt if dt is None else dt
+
+        def f(_t: float, x: np.ndarray) -> np.ndarray:
+            return np.concatenate(self.plant_rate(x[..., 0:3], x[..., 3:6], x[..., 6:14], y),
+                                  axis=-1)
+
+        x = np.concatenate((state.q, state.qd, state.a), axis=-1)
+        x = rk4_step(f, 0.0, x, dt)
+        return PlantState(x[..., 0:3], x[..., 3:6], x[..., 6:14])
+
+    def plant_outputs(self, state: PlantState) -> PlantOutputs:
+        """Hand point, muscle forces and torques, joint points of a plant state."""
+        forces = self.muscles.forces(state.a, state.q, state.qd)
+        return PlantOutputs(self.skeleton.hand(state.q), forces, self.muscles.torque(forces),
+                            self.skeleton.joint_points(state.q))
+
+    def plant_ok(self, state: PlantState) -> bool:
+        """False if the state holds a non-finite value or the arm spins implausibly fast."""
+        x = np.concatenate((state.q, state.qd, state.a), axis=-1)
+        return bool(np.all(np.isfinite(x)) and np.all(np.abs(state.qd) < DIVERGED_SPEED))
+
+    def rest_posture(self) -> np.ndarray:
+        """The posture where gravity and passive joint torques balance, muscles silent.
+
+        Solves g(q) - alpha(q) = 0 by Newton's method from a hanging arm.
+        """
+        if self._rest is None:
+            q = np.array([0.1, 0.6, 0.1])
+            for _ in range(50):
+                r = self.skeleton.gravity_torque(q) - self.passive.alpha(q)
+                jac = np.empty((3, 3))
+                for j in range(3):
+                    dq = np.zeros(3)
+                    dq[j] = 1e-7
+                    jac[:, j] = (self.skeleton.gravity_torque(q + dq)
+                                 - self.passive.alpha(q + dq) - r) / 1e-7
+                step = np.linalg.solve(jac, -r)
+                q = q + step
+                if np.max(np.abs(step)) < 1e-13:
+                    break
+            else:  # pragma: no cover - the potential is convex near the hanging arm
+                raise ModelError('rest posture: Newton iteration did not converge')
+            self._rest = q
+        return self._rest.copy()
+
+    def rest_state(self) -> PlantState:
+        """The plant at rest: rest posture, still, muscles silent."""
+        return PlantState(self.rest_posture(), np.zeros(3), np.zeros(8))
+
+    # --- goals ------------------------------------------------------------------------------
+    def workspace(self) -> tuple[np.ndarray, float, np.ndarray]:
+        """A 1 cm raster of hand points reachable with every joint in its soft range.
+
+        Returns:
+            (mask, cell, origin): boolean grid over (x, z), cell size m, grid origin m.
+        """
+        if self._workspace is None:
+            n = 64
+            axes = [np.linspace(lo, hi, n) for lo, hi in self.soft_range]
+            grid = np.stack(np.meshgrid(*axes, indexing='ij'), axis=-1).reshape(-1, 3)
+            pts = self.skeleton.hand(grid)
+            cell = 0.01
+            origin = np.array([-self.skeleton.reach, -self.skeleton.reach]) - cell
+            idx = np.floor((pts - origin) / cell).astype(int)
+            size = int(math.ceil(2 * self.skeleton.reach / cell)) + 3
+            mask = np.zeros((size, size), dtype=bool)
+            mask[idx[:, 0], idx[:, 1]] = True
+            self._workspace = (mask, cell, origin)
+        return self._workspace
+
+    def reachable(self, goal: np.ndarray) -> bool:
+        """Whether a hand point lies in the workspace of the soft joint ranges."""
+        goal = np.asarray(goal, dtype=float)
+        if goal.shape != (2,) or not np.all(np.isfinite(goal)):
+            return False
+        mask, cell, origin = self.workspace()
+        i, k = np.floor((goal - origin) / cell).astype(int)
+        return bool(0 <= i < mask.shape[0] and 0 <= k < mask.shape[1] and mask[i, k])
+
+    def check_goal(self, goal) -> np.ndarray:
+        """Return the goal as a (2,) array, or raise :class:`GoalError` with one line."""
+        try:
+            g = np.asarray(goal, dtype=float).reshape(-1)
+        except (TypeError, ValueError):
+            raise GoalError(f'goal must be two numbers (x, z) in metres, got {goal!r}') from None
+        if g.shape != (2,):
+            raise GoalError(f'goal must be two numbers (x, z) in metres, got {g.size}')
+        if not np.all(np.isfinite(g)):
+            raise GoalError(f'goal must be finite, got ({g[0]}, {g[1]})')
+        if not self.reachable(g):
+            raise GoalError(
+                f'goal ({g[0]:.3f}, {g[1]:.3f}) m is outside the reachable workspace '
+                f'(hand within {self.skeleton.reach:.2f} m of the shoulder, joints in their '
+                'Table 1 ranges)')
+        return g
+
+    # --- networks: Eq. 9-14 -----------------------------------------------------------------
+    def weight(self, goal: np.ndarray, hand: np.ndarray):
+        """Return w of W = w I for a goal set while the hand is at ``hand``."""
+        return self.posture.weight(goal, hand)
+
+    def feedback_torque(self, T: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """The muscle torque the networks compare N with (MODEL.md Feedback).
+
+        ``measured``: the plant's torque -G^T F (proprioceptive force feedback);
+        ``commanded``: -G^T Fbar y, the paper's notation read literally.
+        """
+        if self.network.feedback == 'measured':
+            return np.asarray(T, dtype=float)
+        return self.muscles.commanded_torque(y)
+
+    def torque_command(self, u: np.ndarray, q: np.ndarray, w) -> np.ndarray:
+        """N of Eq. 11."""
+        return self.posture.torque_command(u, q, w)
+
+    def posture_step(self, u, q, hand, t_fb, goal, t_goal: float, w,
+                     dt: float | None = None) -> np.ndarray:
+        """One RK4 step of Eq. 10* over ``dt`` with q, hand, feedback and goal held."""
+        dt = self.dt if dt is None else dt
+
+        def f(t: float, x: np.ndarray) -> np.ndarray:
+            return self.posture.rate(x, q, hand, t_fb, goal, t, w)
+        return rk4_step(f, t_goal, np.asarray(u, dtype=float), dt)
+
+    def motoneuron_step(self, v, n, t_fb, dt: float | None = None) -> np.ndarray:
+        """One RK4 step of Eq. 13 over ``dt`` with N and the feedback held."""
+        dt = self.dt if dt is None else dt
+
+        def f(_t: float, x: np.ndarray) -> np.ndarray:
+            return self.motoneuron.rate(x, n, t_fb)
+        return rk4_step(f, 0.0, np.asarray(v, dtype=float), dt)
+
+    @staticmethod
+    def motor_command(v: np.ndarray) -> np.ndarray:
+        """Return the motor command y of Eq. 14."""
+        return motor_command(v)
+
+
+def load_arm(body=None, network=None) -> Arm:
+    """Build an :class:`Arm` from config files (defaults: the shipped ``config/``)."""
+    return Arm(load_body(body), load_network(network))

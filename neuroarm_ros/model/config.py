@@ -1,0 +1,346 @@
+# Copyright 2026 The neuroarm_ros authors
+# SPDX-License-Identifier: Apache-2.0
+"""Loading and validation of ``config/body.yaml`` and ``config/network.yaml``.
+
+Every number in those files is a mapping ``{value, unit, source}``; this module
+checks the keys, shapes and ranges and returns frozen records of plain floats
+and arrays. Each error is one :class:`ConfigError` line naming the key.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+import math
+import os
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from neuroarm_ros.model.errors import ConfigError
+
+__all__ = [
+    'BodyConfig', 'JointConfig', 'MuscleConfig', 'NetworkConfig', 'Scenario', 'SegmentConfig',
+    'config_dir', 'load_body', 'load_network', 'load_scenarios', 'load_yaml',
+]
+
+JOINTS = ('shoulder', 'elbow', 'wrist')
+SEGMENTS = ('upper_arm', 'forearm', 'hand')
+PACKAGE = 'neuroarm_ros'
+
+
+def config_dir() -> Path:
+    """Return the directory holding the shipped configuration files.
+
+    Looks in ``$NEUROARM_CONFIG_DIR``, then the source tree beside the package
+    (editable installs and checkouts), then ``share/neuroarm_ros/config`` of an
+    ament (colcon) install.
+    """
+    env = os.environ.get('NEUROARM_CONFIG_DIR')
+    if env:
+        return Path(env)
+    here = Path(__file__).resolve().parents[2] / 'config'
+    if (here / 'body.yaml').is_file():
+        return here
+    try:
+        from ament_index_python.packages import get_package_share_directory
+        share = Path(get_package_share_directory(PACKAGE)) / 'config'
+        if (share / 'body.yaml').is_file():
+            return share
+    except Exception:  # noqa: BLE001 - ament index absent or package not registered
+        pass
+    import sys
+    share = Path(sys.prefix) / 'share' / PACKAGE / 'config'
+    if (share / 'body.yaml').is_file():
+        return share
+    raise ConfigError(f'cannot find the configuration directory of {PACKAGE} '
+                      '(set NEUROARM_CONFIG_DIR)')
+
+
+def load_yaml(path: str | os.PathLike) -> dict:
+    """Read a YAML mapping; one-line :class:`ConfigError` on any failure."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise ConfigError(f'{path}: cannot read: {exc.strerror}') from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, 'problem_mark', None)
+        where = f' at line {mark.line + 1}' if mark is not None else ''
+        raise ConfigError(f'{path}: not valid YAML{where}') from None
+    if not isinstance(data, dict):
+        raise ConfigError(f'{path}: expected a mapping at the top level')
+    return data
+
+
+class _Reader:
+    """Walks a parsed YAML mapping, checking keys and values as it goes."""
+
+    def __init__(self, path: Path, data: dict):
+        self.path = path
+        self.data = data
+
+    def section(self, key: str, wanted: tuple[str, ...], where: dict | None = None,
+                prefix: str = '') -> dict:
+        where = self.data if where is None else where
+        name = f'{prefix}{key}'
+        if key not in where:
+            raise ConfigError(f'{self.path}: missing key {name!r}')
+        sec = where[key]
+        if not isinstance(sec, dict):
+            raise ConfigError(f'{self.path}: {name!r} must be a mapping')
+        self.keys(sec, wanted, name)
+        return sec
+
+    def keys(self, mapping: dict, wanted: tuple[str, ...], name: str) -> None:
+        unknown = [k for k in mapping if k not in wanted]
+        if unknown:
+            raise ConfigError(f'{self.path}: unknown key {name}.{unknown[0]!s} '
+                              f'(accepted: {", ".join(wanted)})')
+        missing = [k for k in wanted if k not in mapping]
+        if missing:
+            raise ConfigError(f'{self.path}: missing key {name}.{missing[0]}')
+
+    def entry(self, mapping: dict, key: str, name: str) -> Any:
+        item = mapping[key]
+        full = f'{name}.{key}'
+        if not isinstance(item, dict) or 'value' not in item:
+            raise ConfigError(f'{self.path}: {full} must be {{value, unit, source}}')
+        extra = [k for k in item if k not in ('value', 'unit', 'source')]
+        if extra:
+            raise ConfigError(f'{self.path}: unknown key {full}.{extra[0]} '
+                              '(accepted: value, unit, source)')
+        for k in ('unit', 'source'):
+            if not isinstance(item.get(k), str) or not item[k].strip():
+                raise ConfigError(f'{self.path}: {full} needs a non-empty {k!r}')
+        return item['value']
+
+    def number(self, mapping: dict, key: str, name: str, *, positive: bool = False,
+               nonnegative: bool = False, low: float | None = None,
+               high: float | None = None) -> float:
+        value = self.entry(mapping, key, name)
+        full = f'{name}.{key}'
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ConfigError(f'{self.path}: {full} must be a number, got {value!r}')
+        value = float(value)
+        if not math.isfinite(value):
+            raise ConfigError(f'{self.path}: {full} must be finite, got {value}')
+        if positive and value <= 0:
+            raise ConfigError(f'{self.path}: {full} must be > 0, got {value:g}')
+        if nonnegative and value < 0:
+            raise ConfigError(f'{self.path}: {full} must be >= 0, got {value:g}')
+        if low is not None and value < low or high is not None and value > high:
+            raise ConfigError(f'{self.path}: {full} must be in [{low}, {high}], got {value:g}')
+        return value
+
+    def vector(self, mapping: dict, key: str, name: str, length: int) -> np.ndarray:
+        value = self.entry(mapping, key, name)
+        full = f'{name}.{key}'
+        if (not isinstance(value, list) or len(value) != length
+                or not all(isinstance(v, (int, float)) and not isinstance(v, bool)
+                           for v in value)):
+            raise ConfigError(f'{self.path}: {full} must be a list of {length} numbers, '
+                              f'got {value!r}')
+        arr = np.array(value, dtype=float)
+        if not np.all(np.isfinite(arr)):
+            raise ConfigError(f'{self.path}: {full} must be finite, got {value!r}')
+        return arr
+
+    def choice(self, mapping: dict, key: str, name: str, options: tuple[str, ...]) -> str:
+        value = self.entry(mapping, key, name)
+        if value not in options:
+            raise ConfigError(f'{self.path}: {name}.{key} must be one of '
+                              f'{", ".join(options)}, got {value!r}')
+        return value
+
+
+@dataclass(frozen=True)
+class SegmentConfig:
+    """One rigid link: SI values derived from Winter's fractions."""
+
+    name: str
+    length: float      #: m
+    mass: float        #: kg
+    com: float         #: m from the proximal joint
+    inertia: float     #: kg m^2 about the CoM
+
+
+@dataclass(frozen=True)
+class JointConfig:
+    """Passive joint coefficients of Eq. 2-3 (Table 1)."""
+
+    name: str
+    k: tuple[float, float, float, float, float, float]
+    c: float
+
+
+@dataclass(frozen=True)
+class MuscleConfig:
+    """One muscle: moment-arm row of G, maximum force, optimal length."""
+
+    name: str
+    moment_arm: np.ndarray  #: (3,) m, a row of G = dL/dq
+    max_force: float        #: N
+    optimal_length: float   #: m
+
+
+@dataclass(frozen=True)
+class BodyConfig:
+    """The musculo-skeletal body."""
+
+    segments: tuple[SegmentConfig, ...]
+    joints: tuple[JointConfig, ...]
+    muscles: tuple[MuscleConfig, ...]
+    gravity: float
+    max_velocity: float
+    activation_time_constant: float
+    path: str = ''
+
+
+@dataclass(frozen=True)
+class NetworkConfig:
+    """Coefficients of the posture and motoneuron networks."""
+
+    mu: float
+    delta: float
+    delta_exponent: float
+    kappa: float
+    kappa_exponent: float
+    kappa_max: float
+    position_unit: float
+    w_up: float
+    w_down: float
+    lam: float
+    mu_prime: float
+    xi: float
+    kappa_prime: float
+    feedback: str
+    dt: float
+    path: str = ''
+
+
+def load_body(path: str | os.PathLike | None = None) -> BodyConfig:
+    """Load and validate a body file (default ``config/body.yaml``)."""
+    path = Path(path) if path is not None else config_dir() / 'body.yaml'
+    r = _Reader(path, load_yaml(path))
+    r.keys(r.data, ('body', 'segments', 'joints', 'muscle_model', 'muscles'), 'top level')
+    body = r.section('body', ('height', 'mass', 'gravity'))
+    height = r.number(body, 'height', 'body', positive=True)
+    mass = r.number(body, 'mass', 'body', positive=True)
+    gravity = r.number(body, 'gravity', 'body', nonnegative=True)
+
+    segs = r.section('segments', SEGMENTS)
+    segments = []
+    for name in SEGMENTS:
+        sec = r.section(name, ('length', 'mass', 'com', 'gyration'), segs, 'segments.')
+        where = f'segments.{name}'
+        length = r.number(sec, 'length', where, positive=True) * height
+        seg_mass = r.number(sec, 'mass', where, positive=True) * mass
+        com = r.number(sec, 'com', where, low=0.0, high=1.0) * length
+        gyr = r.number(sec, 'gyration', where, positive=True) * length
+        segments.append(SegmentConfig(name, length, seg_mass, com, seg_mass * gyr ** 2))
+
+    jsec = r.section('joints', JOINTS)
+    joints = []
+    for name in JOINTS:
+        sec = r.section(name, ('k1', 'k2', 'k3', 'k4', 'k5', 'k6', 'c'), jsec, 'joints.')
+        where = f'joints.{name}'
+        k1 = r.number(sec, 'k1', where, positive=True)
+        k2 = r.number(sec, 'k2', where, positive=True)
+        k3 = r.number(sec, 'k3', where)
+        k4 = r.number(sec, 'k4', where, positive=True)
+        k5 = r.number(sec, 'k5', where, positive=True)
+        k6 = r.number(sec, 'k6', where)
+        if k6 <= k3:
+            raise ConfigError(f'{path}: {where}.k6 must exceed k3 (the soft range), '
+                              f'got k3={k3:g}, k6={k6:g}')
+        c = r.number(sec, 'c', where, nonnegative=True)
+        joints.append(JointConfig(name, (k1, k2, k3, k4, k5, k6), c))
+
+    model = r.section('muscle_model', ('max_velocity', 'activation_time_constant'))
+    vmax = r.number(model, 'max_velocity', 'muscle_model', positive=True)
+    tau = r.number(model, 'activation_time_constant', 'muscle_model', positive=True)
+
+    msec = r.data.get('muscles')
+    if not isinstance(msec, dict) or len(msec) != 8:
+        count = len(msec) if isinstance(msec, dict) else 0
+        raise ConfigError(f'{path}: muscles must map 8 muscle names to their parameters, '
+                          f'got {count}')
+    muscles = []
+    for name in msec:
+        sec = r.section(name, ('moment_arm', 'max_force', 'optimal_length'), msec, 'muscles.')
+        where = f'muscles.{name}'
+        arm = r.vector(sec, 'moment_arm', where, 3)
+        if not np.any(arm):
+            raise ConfigError(f'{path}: {where}.moment_arm crosses no joint (all zero)')
+        muscles.append(MuscleConfig(
+            str(name), arm, r.number(sec, 'max_force', where, positive=True),
+            r.number(sec, 'optimal_length', where, positive=True)))
+    return BodyConfig(tuple(segments), tuple(joints), tuple(muscles), gravity, vmax, tau,
+                      str(path))
+
+
+def load_network(path: str | os.PathLike | None = None) -> NetworkConfig:
+    """Load and validate a network file (default ``config/network.yaml``)."""
+    path = Path(path) if path is not None else config_dir() / 'network.yaml'
+    r = _Reader(path, load_yaml(path))
+    r.keys(r.data, ('posture', 'motoneuron', 'feedback', 'integration'), 'top level')
+    p = r.section('posture', ('mu', 'delta', 'delta_exponent', 'kappa', 'kappa_exponent',
+                              'kappa_max', 'position_unit', 'w_up', 'w_down', 'lambda'))
+    m = r.section('motoneuron', ('mu_prime', 'xi', 'kappa_prime'))
+    f = r.section('feedback', ('torque',))
+    i = r.section('integration', ('dt',))
+    return NetworkConfig(
+        mu=r.number(p, 'mu', 'posture', positive=True),
+        delta=r.number(p, 'delta', 'posture', nonnegative=True),
+        delta_exponent=r.number(p, 'delta_exponent', 'posture', low=-10.0, high=10.0),
+        kappa=r.number(p, 'kappa', 'posture', nonnegative=True),
+        kappa_exponent=r.number(p, 'kappa_exponent', 'posture', low=-10.0, high=10.0),
+        kappa_max=r.number(p, 'kappa_max', 'posture', positive=True),
+        position_unit=r.number(p, 'position_unit', 'posture', positive=True),
+        w_up=r.number(p, 'w_up', 'posture', positive=True),
+        w_down=r.number(p, 'w_down', 'posture', positive=True),
+        lam=r.number(p, 'lambda', 'posture', nonnegative=True),
+        mu_prime=r.number(m, 'mu_prime', 'motoneuron', positive=True),
+        xi=r.number(m, 'xi', 'motoneuron', nonnegative=True),
+        kappa_prime=r.number(m, 'kappa_prime', 'motoneuron', nonnegative=True),
+        feedback=r.choice(f, 'torque', 'feedback', ('measured', 'commanded')),
+        dt=r.number(i, 'dt', 'integration', positive=True, high=0.05),
+        path=str(path),
+    )
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A reach: goal (2,) m, start (None = rest, or (3,) rad held), duration s."""
+
+    name: str
+    description: str
+    goal: np.ndarray
+    start: np.ndarray | None
+    duration: float
+
+
+def load_scenarios(path: str | os.PathLike | None = None) -> dict[str, Scenario]:
+    """Load ``config/scenarios.yaml``: scenario name -> :class:`Scenario`."""
+    path = Path(path) if path is not None else config_dir() / 'scenarios.yaml'
+    r = _Reader(path, load_yaml(path))
+    r.keys(r.data, ('scenarios',), 'top level')
+    sec = r.data['scenarios']
+    if not isinstance(sec, dict) or not sec:
+        raise ConfigError(f'{path}: scenarios must map names to scenarios')
+    out = {}
+    for name in sec:
+        s = r.section(name, ('description', 'goal', 'start', 'duration'), sec, 'scenarios.')
+        where = f'scenarios.{name}'
+        if not isinstance(s['description'], str):
+            raise ConfigError(f'{path}: {where}.description must be text')
+        goal = r.vector(s, 'goal', where, 2)
+        start_value = r.entry(s, 'start', where)
+        start = None if start_value == 'rest' else r.vector(s, 'start', where, 3)
+        duration = r.number(s, 'duration', where, positive=True)
+        out[str(name)] = Scenario(str(name), s['description'], goal, start, duration)
+    return out

@@ -1,0 +1,136 @@
+# Copyright 2026 The neuroarm_ros authors
+# SPDX-License-Identifier: Apache-2.0
+"""Reach metrics: the one implementation used by ``neuroarm reference`` and ``neuroarm analyze``.
+
+Definitions (docs/MODEL.md "Metrics"):
+
+- tangential speed: ``|d hand / dt|`` by central differences;
+- onset / offset: the first sample at which the speed exceeds 5 % of its peak, and the
+  first sample after the peak at which it falls below 5 % again; movement time = offset - onset;
+- relative time of peak speed: (t_peak - onset) / movement time;
+- curvature index: the largest distance of the hand path from the start-goal chord over the
+  chord's length (minimum jerk gives 0);
+- minimum-jerk deviation: the largest distance between the hand and the minimum-jerk hand
+  (Flash & Hogan 1985: straight path, 10 s^3 - 15 s^4 + 6 s^5 timing) at the same instant,
+  the minimum-jerk movement going from the start to the goal with the same 5 % onset and
+  offset (its speed is above 5 % of peak for the middle 88.1 % of its duration);
+- speed peaks: local maxima of the speed above 10 % of its peak (1 for a bell profile).
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+__all__ = ['ReachMetrics', 'chord_distance', 'minimum_jerk_path', 'reach_metrics',
+           'speed_peaks', 'tangential_speed']
+
+ONSET_FRACTION = 0.05
+PEAK_FRACTION = 0.10
+#: Where the minimum-jerk speed 30 s^2 (1 - s)^2 crosses ONSET_FRACTION of its peak 1.875.
+_MJ_EDGE = (1.0 - np.sqrt(1.0 - 4.0 * np.sqrt(ONSET_FRACTION * 1.875 / 30.0))) / 2.0
+
+
+class ReachMetrics(NamedTuple):
+    """Summary of one reach; SI units (m, s, m/s)."""
+
+    final_error: float
+    movement_time: float
+    peak_speed: float
+    peak_time: float
+    peak_time_rel: float
+    curvature: float
+    min_jerk_deviation: float
+    onset: float
+    offset: float
+    speed_peaks: int
+    path_length: float
+    chord: float
+
+
+def tangential_speed(t: np.ndarray, hand: np.ndarray) -> np.ndarray:
+    """Hand speed |dx/dt| (n,) m/s from samples t (n,) s and hand (n, 2) m."""
+    t = np.asarray(t, dtype=float)
+    hand = np.asarray(hand, dtype=float)
+    if len(t) < 2:
+        return np.zeros(len(t))
+    vel = np.gradient(hand, t, axis=0)
+    return np.hypot(vel[:, 0], vel[:, 1])
+
+
+def speed_peaks(speed: np.ndarray, fraction: float = PEAK_FRACTION) -> int:
+    """Number of local maxima of ``speed`` above ``fraction`` of its peak."""
+    s = np.asarray(speed, dtype=float)
+    if len(s) < 3 or s.max() <= 0:
+        return 0
+    # Plateaus count once: compare with the next different neighbour.
+    keep = np.concatenate(([True], np.diff(s) != 0))
+    s = s[keep]
+    inner = (s[1:-1] > s[:-2]) & (s[1:-1] > s[2:]) & (s[1:-1] > fraction * s.max())
+    ends = int(s[0] > s[1] and s[0] > fraction * s.max()) + int(
+        s[-1] > s[-2] and s[-1] > fraction * s.max())
+    return int(inner.sum()) + ends
+
+
+def chord_distance(path: np.ndarray, start: np.ndarray, goal: np.ndarray) -> np.ndarray:
+    """Distance of each point of ``path`` (n, 2) from the segment start-goal, m."""
+    path = np.asarray(path, dtype=float)
+    d = np.asarray(goal, dtype=float) - np.asarray(start, dtype=float)
+    length2 = float(d @ d)
+    if length2 == 0.0:
+        return np.linalg.norm(path - start, axis=-1)
+    s = np.clip((path - start) @ d / length2, 0.0, 1.0)
+    return np.linalg.norm(path - (start + s[:, None] * d), axis=-1)
+
+
+def minimum_jerk_path(t: np.ndarray, start: np.ndarray, goal: np.ndarray, t0: float,
+                      t1: float) -> np.ndarray:
+    """Minimum-jerk hand positions (n, 2) at times t, moving start -> goal over [t0, t1]."""
+    span = max(t1 - t0, 1e-9)
+    s = np.clip((np.asarray(t, dtype=float) - t0) / span, 0.0, 1.0)
+    shape = 10 * s ** 3 - 15 * s ** 4 + 6 * s ** 5
+    return np.asarray(start) + shape[:, None] * (np.asarray(goal) - np.asarray(start))
+
+
+def reach_metrics(t: np.ndarray, hand: np.ndarray, goal: np.ndarray,
+                  start: np.ndarray | None = None) -> ReachMetrics:
+    """Compute the metrics of one reach.
+
+    Args:
+        t: sample times (n,) s, increasing.
+        hand: hand points (n, 2) m.
+        goal: goal point (2,) m.
+        start: start point (2,) m; default the first sample.
+    """
+    t = np.asarray(t, dtype=float)
+    hand = np.asarray(hand, dtype=float)
+    goal = np.asarray(goal, dtype=float)
+    if t.ndim != 1 or hand.shape != (len(t), 2) or len(t) < 3:
+        raise ValueError(f'reach_metrics needs t (n,) and hand (n, 2) with n >= 3, '
+                         f'got {t.shape} and {hand.shape}')
+    start = hand[0] if start is None else np.asarray(start, dtype=float)
+    speed = tangential_speed(t, hand)
+    ipk = int(np.argmax(speed))
+    peak = float(speed[ipk])
+    chord = float(np.linalg.norm(goal - start))
+    final_error = float(np.linalg.norm(hand[-1] - goal))
+    path_length = float(np.sum(np.linalg.norm(np.diff(hand, axis=0), axis=-1)))
+    if peak <= 0.0:
+        nan = float('nan')
+        return ReachMetrics(final_error, 0.0, 0.0, nan, nan, 0.0, nan, nan, nan, 0,
+                            path_length, chord)
+    above = speed > ONSET_FRACTION * peak
+    i0 = int(np.argmax(above[:ipk + 1])) if above[:ipk + 1].any() else ipk
+    after = np.nonzero(~above[ipk:])[0]
+    i1 = ipk + int(after[0]) if len(after) else len(t) - 1
+    onset, offset = float(t[i0]), float(t[i1])
+    mt = offset - onset
+    rel = (float(t[ipk]) - onset) / mt if mt > 0 else float('nan')
+    curvature = float(chord_distance(hand, start, goal).max() / chord) if chord > 0 else 0.0
+    span = mt / (1.0 - 2.0 * _MJ_EDGE)
+    mj = minimum_jerk_path(t, start, goal, onset - _MJ_EDGE * span,
+                           onset + (1.0 - _MJ_EDGE) * span)
+    dev = float(np.linalg.norm(hand - mj, axis=-1).max())
+    return ReachMetrics(final_error, mt, peak, float(t[ipk]), rel, curvature, dev, onset,
+                        offset, speed_peaks(speed), path_length, chord)

@@ -1,0 +1,90 @@
+# Copyright 2026 The neuroarm_ros authors
+# SPDX-License-Identifier: Apache-2.0
+"""The posture network: neural joint angles u (Eq. 9, 10, 10*) and torque command N (Eq. 11)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from neuroarm_ros.model.config import NetworkConfig
+from neuroarm_ros.model.passive_torque import PassiveJoints
+from neuroarm_ros.model.skeleton import Skeleton
+
+__all__ = ['PostureNetwork']
+
+
+class PostureNetwork:
+    """Descends the pseudo-potential I_u of Eq. 9, coupled to I_v through Eq. 10*."""
+
+    def __init__(self, params: NetworkConfig, skeleton: Skeleton, passive: PassiveJoints):
+        """Keep the coefficients and the body models the network's terms are made of."""
+        self.p = params
+        self.skeleton = skeleton
+        self.passive = passive
+        #: 1 / position_unit^2: converts the kappa term's x and J from metres (MODEL.md Units).
+        self._unit2 = 1.0 / params.position_unit ** 2
+
+    def delta(self, t: np.ndarray | float) -> np.ndarray | float:
+        """Return the coefficient delta at t s after the goal was set (Sec. 3)."""
+        return self.p.delta * (np.maximum(t, 0.0) + 1.0) ** self.p.delta_exponent
+
+    def kappa(self, t: np.ndarray | float) -> np.ndarray | float:
+        """Return the coefficient kappa at t s after the goal was set (Sec. 3), at most kappa_max."""
+        k = self.p.kappa * (np.maximum(t, 0.0) + 1.0) ** self.p.kappa_exponent
+        return np.minimum(k, self.p.kappa_max)
+
+    def weight(self, goal: np.ndarray, hand: np.ndarray) -> np.ndarray | float:
+        """W = w I: w_down if the goal lies below the hand when it is set, else w_up (Sec. 3)."""
+        down = np.asarray(goal)[..., 1] < np.asarray(hand)[..., 1]
+        return np.where(down, self.p.w_down, self.p.w_up)
+
+    def torque_command(self, u: np.ndarray, q: np.ndarray, w) -> np.ndarray:
+        """Neural torque N = W (u - q) - alpha(q) + g(q), Eq. 11, N m."""
+        w = np.asarray(w)[..., None]
+        return w * (u - q) - self.passive.alpha(q) + self.skeleton.gravity_torque(q)
+
+    def constraint(self, u: np.ndarray, q: np.ndarray, hand: np.ndarray,
+                   goal: np.ndarray) -> np.ndarray:
+        """Residual J(u)(u - q) - (x0 - x) of Eq. 9, (..., 2) m."""
+        jac = self.skeleton.jacobian(u)
+        return np.einsum('...dj,...j->...d', jac, u - q) - (goal - hand)
+
+    def rate(self, u: np.ndarray, q: np.ndarray, hand: np.ndarray, t_fb: np.ndarray,
+             goal: np.ndarray | None, t: np.ndarray | float, w) -> np.ndarray:
+        """du/dt of Eq. 10*, rad/s.
+
+        Args:
+            u: neural joint angles (..., 3) rad.
+            q: measured joint angles (..., 3) rad.
+            hand: measured hand point x (..., 2) m.
+            t_fb: the muscle torque the network sees, -G^T F (..., 3) N m (MODEL.md Feedback).
+            goal: x0 (..., 2) m, or None before any goal (then only the lambda term acts).
+            t: time since the goal was set, s.
+            w: the coefficient of W = w I, N m/rad.
+        """
+        n = self.torque_command(u, q, w)
+        grad = -self.p.lam * np.asarray(w)[..., None] * (t_fb - n)
+        if goal is not None:
+            t = np.asarray(t)[..., None]
+            jac = self.skeleton.jacobian(u)
+            r = np.einsum('...dj,...j->...d', jac, u - q) - (goal - hand)
+            grad = (grad
+                    + self.delta(t) * (self.skeleton.gravity_torque(u) - self.passive.alpha(u))
+                    + self.kappa(t) * self._unit2 * np.einsum('...dj,...d->...j', jac, r))
+        return -self.p.mu * grad
+
+    def rate_eq10(self, u: np.ndarray, q: np.ndarray, hand: np.ndarray, goal: np.ndarray,
+                  delta: float, kappa: float) -> np.ndarray:
+        """du/dt of Eq. 10 alone (no lambda term), with constant delta and kappa."""
+        jac = self.skeleton.jacobian(u)
+        r = np.einsum('...dj,...j->...d', jac, u - q) - (goal - hand)
+        grad = (delta * (self.skeleton.gravity_torque(u) - self.passive.alpha(u))
+                + kappa * self._unit2 * np.einsum('...dj,...d->...j', jac, r))
+        return -self.p.mu * grad
+
+    def potential(self, u: np.ndarray, q: np.ndarray, hand: np.ndarray, goal: np.ndarray,
+                  delta: float, kappa: float) -> np.ndarray:
+        """I_u of Eq. 9: delta (elastic + gravitational energy of u) + kappa/2 |residual|^2."""
+        r = self.constraint(u, q, hand, goal)
+        energy = self.passive.elastic_energy(u) + self.skeleton.potential_energy(u)
+        return delta * energy + 0.5 * kappa * self._unit2 * (r * r).sum(-1)

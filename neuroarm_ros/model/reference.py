@@ -1,0 +1,139 @@
+# Copyright 2026 The neuroarm_ros authors
+# SPDX-License-Identifier: Apache-2.0
+"""The reference solver: the 25 ODEs (Eq. 1, 6, 10*, 13) integrated jointly by RK4 (Sec. 3).
+
+State layout of the packed vector: q (3), qd (3), a (8), u (3), v (8). Every signal
+is computed from the same instant's state (no loop delay), as in the paper.
+:func:`simulate` runs one reach, :func:`simulate_batch` many at once, vectorised
+over the batch.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from neuroarm_ros.model.arm import Arm, PlantState
+from neuroarm_ros.model.integrate import rk4_step
+
+__all__ = ['Trajectory', 'coupled_rate', 'held_state', 'initial_state', 'simulate',
+           'simulate_batch']
+
+Q, QD, A, U, V = slice(0, 3), slice(3, 6), slice(6, 14), slice(14, 17), slice(17, 25)
+
+
+class Trajectory(NamedTuple):
+    """A simulated reach, sampled every RK4 step (time along the first axis, batch after)."""
+
+    t: np.ndarray      #: (n,) s since the goal was set
+    q: np.ndarray      #: (n, ..., 3) rad
+    qd: np.ndarray     #: (n, ..., 3) rad/s
+    a: np.ndarray      #: (n, ..., 8) activations
+    u: np.ndarray      #: (n, ..., 3) rad, neural joint angles
+    v: np.ndarray      #: (n, ..., 8) motoneuron inner states
+    y: np.ndarray      #: (n, ..., 8) motor commands
+    hand: np.ndarray   #: (n, ..., 2) m
+    F: np.ndarray      #: (n, ..., 8) N, muscle forces
+    goal: np.ndarray   #: (..., 2) m
+
+
+def coupled_rate(arm: Arm, x: np.ndarray, goal: np.ndarray, t: float, w) -> np.ndarray:
+    """d/dt of the packed 25-state vector (Eq. 1, 6, 10*, 13)."""
+    q, qd, a, u, v = x[..., Q], x[..., QD], x[..., A], x[..., U], x[..., V]
+    y = arm.motor_command(v)
+    forces = arm.muscles.forces(a, q, qd)
+    torque = arm.muscles.torque(forces)
+    t_fb = arm.feedback_torque(torque, y)
+    tau = torque + arm.passive.alpha(q) - arm.passive.beta(qd)
+    qdd = arm.skeleton.forward_dynamics(q, qd, tau)
+    adot = arm.muscles.activation_rate(a, y)
+    hand = arm.skeleton.hand(q)
+    udot = arm.posture.rate(u, q, hand, t_fb, goal, t, w)
+    n = arm.posture.torque_command(u, q, w)
+    vdot = arm.motoneuron.rate(v, n, t_fb)
+    return np.concatenate((qd, qdd, adot, udot, vdot), axis=-1)
+
+
+def held_state(arm: Arm, q: np.ndarray, iterations: int = 4000) -> np.ndarray:
+    """The packed state holding posture ``q`` still: u = q and the motoneurons' fixed point.
+
+    N = g(q) - alpha(q) (Eq. 11 with u = q); v solves dv/dt = 0 (Eq. 13) with a = y(v),
+    found by integrating Eq. 13 with the plant clamped at q.
+    """
+    q = np.asarray(q, dtype=float)
+    zeros = np.zeros_like(q)
+    n = arm.skeleton.gravity_torque(q) - arm.passive.alpha(q)
+    v = np.zeros(q.shape[:-1] + (8,))
+    for _ in range(iterations):
+        y = arm.motor_command(v)
+        t_fb = arm.feedback_torque(arm.muscles.torque(arm.muscles.forces(y, q, zeros)), y)
+        v_new = arm.motoneuron_step(v, n, t_fb)
+        if np.max(np.abs(v_new - v)) < 1e-12:
+            v = v_new
+            break
+        v = v_new
+    return np.concatenate((q, zeros, arm.motor_command(v), q, v), axis=-1)
+
+
+def initial_state(arm: Arm, start: PlantState | np.ndarray | None = None) -> np.ndarray:
+    """Packed initial state: the rest state (None), a held posture (angles), or a PlantState.
+
+    A PlantState starts the networks at u = q, v = 0.
+    """
+    if start is None:
+        s = arm.rest_state()
+        return np.concatenate((s.q, s.qd, s.a, s.q, np.zeros(8)))
+    if isinstance(start, PlantState):
+        q = np.asarray(start.q, dtype=float)
+        return np.concatenate((q, start.qd, start.a, q, np.zeros(q.shape[:-1] + (8,))), axis=-1)
+    return held_state(arm, np.asarray(start, dtype=float))
+
+
+def _run(arm: Arm, x: np.ndarray, goal: np.ndarray, duration: float, stride: int,
+         w=None) -> Trajectory:
+    dt = arm.dt
+    steps = int(round(duration / dt))
+    if w is None:
+        w = arm.weight(goal, arm.skeleton.hand(x[..., Q]))
+    n_rec = steps // stride + 1
+    rec = np.empty((n_rec,) + x.shape)
+    rec[0] = x
+    t = 0.0
+
+    def f(tt: float, xx: np.ndarray) -> np.ndarray:
+        return coupled_rate(arm, xx, goal, tt, w)
+
+    for k in range(1, steps + 1):
+        x = rk4_step(f, t, x, dt)
+        t = k * dt
+        if k % stride == 0:
+            rec[k // stride] = x
+    times = np.arange(n_rec) * dt * stride
+    q, qd, a, v = rec[..., Q], rec[..., QD], rec[..., A], rec[..., V]
+    return Trajectory(times, q, qd, a, rec[..., U], v, arm.motor_command(v),
+                      arm.skeleton.hand(q), arm.muscles.forces(a, q, qd), np.asarray(goal))
+
+
+def simulate(arm: Arm, goal, duration: float, start=None, stride: int = 1) -> Trajectory:
+    """Integrate one reach to ``goal`` (2,) m for ``duration`` s from ``start``.
+
+    Args:
+        arm: the model.
+        goal: x0, m in the shoulder frame.
+        duration: simulated time, s.
+        start: None (the arm at rest), joint angles (3,) to start from held still, or a
+            PlantState.
+        stride: record every stride-th step.
+    """
+    goal = np.asarray(goal, dtype=float)
+    return _run(arm, initial_state(arm, start), goal, duration, stride)
+
+
+def simulate_batch(arm: Arm, goals: np.ndarray, duration: float, start=None,
+                   stride: int = 1) -> Trajectory:
+    """Integrate many reaches at once; goals (B, 2). Arrays come back as (n, B, ...)."""
+    goals = np.asarray(goals, dtype=float)
+    x0 = initial_state(arm, start)
+    x = np.broadcast_to(x0, goals.shape[:-1] + x0.shape[-1:]).copy()
+    return _run(arm, x, goals, duration, stride)

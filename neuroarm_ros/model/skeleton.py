@@ -1,0 +1,156 @@
+# Copyright 2026 The neuroarm_ros authors
+# SPDX-License-Identifier: Apache-2.0
+"""Three rigid links in the sagittal plane: the skeleton of Eq. 1.
+
+Angles (docs/MODEL.md): ``q[0]`` is the upper arm's angle from the downward
+vertical, forward positive; ``q[1]`` and ``q[2]`` are the elbow and wrist angles
+relative to the proximal link, in the same sense. The absolute angle of link k
+is ``phi_k = q_0 + ... + q_k``; link k points along ``(sin phi_k, -cos phi_k)``
+in the (x forward, z up) frame at the shoulder.
+
+With ``f_ik`` the distance along link k that leads to the centre of mass of
+link i (the full length for k < i, the CoM offset for k = i), the constant
+matrix ``P_kn = sum_{i >= max(k, n)} m_i f_ik f_in`` gives M(q), h(q, qd) and,
+with ``G_k = sum_{i >= k} m_i f_ik``, g(q) in closed form. All functions accept
+leading batch dimensions.
+"""
+
+from __future__ import annotations
+
+from typing import Sequence
+
+import numpy as np
+
+from neuroarm_ros.model.config import SegmentConfig
+
+__all__ = ['Skeleton', 'solve3']
+
+
+def solve3(m: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Solve ``m x = b`` for batches of 3x3 systems by Cramer's rule (fast for tiny systems)."""
+    a00, a01, a02 = m[..., 0, 0], m[..., 0, 1], m[..., 0, 2]
+    a10, a11, a12 = m[..., 1, 0], m[..., 1, 1], m[..., 1, 2]
+    a20, a21, a22 = m[..., 2, 0], m[..., 2, 1], m[..., 2, 2]
+    c00 = a11 * a22 - a12 * a21
+    c01 = a12 * a20 - a10 * a22
+    c02 = a10 * a21 - a11 * a20
+    det = a00 * c00 + a01 * c01 + a02 * c02
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    x0 = (b0 * c00 + b1 * (a02 * a21 - a01 * a22) + b2 * (a01 * a12 - a02 * a11)) / det
+    x1 = (b0 * c01 + b1 * (a00 * a22 - a02 * a20) + b2 * (a02 * a10 - a00 * a12)) / det
+    x2 = (b0 * c02 + b1 * (a01 * a20 - a00 * a21) + b2 * (a00 * a11 - a01 * a10)) / det
+    return np.stack((x0, x1, x2), axis=-1)
+
+
+class Skeleton:
+    """Rigid-body dynamics and kinematics of the three-link arm (Eq. 1)."""
+
+    def __init__(self, segments: Sequence[SegmentConfig], gravity: float):
+        """Build the constant matrices from the segment parameters.
+
+        Args:
+            segments: upper arm, forearm, hand (lengths m, masses kg, CoM m, inertia kg m^2).
+            gravity: gravitational acceleration, m/s^2.
+        """
+        if len(segments) != 3:
+            raise ValueError(f'the skeleton has 3 segments, got {len(segments)}')
+        self.lengths = np.array([s.length for s in segments])
+        self.masses = np.array([s.mass for s in segments])
+        self.coms = np.array([s.com for s in segments])
+        self.inertias = np.array([s.inertia for s in segments])
+        self.gravity = float(gravity)
+        f = np.zeros((3, 3))  # f[i, k]
+        for i in range(3):
+            f[i, :i] = self.lengths[:i]
+            f[i, i] = self.coms[i]
+        self._f = f
+        p = np.zeros((3, 3))
+        for k in range(3):
+            for n in range(3):
+                p[k, n] = sum(self.masses[i] * f[i, k] * f[i, n] for i in range(max(k, n), 3))
+        self.P = p
+        self.Gk = np.array([sum(self.masses[i] * f[i, k] for i in range(k, 3))
+                            for k in range(3)])
+        # Suffix sums: rotational inertia seen from joint j.
+        self._ibar = np.cumsum(self.inertias[::-1])[::-1]
+        self.reach = float(self.lengths.sum())
+
+    # --- kinematics -----------------------------------------------------------------------
+    @staticmethod
+    def absolute_angles(q: np.ndarray) -> np.ndarray:
+        """Absolute link angles phi from the downward vertical."""
+        return np.cumsum(q, axis=-1)
+
+    def joint_points(self, q: np.ndarray) -> np.ndarray:
+        """Positions (..., 4, 2) of shoulder, elbow, wrist and hand point, m (x, z)."""
+        phi = self.absolute_angles(np.asarray(q, dtype=float))
+        steps = np.stack((np.sin(phi), -np.cos(phi)), axis=-1) * self.lengths[:, None]
+        pts = np.cumsum(steps, axis=-2)
+        zero = np.zeros(pts.shape[:-2] + (1, 2))
+        return np.concatenate((zero, pts), axis=-2)
+
+    def hand(self, q: np.ndarray) -> np.ndarray:
+        """Hand point x(q), (..., 2) m: the distal end of the hand link."""
+        phi = self.absolute_angles(np.asarray(q, dtype=float))
+        return np.stack(((self.lengths * np.sin(phi)).sum(-1),
+                         -(self.lengths * np.cos(phi)).sum(-1)), axis=-1)
+
+    def com_points(self, q: np.ndarray) -> np.ndarray:
+        """Centres of mass (..., 3, 2) of the three links, m."""
+        phi = self.absolute_angles(np.asarray(q, dtype=float))
+        e = np.stack((np.sin(phi), -np.cos(phi)), axis=-1)   # (..., 3 k, 2)
+        return np.einsum('ik,...kd->...id', self._f, e)
+
+    def jacobian(self, q: np.ndarray) -> np.ndarray:
+        """Hand Jacobian J(q) = dx/dq, (..., 2, 3)."""
+        phi = self.absolute_angles(np.asarray(q, dtype=float))
+        cx = self.lengths * np.cos(phi)
+        sz = self.lengths * np.sin(phi)
+        jx = np.cumsum(cx[..., ::-1], axis=-1)[..., ::-1]
+        jz = np.cumsum(sz[..., ::-1], axis=-1)[..., ::-1]
+        return np.stack((jx, jz), axis=-2)
+
+    # --- dynamics (Eq. 1) -------------------------------------------------------------------
+    def _pair_trig(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Return cos and sin of phi_k - phi_n, (..., 3, 3)."""
+        phi = self.absolute_angles(q)
+        d = phi[..., :, None] - phi[..., None, :]
+        return np.cos(d), np.sin(d)
+
+    def mass_matrix(self, q: np.ndarray) -> np.ndarray:
+        """Inertia matrix M(q) of Eq. 1, (..., 3, 3), kg m^2."""
+        c, _ = self._pair_trig(np.asarray(q, dtype=float))
+        qm = self.P * c
+        m = np.cumsum(np.cumsum(qm[..., ::-1, ::-1], axis=-1), axis=-2)[..., ::-1, ::-1]
+        idx = np.maximum.outer(np.arange(3), np.arange(3))
+        return m + self._ibar[idx]
+
+    def coriolis(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+        """Coriolis and centrifugal torque h(qd, q) of Eq. 1, (..., 3), N m."""
+        q = np.asarray(q, dtype=float)
+        _, s = self._pair_trig(q)
+        phid2 = self.absolute_angles(np.asarray(qd, dtype=float)) ** 2
+        # r_n = sum_k P_nk S_kn phid_k^2, with S_kn = sin(phi_k - phi_n).
+        r = np.einsum('nk,...kn,...k->...n', self.P, s, phid2)
+        return -np.cumsum(r[..., ::-1], axis=-1)[..., ::-1]
+
+    def gravity_torque(self, q: np.ndarray) -> np.ndarray:
+        """Gravity torque g(q) of Eq. 1 (= dV/dq), (..., 3), N m."""
+        phi = self.absolute_angles(np.asarray(q, dtype=float))
+        t = self.gravity * self.Gk * np.sin(phi)
+        return np.cumsum(t[..., ::-1], axis=-1)[..., ::-1]
+
+    def potential_energy(self, q: np.ndarray) -> np.ndarray:
+        """Gravitational potential energy V(q), J (zero at the shoulder's height)."""
+        phi = self.absolute_angles(np.asarray(q, dtype=float))
+        return -(self.gravity * self.Gk * np.cos(phi)).sum(-1)
+
+    def kinetic_energy(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
+        """Kinetic energy 1/2 qd^T M qd, J."""
+        qd = np.asarray(qd, dtype=float)
+        return 0.5 * np.einsum('...i,...ij,...j->...', qd, self.mass_matrix(q), qd)
+
+    def forward_dynamics(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        """Joint accelerations from Eq. 1: M qdd = tau - h - g, with tau every other torque."""
+        rhs = tau - self.coriolis(q, qd) - self.gravity_torque(q)
+        return solve3(self.mass_matrix(q), rhs)

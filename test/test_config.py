@@ -1,0 +1,152 @@
+# Copyright 2026 The neuroarm_ros authors
+# SPDX-License-Identifier: Apache-2.0
+"""Loading config/: the shipped files load; each kind of invalid file gives one clear line."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+import yaml
+
+from neuroarm_ros.model import ConfigError, load_arm
+from neuroarm_ros.model.config import (
+    config_dir, load_body, load_network, load_scenarios)
+
+__all__: list[str] = []
+
+CONFIG = Path(__file__).resolve().parents[1] / 'config'
+
+
+def test_shipped_config_loads_with_si_values():
+    assert config_dir() == CONFIG
+    body = load_body()
+    upper = body.segments[0]
+    assert upper.length == pytest.approx(0.186 * 1.75)
+    assert upper.mass == pytest.approx(0.028 * 70.0)
+    assert upper.com == pytest.approx(0.436 * upper.length)
+    assert upper.inertia == pytest.approx(upper.mass * (0.322 * upper.length) ** 2)
+    assert [j.k for j in body.joints][1] == (1.0, 3.96, 0.70, 1.0, 3.14, 1.73)
+    assert len(body.muscles) == 8
+    net = load_network()
+    assert (net.mu, net.w_up, net.w_down, net.lam, net.xi) == (0.01, 10.0, 4.0, 100.0, 25.0)
+    assert net.dt == 0.005
+    assert set(load_scenarios()) >= {'forward', 'upward', 'downward'}
+
+
+def test_every_number_has_unit_and_source():
+    for name in ('body.yaml', 'network.yaml', 'scenarios.yaml'):
+        data = yaml.safe_load((CONFIG / name).read_text())
+        found = []
+
+        def walk(node, path):
+            if isinstance(node, dict) and 'value' in node:
+                found.append(path)
+                assert node.get('unit') and node.get('source'), path
+            elif isinstance(node, dict):
+                for k, v in node.items():
+                    walk(v, f'{path}.{k}')
+            else:
+                assert not isinstance(node, (int, float)) or isinstance(node, bool), path
+        walk(data, name)
+        assert found
+
+
+def _edit(tmp_path: Path, name: str, edit) -> Path:
+    data = yaml.safe_load((CONFIG / name).read_text())
+    edit(data)
+    out = tmp_path / name
+    out.write_text(yaml.safe_dump(data))
+    return out
+
+
+def _set(path, value):
+    def edit(data):
+        node = data
+        for key in path[:-1]:
+            node = node[key]
+        if value is KeyError:
+            del node[path[-1]]
+        else:
+            node[path[-1]] = value
+    return edit
+
+
+BODY_CASES = [
+    (_set(['segments', 'forearm', 'mass', 'value'], -0.016),
+     r'segments\.forearm\.mass must be > 0, got -0\.016'),
+    (_set(['segments', 'hand', 'length', 'value'], 0.0), r'segments\.hand\.length must be > 0'),
+    (_set(['body', 'mass', 'value'], 'heavy'), r"body\.mass must be a number, got 'heavy'"),
+    (_set(['muscle_model', 'activation_time_constant', 'value'], 0.0),
+     r'muscle_model\.activation_time_constant must be > 0'),
+    (_set(['muscles', 'biceps', 'moment_arm', 'value'], [0.01, 0.02]),
+     r'muscles\.biceps\.moment_arm must be a list of 3 numbers'),
+    (_set(['muscles', 'biceps', 'moment_arm', 'value'], [0.0, 0.0, 0.0]),
+     r'muscles\.biceps\.moment_arm crosses no joint'),
+    (_set(['muscles', 'biceps'], KeyError), r'muscles must map 8 muscle names .* got 7'),
+    (_set(['joints', 'elbow', 'k7'], {'value': 1.0, 'unit': 'x', 'source': 'y'}),
+     r'unknown key joints\.elbow\.k7 \(accepted: k1, k2, k3, k4, k5, k6, c\)'),
+    (_set(['joints', 'wrist', 'c'], KeyError), r'missing key joints\.wrist\.c'),
+    (_set(['joints', 'elbow', 'k6', 'value'], 0.5), r'joints\.elbow\.k6 must exceed k3'),
+    (_set(['segments', 'hand', 'mass', 'unit'], ''),
+     r"segments\.hand\.mass needs a non-empty 'unit'"),
+    (_set(['segments', 'hand', 'mass'], 0.006),
+     r'segments\.hand\.mass must be \{value, unit, source\}'),
+    (_set(['segments', 'upper_arm', 'com', 'value'], 1.5),
+     r'segments\.upper_arm\.com must be in \[0\.0, 1\.0\]'),
+    (_set(['body', 'height', 'value'], float('nan')), r'body\.height must be finite'),
+    (_set(['extra'], {}), r'unknown key top level\.extra'),
+]
+
+
+@pytest.mark.parametrize('edit, message', BODY_CASES)
+def test_invalid_body_files(tmp_path, edit, message):
+    path = _edit(tmp_path, 'body.yaml', edit)
+    with pytest.raises(ConfigError, match=message) as info:
+        load_body(path)
+    text = str(info.value)
+    assert '\n' not in text and text.startswith(str(path))
+
+
+NETWORK_CASES = [
+    (_set(['posture', 'mu', 'value'], 0.0), r'posture\.mu must be > 0, got 0'),
+    (_set(['posture', 'lambda'], KeyError), r'missing key posture\.lambda'),
+    (_set(['motoneuron', 'xi', 'value'], -25.0), r'motoneuron\.xi must be >= 0'),
+    (_set(['feedback', 'torque', 'value'], 'both'),
+     r"feedback\.torque must be one of measured, commanded, got 'both'"),
+    (_set(['integration', 'dt', 'value'], 0.5), r'integration\.dt must be in \[None, 0\.05\]'),
+    (_set(['posture', 'w_up', 'value'], [10]), r'posture\.w_up must be a number'),
+]
+
+
+@pytest.mark.parametrize('edit, message', NETWORK_CASES)
+def test_invalid_network_files(tmp_path, edit, message):
+    path = _edit(tmp_path, 'network.yaml', edit)
+    with pytest.raises(ConfigError, match=message):
+        load_network(path)
+
+
+def test_unreadable_and_malformed_files(tmp_path):
+    with pytest.raises(ConfigError, match=r'missing\.yaml: cannot read'):
+        load_body(tmp_path / 'missing.yaml')
+    bad = tmp_path / 'bad.yaml'
+    bad.write_text('body: [1, 2\n')
+    with pytest.raises(ConfigError, match=r'bad\.yaml: not valid YAML at line'):
+        load_body(bad)
+    bad.write_text('- 1\n- 2\n')
+    with pytest.raises(ConfigError, match='expected a mapping at the top level'):
+        load_network(bad)
+
+
+def test_scenario_start_must_be_rest_or_angles(tmp_path):
+    path = _edit(tmp_path, 'scenarios.yaml',
+                 _set(['scenarios', 'forward', 'start', 'value'], [0.1, 0.2]))
+    with pytest.raises(ConfigError, match=r'scenarios\.forward\.start must be a list of 3'):
+        load_scenarios(path)
+
+
+def test_load_arm_uses_given_files(tmp_path):
+    path = _edit(tmp_path, 'body.yaml', _set(['body', 'mass', 'value'], 140.0))
+    heavy = load_arm(body=path)
+    normal = load_arm()
+    assert heavy.skeleton.masses[0] == pytest.approx(2 * normal.skeleton.masses[0])
