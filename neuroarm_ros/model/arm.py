@@ -28,6 +28,8 @@ __all__ = ['Arm', 'PlantOutputs', 'PlantState', 'load_arm']
 
 #: Velocities above this (rad/s) mean the integration has diverged.
 DIVERGED_SPEED = 200.0
+#: How far inside the soft joint ranges the upper workspace's postures stay, rad.
+UPPER_WORKSPACE_MARGIN = 0.1
 
 
 class PlantState(NamedTuple):
@@ -66,7 +68,7 @@ class Arm:
         self.dt = network.dt
         self.soft_range = np.stack((self.passive.k3, self.passive.k6), axis=-1)   # (3, 2)
         self._rest = None
-        self._workspace = None
+        self._workspace: dict = {}
 
     # --- plant: Eq. 1-6 ---------------------------------------------------------------------
     def plant_rate(self, q: np.ndarray, qd: np.ndarray, a: np.ndarray,
@@ -128,15 +130,18 @@ class Arm:
         return PlantState(self.rest_posture(), np.zeros(3), np.zeros(8))
 
     # --- goals ------------------------------------------------------------------------------
-    def workspace(self) -> tuple[np.ndarray, float, np.ndarray]:
+    def workspace(self, margin: float = 0.0) -> tuple[np.ndarray, float, np.ndarray]:
         """A 1 cm raster of hand points reachable with every joint in its soft range.
+
+        Args:
+            margin: how far (rad) inside each joint's soft range k3..k6 the joints must stay.
 
         Returns:
             (mask, cell, origin): boolean grid over (x, z), cell size m, grid origin m.
         """
-        if self._workspace is None:
+        if margin not in self._workspace:
             n = 64
-            axes = [np.linspace(lo, hi, n) for lo, hi in self.soft_range]
+            axes = [np.linspace(lo + margin, hi - margin, n) for lo, hi in self.soft_range]
             grid = np.stack(np.meshgrid(*axes, indexing='ij'), axis=-1).reshape(-1, 3)
             pts = self.skeleton.hand(grid)
             cell = 0.01
@@ -145,17 +150,30 @@ class Arm:
             size = int(math.ceil(2 * self.skeleton.reach / cell)) + 3
             mask = np.zeros((size, size), dtype=bool)
             mask[idx[:, 0], idx[:, 1]] = True
-            self._workspace = (mask, cell, origin)
-        return self._workspace
+            self._workspace[margin] = (mask, cell, origin)
+        return self._workspace[margin]
 
-    def reachable(self, goal: np.ndarray) -> bool:
-        """Whether a hand point lies in the workspace of the soft joint ranges."""
+    def reachable(self, goal: np.ndarray, margin: float = 0.0) -> bool:
+        """Whether a hand point lies in the workspace of the soft joint ranges (less margin)."""
         goal = np.asarray(goal, dtype=float)
         if goal.shape != (2,) or not np.all(np.isfinite(goal)):
             return False
-        mask, cell, origin = self.workspace()
+        mask, cell, origin = self.workspace(margin)
         i, k = np.floor((goal - origin) / cell).astype(int)
         return bool(0 <= i < mask.shape[0] and 0 <= k < mask.shape[1] and mask[i, k])
+
+    def in_upper_workspace(self, goal: np.ndarray) -> bool:
+        """Whether a goal lies in the upper workspace used for the random-goal tests.
+
+        In front of the body (x 0.2-0.7 m, z -0.3-0.4 m), 0.35-0.68 m from the shoulder, and
+        reachable with every joint at least 0.1 rad inside its soft range (docs/MODEL.md).
+        """
+        g = np.asarray(goal, dtype=float)
+        if g.shape != (2,) or not np.all(np.isfinite(g)):
+            return False
+        r = float(np.hypot(g[0], g[1]))
+        return bool(0.2 <= g[0] <= 0.7 and -0.3 <= g[1] <= 0.4 and 0.35 <= r <= 0.68
+                    and self.reachable(g, margin=UPPER_WORKSPACE_MARGIN))
 
     def check_goal(self, goal) -> np.ndarray:
         """Return the goal as a (2,) array, or raise :class:`GoalError` with one line."""

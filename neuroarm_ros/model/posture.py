@@ -50,7 +50,8 @@ class PostureNetwork:
         return np.einsum('...dj,...j->...d', jac, u - q) - (goal - hand)
 
     def rate(self, u: np.ndarray, q: np.ndarray, hand: np.ndarray, t_fb: np.ndarray,
-             goal: np.ndarray | None, t: np.ndarray | float, w) -> np.ndarray:
+             goal: np.ndarray | None, t: np.ndarray | float, w,
+             q_torque: np.ndarray | None = None) -> np.ndarray:
         """du/dt of Eq. 10*, rad/s.
 
         Args:
@@ -61,9 +62,13 @@ class PostureNetwork:
             goal: x0 (..., 2) m, or None before any goal (then only the lambda term acts).
             t: time since the goal was set, s.
             w: the coefficient of W = w I, N m/rad.
+            q_torque: g(q) - alpha(q) if the caller has it already (it does not depend on u).
         """
-        n = self.torque_command(u, q, w)
-        grad = -self.p.lam * np.asarray(w)[..., None] * (t_fb - n)
+        w = np.asarray(w)[..., None]
+        if q_torque is None:
+            q_torque = self.skeleton.gravity_torque(q) - self.passive.alpha(q)
+        n = w * (u - q) + q_torque                                  # Eq. 11
+        grad = -self.p.lam * w * (t_fb - n)
         if goal is not None:
             t = np.asarray(t)[..., None]
             jac = self.skeleton.jacobian(u)

@@ -42,38 +42,40 @@ def coupled_rate(arm: Arm, x: np.ndarray, goal: np.ndarray, t: float, w) -> np.n
     """d/dt of the packed 25-state vector (Eq. 1, 6, 10*, 13)."""
     q, qd, a, u, v = x[..., Q], x[..., QD], x[..., A], x[..., U], x[..., V]
     y = arm.motor_command(v)
-    forces = arm.muscles.forces(a, q, qd)
-    torque = arm.muscles.torque(forces)
+    torque = arm.muscles.torque(arm.muscles.forces(a, q, qd))
     t_fb = arm.feedback_torque(torque, y)
-    tau = torque + arm.passive.alpha(q) - arm.passive.beta(qd)
-    qdd = arm.skeleton.forward_dynamics(q, qd, tau)
-    adot = arm.muscles.activation_rate(a, y)
-    hand = arm.skeleton.hand(q)
-    udot = arm.posture.rate(u, q, hand, t_fb, goal, t, w)
-    n = arm.posture.torque_command(u, q, w)
+    grav = arm.skeleton.gravity_torque(q)
+    alpha = arm.passive.alpha(q)
+    qdd = arm.skeleton.forward_dynamics(q, qd, torque + alpha - arm.passive.beta(qd), grav)
+    q_torque = grav - alpha
+    udot = arm.posture.rate(u, q, arm.skeleton.hand(q), t_fb, goal, t, w, q_torque)
+    n = np.asarray(w)[..., None] * (u - q) + q_torque                          # Eq. 11
     vdot = arm.motoneuron.rate(v, n, t_fb)
-    return np.concatenate((qd, qdd, adot, udot, vdot), axis=-1)
+    return np.concatenate((qd, qdd, arm.muscles.activation_rate(a, y), udot, vdot), axis=-1)
 
 
-def held_state(arm: Arm, q: np.ndarray, iterations: int = 4000) -> np.ndarray:
-    """The packed state holding posture ``q`` still: u = q and the motoneurons' fixed point.
+def held_state(arm: Arm, q: np.ndarray, duration: float = 4.0) -> np.ndarray:
+    """The packed state of the arm holding posture ``q``: the networks settled on it.
 
-    N = g(q) - alpha(q) (Eq. 11 with u = q); v solves dv/dt = 0 (Eq. 13) with a = y(v),
-    found by integrating Eq. 13 with the plant clamped at q.
+    The whole model runs with the goal at the hand, x0 = x(q), and the plant clamped at q
+    (qd = 0) for ``duration`` s, so u, v and a reach what they are after holding that goal
+    (delta(t), kappa(t) at their values ``duration`` s after the goal was set).
     """
     q = np.asarray(q, dtype=float)
-    zeros = np.zeros_like(q)
-    n = arm.skeleton.gravity_torque(q) - arm.passive.alpha(q)
-    v = np.zeros(q.shape[:-1] + (8,))
-    for _ in range(iterations):
-        y = arm.motor_command(v)
-        t_fb = arm.feedback_torque(arm.muscles.torque(arm.muscles.forces(y, q, zeros)), y)
-        v_new = arm.motoneuron_step(v, n, t_fb)
-        if np.max(np.abs(v_new - v)) < 1e-12:
-            v = v_new
-            break
-        v = v_new
-    return np.concatenate((q, zeros, arm.motor_command(v), q, v), axis=-1)
+    goal = arm.skeleton.hand(q)
+    w = arm.weight(goal, goal)
+    x = np.concatenate((q, np.zeros_like(q), np.zeros(q.shape[:-1] + (8,)), q,
+                        np.zeros(q.shape[:-1] + (8,))), axis=-1)
+    clamp = np.ones(25)
+    clamp[Q] = 0.0
+    clamp[QD] = 0.0
+
+    def f(t: float, s: np.ndarray) -> np.ndarray:
+        return coupled_rate(arm, s, goal, t, w) * clamp
+
+    for k in range(int(round(duration / arm.dt))):
+        x = rk4_step(f, k * arm.dt, x, arm.dt)
+    return x
 
 
 def initial_state(arm: Arm, start: PlantState | np.ndarray | None = None) -> np.ndarray:

@@ -25,6 +25,9 @@ from neuroarm_ros.model.config import SegmentConfig
 
 __all__ = ['Skeleton', 'solve3']
 
+#: q @ _CUMULATIVE = cumulative sums (absolute link angles), faster than cumsum on 3 entries.
+_CUMULATIVE = np.triu(np.ones((3, 3)))
+
 
 def solve3(m: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Solve ``m x = b`` for batches of 3x3 systems by Cramer's rule (fast for tiny systems)."""
@@ -74,12 +77,14 @@ class Skeleton:
         # Suffix sums: rotational inertia seen from joint j.
         self._ibar = np.cumsum(self.inertias[::-1])[::-1]
         self.reach = float(self.lengths.sum())
+        #: _suffix[k, j] = L_k for k >= j: (row of per-link terms) @ _suffix = suffix sums.
+        self._suffix = np.tril(np.ones((3, 3))) * self.lengths[:, None]
 
     # --- kinematics -----------------------------------------------------------------------
     @staticmethod
     def absolute_angles(q: np.ndarray) -> np.ndarray:
         """Absolute link angles phi from the downward vertical."""
-        return np.cumsum(q, axis=-1)
+        return q @ _CUMULATIVE
 
     def joint_points(self, q: np.ndarray) -> np.ndarray:
         """Positions (..., 4, 2) of shoulder, elbow, wrist and hand point, m (x, z)."""
@@ -104,41 +109,64 @@ class Skeleton:
     def jacobian(self, q: np.ndarray) -> np.ndarray:
         """Hand Jacobian J(q) = dx/dq, (..., 2, 3)."""
         phi = self.absolute_angles(np.asarray(q, dtype=float))
-        cx = self.lengths * np.cos(phi)
-        sz = self.lengths * np.sin(phi)
-        jx = np.cumsum(cx[..., ::-1], axis=-1)[..., ::-1]
-        jz = np.cumsum(sz[..., ::-1], axis=-1)[..., ::-1]
-        return np.stack((jx, jz), axis=-2)
+        return np.stack((np.cos(phi) @ self._suffix, np.sin(phi) @ self._suffix), axis=-2)
 
     # --- dynamics (Eq. 1) -------------------------------------------------------------------
-    def _pair_trig(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Return cos and sin of phi_k - phi_n, (..., 3, 3)."""
-        phi = self.absolute_angles(q)
-        d = phi[..., :, None] - phi[..., None, :]
-        return np.cos(d), np.sin(d)
+    # Only relative angles enter M and h: cos/sin of phi_k - phi_n are those of q_1, q_2 and
+    # q_1 + q_2. The entries are the suffix sums over k >= j, n >= l of P_kn cos(phi_k - phi_n).
+    def _mass_entries(self, q: np.ndarray) -> tuple:
+        """The six distinct entries m00, m01, m02, m11, m12, m22 of M(q)."""
+        p = self.P
+        ib = self._ibar
+        c1 = np.cos(q[..., 1])
+        q01 = p[0, 1] * c1
+        q12 = p[1, 2] * np.cos(q[..., 2])
+        q02 = p[0, 2] * np.cos(q[..., 1] + q[..., 2])
+        m22 = np.full_like(c1, p[2, 2] + ib[2])
+        m12 = q12 + (p[2, 2] + ib[2])
+        m11 = 2.0 * q12 + (p[1, 1] + p[2, 2] + ib[1])
+        m02 = q02 + m12
+        m01 = q01 + q02 + m11
+        m00 = 2.0 * (q01 + q02 + q12) + (p[0, 0] + p[1, 1] + p[2, 2] + ib[0])
+        return m00, m01, m02, m11, m12, m22
 
     def mass_matrix(self, q: np.ndarray) -> np.ndarray:
         """Inertia matrix M(q) of Eq. 1, (..., 3, 3), kg m^2."""
-        c, _ = self._pair_trig(np.asarray(q, dtype=float))
-        qm = self.P * c
-        m = np.cumsum(np.cumsum(qm[..., ::-1, ::-1], axis=-1), axis=-2)[..., ::-1, ::-1]
-        idx = np.maximum.outer(np.arange(3), np.arange(3))
-        return m + self._ibar[idx]
+        m00, m01, m02, m11, m12, m22 = self._mass_entries(np.asarray(q, dtype=float))
+        return np.stack((np.stack((m00, m01, m02), -1),
+                         np.stack((m01, m11, m12), -1),
+                         np.stack((m02, m12, m22), -1)), -2)
 
     def coriolis(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
         """Coriolis and centrifugal torque h(qd, q) of Eq. 1, (..., 3), N m."""
         q = np.asarray(q, dtype=float)
-        _, s = self._pair_trig(q)
-        phid2 = self.absolute_angles(np.asarray(qd, dtype=float)) ** 2
-        # r_n = sum_k P_nk S_kn phid_k^2, with S_kn = sin(phi_k - phi_n).
-        r = np.einsum('nk,...kn,...k->...n', self.P, s, phid2)
-        return -np.cumsum(r[..., ::-1], axis=-1)[..., ::-1]
+        qd = np.asarray(qd, dtype=float)
+        p = self.P
+        s1 = np.sin(q[..., 1])
+        s2 = np.sin(q[..., 2])
+        s12 = np.sin(q[..., 1] + q[..., 2])
+        w0 = qd[..., 0]
+        w1 = w0 + qd[..., 1]
+        w2 = w1 + qd[..., 2]
+        w0, w1, w2 = w0 * w0, w1 * w1, w2 * w2
+        # r_n = sum_k P_nk sin(phi_k - phi_n) phid_k^2; h_j = -sum_{n >= j} r_n.
+        r0 = p[0, 1] * s1 * w1 + p[0, 2] * s12 * w2
+        r1 = p[1, 2] * s2 * w2 - p[0, 1] * s1 * w0
+        r2 = -p[0, 2] * s12 * w0 - p[1, 2] * s2 * w1
+        h2 = -r2
+        h1 = h2 - r1
+        return np.stack((h1 - r0, h1, h2), axis=-1)
 
     def gravity_torque(self, q: np.ndarray) -> np.ndarray:
         """Gravity torque g(q) of Eq. 1 (= dV/dq), (..., 3), N m."""
-        phi = self.absolute_angles(np.asarray(q, dtype=float))
-        t = self.gravity * self.Gk * np.sin(phi)
-        return np.cumsum(t[..., ::-1], axis=-1)[..., ::-1]
+        q = np.asarray(q, dtype=float)
+        gk = self.gravity * self.Gk
+        p0 = q[..., 0]
+        p1 = p0 + q[..., 1]
+        p2 = p1 + q[..., 2]
+        g2 = gk[2] * np.sin(p2)
+        g1 = g2 + gk[1] * np.sin(p1)
+        return np.stack((g1 + gk[0] * np.sin(p0), g1, g2), axis=-1)
 
     def potential_energy(self, q: np.ndarray) -> np.ndarray:
         """Gravitational potential energy V(q), J (zero at the shoulder's height)."""
@@ -150,7 +178,28 @@ class Skeleton:
         qd = np.asarray(qd, dtype=float)
         return 0.5 * np.einsum('...i,...ij,...j->...', qd, self.mass_matrix(q), qd)
 
-    def forward_dynamics(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> np.ndarray:
-        """Joint accelerations from Eq. 1: M qdd = tau - h - g, with tau every other torque."""
-        rhs = tau - self.coriolis(q, qd) - self.gravity_torque(q)
-        return solve3(self.mass_matrix(q), rhs)
+    def forward_dynamics(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray,
+                         gravity: np.ndarray | None = None) -> np.ndarray:
+        """Joint accelerations from Eq. 1: M qdd = tau - h - g, with tau every other torque.
+
+        Args:
+            q, qd: joint angles and velocities (..., 3).
+            tau: the sum of the other torques of Eq. 1, T + alpha - beta (..., 3), N m.
+            gravity: g(q) if the caller has it already.
+        """
+        q = np.asarray(q, dtype=float)
+        g = self.gravity_torque(q) if gravity is None else gravity
+        rhs = tau - self.coriolis(q, qd) - g
+        m00, m01, m02, m11, m12, m22 = self._mass_entries(q)
+        # Symmetric 3x3 solve by cofactors.
+        c00 = m11 * m22 - m12 * m12
+        c01 = m12 * m02 - m01 * m22
+        c02 = m01 * m12 - m11 * m02
+        c11 = m00 * m22 - m02 * m02
+        c12 = m02 * m01 - m00 * m12
+        c22 = m00 * m11 - m01 * m01
+        inv_det = 1.0 / (m00 * c00 + m01 * c01 + m02 * c02)
+        b0, b1, b2 = rhs[..., 0], rhs[..., 1], rhs[..., 2]
+        return np.stack(((c00 * b0 + c01 * b1 + c02 * b2) * inv_det,
+                         (c01 * b0 + c11 * b1 + c12 * b2) * inv_det,
+                         (c02 * b0 + c12 * b1 + c22 * b2) * inv_det), axis=-1)

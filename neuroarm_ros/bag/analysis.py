@@ -1,0 +1,403 @@
+# Copyright 2026 The neuroarm_ros authors
+# SPDX-License-Identifier: Apache-2.0
+"""Offline analysis of a recorded run: arrays from the bag, reaches, their metrics.
+
+The time base is the header stamp (simulation time) of each message. A run is
+split into reaches where the goal changes; each reach runs from the moment its
+goal was set to the next goal (or the end of the data). The metrics come from
+:mod:`neuroarm_ros.model.metrics`, the one implementation ``neuroarm reference``
+uses too, on the hand samples of the reach with time measured from the goal.
+
+Only rosbags, numpy and the pure-numpy metrics are imported (no rclpy).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import NamedTuple
+
+import numpy as np
+
+from neuroarm_ros.bag.errors import BagContentError
+from neuroarm_ros.bag.reader import read_messages, TopicMessages
+from neuroarm_ros.model.metrics import minimum_jerk_path, reach_metrics, tangential_speed
+
+__all__ = [
+    'EXPECTED_TOPICS',
+    'OPTIONAL_TOPICS',
+    'Reach',
+    'RunData',
+    'analyze_run',
+    'format_table',
+    'load_run',
+    'reach_arrays',
+    'split_reaches',
+]
+
+#: Topics the analysis needs (relative names) and their types.
+EXPECTED_TOPICS = {
+    'goal': 'geometry_msgs/msg/PointStamped',
+    'hand': 'geometry_msgs/msg/PointStamped',
+    'joint_states': 'sensor_msgs/msg/JointState',
+    'muscle_states': 'sensor_msgs/msg/JointState',
+}
+
+#: Topics it uses when present.
+OPTIONAL_TOPICS = {
+    'arm_markers': 'visualization_msgs/msg/MarkerArray',
+    'posture_state': 'sensor_msgs/msg/JointState',
+    'torque_command': 'sensor_msgs/msg/JointState',
+    'motor_command': 'sensor_msgs/msg/JointState',
+    'motoneuron_state': 'sensor_msgs/msg/JointState',
+}
+
+JOINTS = ('shoulder', 'elbow', 'wrist')
+
+
+class RunData(NamedTuple):
+    """The arrays of one recorded run (times in s of simulation time, SI units).
+
+    Attributes:
+        namespace: The arm's namespace in the bag ('' for none).
+        goal_t: Goal stamps (m,); goal_bag_ns their bag times; goals (m, 2) [x, z] m.
+        hand_t: Hand stamps (n,); hand_bag_ns their bag times; hand (n, 2) m.
+        joint_t: Joint-state stamps (k,); q (k, 3) rad; qd (k, 3) rad/s; torque (k, 3) N m.
+        joint_names: The joint order of q.
+        muscle_t: Muscle-state stamps (j,); a (j, 8) activation; force (j, 8) N.
+        muscle_names: The muscle order of a.
+        stick_t: Marker stamps (s,); sticks (s, 4, 2) m: shoulder, elbow, wrist, hand.
+    """
+
+    namespace: str
+    goal_t: np.ndarray
+    goal_bag_ns: np.ndarray
+    goals: np.ndarray
+    hand_t: np.ndarray
+    hand_bag_ns: np.ndarray
+    hand: np.ndarray
+    joint_t: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    torque: np.ndarray
+    joint_names: tuple
+    muscle_t: np.ndarray
+    a: np.ndarray
+    force: np.ndarray
+    muscle_names: tuple
+    stick_t: np.ndarray
+    sticks: np.ndarray
+
+
+class Reach(NamedTuple):
+    """One reach: from the moment its goal was set to the next goal (s, sim time)."""
+
+    index: int
+    t_start: float
+    t_end: float
+    goal: np.ndarray
+
+
+def _stamp(msg) -> float:
+    return msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
+
+
+def find_namespace(topics: dict[str, str], namespace: str | None) -> str:
+    """The arm namespace: given, or the only one holding a ``joint_states`` topic.
+
+    Args:
+        topics: topic -> type of the bag.
+        namespace: As given by the user, or None to detect.
+
+    Returns:
+        The namespace without trailing slash ('' for the root).
+
+    Raises:
+        BagContentError: None or several candidates.
+    """
+    if namespace is not None:
+        ns = '/' + namespace.strip('/') if namespace.strip('/') else ''
+        return ns
+    cands = sorted({t[:-len('/hand')] for t in topics if t.endswith('/hand')}
+                   | {t[:-len('/joint_states')] for t in topics if t.endswith('/joint_states')})
+    if not cands:
+        return ''
+    if len(cands) > 1:
+        raise BagContentError(f'bag holds several arms ({", ".join(c or "/" for c in cands)}); '
+                              'choose one with --namespace')
+    return cands[0]
+
+
+def _joint_arrays(entry: TopicMessages, fields: tuple[str, ...], order=None):
+    msgs = entry.messages
+    t = np.array([_stamp(m) for m in msgs], dtype=float)
+    names = tuple(msgs[0].name) if msgs else tuple(order or ())
+    out = []
+    for field in fields:
+        rows = []
+        for m in msgs:
+            values = np.asarray(getattr(m, field), dtype=float)
+            if len(values) != len(names):
+                values = np.full(len(names), np.nan)
+            elif tuple(m.name) != names:
+                index = {n: i for i, n in enumerate(m.name)}
+                try:
+                    values = values[[index[n] for n in names]]
+                except KeyError:
+                    values = np.full(len(names), np.nan)
+            rows.append(values)
+        out.append(np.array(rows, dtype=float).reshape(len(msgs), len(names)))
+    if order and set(order) == set(names) and tuple(order) != names:
+        perm = [names.index(n) for n in order]
+        out = [x[:, perm] for x in out]
+        names = tuple(order)
+    return t, names, out
+
+
+def _sticks(entry: TopicMessages | None) -> tuple[np.ndarray, np.ndarray]:
+    """Stick figures from the marker topic: the ns 'arm' line strip of 4 points."""
+    if entry is None:
+        return np.zeros(0), np.zeros((0, 4, 2))
+    ts, frames = [], []
+    for msg in entry.messages:
+        for marker in msg.markers:
+            if marker.ns == 'arm' and marker.type == 4 and len(marker.points) >= 4:
+                ts.append(_stamp(marker))
+                frames.append([[p.x, p.z] for p in marker.points[:4]])
+                break
+    return np.array(ts, dtype=float), np.array(frames, dtype=float).reshape(len(ts), 4, 2)
+
+
+def _order(t: np.ndarray, *arrays):
+    """Sort by stamp; of samples with the same stamp (a tick published again) keep the last."""
+    idx = np.argsort(t, kind='stable')
+    t = t[idx]
+    keep = np.ones(len(t), dtype=bool)
+    if len(t) > 1:
+        keep[:-1] = t[1:] != t[:-1]
+    return (t[keep],) + tuple(a[idx][keep] for a in arrays)
+
+
+def load_run(path: str | Path, namespace: str | None = None) -> RunData:
+    """Read the arrays of a recorded run from a bag.
+
+    Args:
+        path: The bag.
+        namespace: The arm's namespace; default: detected.
+
+    Returns:
+        The run's arrays, sorted by stamp.
+
+    Raises:
+        BagError: Unreadable bag (see :func:`neuroarm_ros.bag.reader.open_bag`).
+        BagContentError: Expected topics missing or of another type.
+    """
+    data = read_messages(path)
+    types = {t: e.msgtype for t, e in data.items()}
+    ns = find_namespace(types, namespace)
+    names = {rel: f'{ns}/{rel}' for rel in (*EXPECTED_TOPICS, *OPTIONAL_TOPICS)}
+    missing = [names[r] for r in EXPECTED_TOPICS if names[r] not in types]
+    if missing:
+        raise BagContentError(f'bag {path} lacks the topics {", ".join(missing)} '
+                              f'(has: {", ".join(sorted(types)) or "none"})')
+    for rel, want in {**EXPECTED_TOPICS, **OPTIONAL_TOPICS}.items():
+        got = types.get(names[rel])
+        if got is not None and got != want:
+            raise BagContentError(f'topic {names[rel]} has type {got}, expected {want}')
+    empty = [names[r] for r in ('hand', 'joint_states', 'muscle_states')
+             if not data[names[r]].messages]
+    if empty:
+        raise BagContentError(f'bag {path} holds no messages on {", ".join(empty)}')
+
+    goal = data[names['goal']]
+    goal_t = np.array([_stamp(m) for m in goal.messages], dtype=float)
+    goals = np.array([[m.point.x, m.point.z] for m in goal.messages],
+                     dtype=float).reshape(-1, 2)
+    goal_bag = np.array(goal.bag_ns, dtype=np.int64)
+    order = np.argsort(goal_bag, kind='stable')     # goals in the order they were set
+    goal_t, goals, goal_bag = goal_t[order], goals[order], goal_bag[order]
+
+    hand = data[names['hand']]
+    hand_t = np.array([_stamp(m) for m in hand.messages], dtype=float)
+    hand_xy = np.array([[m.point.x, m.point.z] for m in hand.messages], dtype=float)
+    hand_t, hand_xy, hand_bag = _order(hand_t, hand_xy, np.array(hand.bag_ns, dtype=np.int64))
+
+    joint_t, joint_names, (q, qd, torque) = _joint_arrays(
+        data[names['joint_states']], ('position', 'velocity', 'effort'), JOINTS)
+    joint_t, q, qd, torque = _order(joint_t, q, qd, torque)
+    muscle_t, muscle_names, (act, force) = _joint_arrays(
+        data[names['muscle_states']], ('position', 'effort'))
+    muscle_t, act, force = _order(muscle_t, act, force)
+    stick_t, sticks = _sticks(data.get(names['arm_markers']))
+    stick_t, sticks = _order(stick_t, sticks)
+    return RunData(ns, goal_t, goal_bag, goals, hand_t, hand_bag, hand_xy, joint_t, q, qd,
+                   torque, joint_names, muscle_t, act, force, muscle_names, stick_t, sticks)
+
+
+def split_reaches(run: RunData) -> list[Reach]:
+    """Split a run at goal changes.
+
+    A reach starts at the stamp of the goal message that set its goal. A stamp outside
+    the hand's time span (zero, or wall-clock time from another tool) is replaced by
+    the stamp of the first hand sample recorded after the goal. Repeated identical
+    goals do not start a new reach.
+
+    Args:
+        run: From :func:`load_run`.
+
+    Returns:
+        The reaches in order (empty if no goal was set).
+    """
+    if not len(run.hand_t):
+        return []
+    t_first, t_last = float(run.hand_t[0]), float(run.hand_t[-1])
+    starts: list[tuple[float, np.ndarray]] = []
+    for t, bag_ns, goal in zip(run.goal_t, run.goal_bag_ns, run.goals):
+        if starts and np.array_equal(goal, starts[-1][1]):
+            continue
+        if not np.all(np.isfinite(goal)):
+            continue
+        if not (t_first - 1.0 <= t <= t_last):
+            after = np.searchsorted(run.hand_bag_ns, bag_ns)
+            t = float(run.hand_t[min(after, len(run.hand_t) - 1)])
+        starts.append((max(float(t), t_first), goal))
+    reaches = []
+    for i, (t0, goal) in enumerate(starts):
+        t1 = starts[i + 1][0] if i + 1 < len(starts) else t_last
+        reaches.append(Reach(i, t0, t1, goal))
+    return reaches
+
+
+def _window(t: np.ndarray, reach: Reach, last: bool) -> np.ndarray:
+    """Samples of a reach: t0 <= t < t1 (the last reach includes t1)."""
+    upper = (t <= reach.t_end + 1e-9) if last else (t < reach.t_end - 1e-9)
+    return (t >= reach.t_start - 1e-9) & upper
+
+
+def reach_arrays(run: RunData, reach: Reach, last: bool) -> dict:
+    """The samples of one reach, time measured from the goal (s).
+
+    Args:
+        run: The run.
+        reach: One of :func:`split_reaches`.
+        last: True for the run's last reach (its end sample is included).
+
+    Returns:
+        Mapping: t, hand, joint_t, q, muscle_t, a, stick_t, sticks.
+    """
+    h = _window(run.hand_t, reach, last)
+    j = _window(run.joint_t, reach, last)
+    m = _window(run.muscle_t, reach, last)
+    s = _window(run.stick_t, reach, last)
+    return {
+        't': run.hand_t[h] - reach.t_start, 'hand': run.hand[h],
+        'joint_t': run.joint_t[j] - reach.t_start, 'q': run.q[j],
+        'muscle_t': run.muscle_t[m] - reach.t_start, 'a': run.a[m],
+        'stick_t': run.stick_t[s] - reach.t_start, 'sticks': run.sticks[s],
+    }
+
+
+def _clean(x):
+    if isinstance(x, (float, np.floating)):
+        return None if not math.isfinite(float(x)) else float(x)
+    if isinstance(x, (np.integer,)):
+        return int(x)
+    if isinstance(x, np.ndarray):
+        return [_clean(v) for v in x.tolist()]
+    if isinstance(x, (list, tuple)):
+        return [_clean(v) for v in x]
+    if isinstance(x, dict):
+        return {k: _clean(v) for k, v in x.items()}
+    return x
+
+
+def analyze_run(run: RunData) -> dict:
+    """Metrics of every reach of a run.
+
+    Args:
+        run: From :func:`load_run`.
+
+    Returns:
+        A JSON-ready mapping with ``namespace``, ``duration`` (s), ``reaches`` (one
+        mapping a reach: index, t_start, t_end, samples, start, goal, final_error,
+        movement_time, peak_speed, peak_time, peak_time_rel, curvature,
+        min_jerk_deviation, onset, offset, speed_peaks, path_length, chord,
+        min_jerk (start, goal, t0, t1: the minimum-jerk reference path),
+        joint_ranges {joint: [min, max]} rad, activation_peaks {muscle: {value, time}})
+        and ``skipped`` (reaches with fewer than 3 hand samples). Times of a reach are
+        measured from its goal; NaN becomes null.
+    """
+    reaches = split_reaches(run)
+    out, skipped = [], []
+    for reach in reaches:
+        arr = reach_arrays(run, reach, reach.index == len(reaches) - 1)
+        if len(arr['t']) < 3:
+            skipped.append({'index': reach.index, 'goal': reach.goal,
+                            't_start': reach.t_start, 'samples': len(arr['t'])})
+            continue
+        m = reach_metrics(arr['t'], arr['hand'], reach.goal)
+        rec = {'index': reach.index, 't_start': reach.t_start, 't_end': reach.t_end,
+               'samples': len(arr['t']), 'start': arr['hand'][0], 'goal': reach.goal}
+        rec.update(m._asdict())
+        rec['min_jerk'] = {'start': arr['hand'][0], 'goal': reach.goal,
+                           't0': m.onset, 't1': m.offset}
+        q = arr['q']
+        rec['joint_ranges'] = {name: ([float(np.nanmin(q[:, i])), float(np.nanmax(q[:, i]))]
+                                      if len(q) else [None, None])
+                               for i, name in enumerate(run.joint_names)}
+        a = arr['a']
+        peaks = {}
+        for i, name in enumerate(run.muscle_names):
+            if len(a) and np.any(np.isfinite(a[:, i])):
+                k = int(np.nanargmax(a[:, i]))
+                peaks[name] = {'value': float(a[k, i]), 'time': float(arr['muscle_t'][k])}
+            else:
+                peaks[name] = {'value': None, 'time': None}
+        rec['activation_peaks'] = peaks
+        out.append(rec)
+    span = float(run.hand_t[-1] - run.hand_t[0]) if len(run.hand_t) else 0.0
+    return _clean({'namespace': run.namespace or '/', 'duration': span,
+                   'joint_names': list(run.joint_names),
+                   'muscle_names': list(run.muscle_names),
+                   'reaches': out, 'skipped': skipped})
+
+
+def min_jerk_for(arr: dict, rec: dict) -> tuple[np.ndarray, np.ndarray]:
+    """Minimum-jerk positions and speed of a reach at its hand sample times."""
+    mj = rec['min_jerk']
+    if mj['t0'] is None or mj['t1'] is None:
+        path = np.repeat(np.asarray(mj['start'], dtype=float)[None], len(arr['t']), axis=0)
+    else:
+        path = minimum_jerk_path(arr['t'], np.asarray(mj['start']), np.asarray(mj['goal']),
+                                 mj['t0'], mj['t1'])
+    return path, tangential_speed(arr['t'], path)
+
+
+def format_table(result: dict) -> str:
+    """A text table of :func:`analyze_run`'s reaches (mm, ms, deg) for the terminal."""
+    def f(v, scale=1.0, fmt='{:.1f}'):
+        return '-' if v is None else fmt.format(v * scale)
+
+    head = (f'{"#":>2} {"goal x,z [m]":>14} {"start x,z [m]":>14} {"err[mm]":>8} '
+            f'{"MT[s]":>6} {"vpk[m/s]":>8} {"tpk/MT":>6} {"curv":>6} {"MJdev[mm]":>9} '
+            f'{"peaks":>5}')
+    lines = [f'run {result["namespace"]}: {len(result["reaches"])} reaches over '
+             f'{result["duration"]:.3f} s of simulation time', head, '-' * len(head)]
+    for r in result['reaches']:
+        g, s = r['goal'], r['start']
+        lines.append(
+            f'{r["index"]:>2} {g[0]:>6.3f},{g[1]:>7.3f} {s[0]:>6.3f},{s[1]:>7.3f} '
+            f'{f(r["final_error"], 1e3):>8} {f(r["movement_time"], 1, "{:.3f}"):>6} '
+            f'{f(r["peak_speed"], 1, "{:.3f}"):>8} {f(r["peak_time_rel"], 1, "{:.2f}"):>6} '
+            f'{f(r["curvature"], 1, "{:.3f}"):>6} {f(r["min_jerk_deviation"], 1e3):>9} '
+            f'{r["speed_peaks"]:>5}')
+    for r in result['reaches']:
+        rng = ', '.join(f'{n} {math.degrees(lo):.0f}..{math.degrees(hi):.0f}'
+                        for n, (lo, hi) in r['joint_ranges'].items() if lo is not None)
+        top = sorted(((v['value'], n) for n, v in r['activation_peaks'].items()
+                      if v['value'] is not None), reverse=True)[:3]
+        act = ', '.join(f'{n} {v:.2f}' for v, n in top)
+        lines.append(f'{r["index"]:>2} joint ranges [deg]: {rng}; peak activations: {act}')
+    for s in result['skipped']:
+        lines.append(f'{s["index"]:>2} skipped: only {s["samples"]} hand samples')
+    return '\n'.join(lines)

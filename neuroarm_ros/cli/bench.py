@@ -1,0 +1,119 @@
+# Copyright 2026 The neuroarm_ros authors
+# SPDX-License-Identifier: Apache-2.0
+"""``neuroarm bench``: speed benchmarks (targets live here, not in unit tests).
+
+``bench reference`` times the coupled reference solver; ``bench graph`` (in
+:mod:`neuroarm_ros.cli.bench_graph`) times the node graph.
+"""
+
+from __future__ import annotations
+
+import argparse
+from concurrent.futures import ProcessPoolExecutor
+import json
+import os
+import time
+
+import numpy as np
+
+from neuroarm_ros.cli.args import positive_float, positive_int
+
+__all__ = ['HELP', 'add_arguments', 'random_goals', 'run']
+
+HELP = 'benchmarks: reference (the coupled solver) and graph (the ROS 2 node graph)'
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Declare the two benchmarks as sub-verbs."""
+    sub = parser.add_subparsers(dest='bench', metavar='BENCH')
+    sub.required = True
+    ref = sub.add_parser('reference', help='sim-seconds per wall-second of the reference solver',
+                         description='Times one reach and a batch of reaches to random '
+                                     'reachable goals with the coupled RK4 solver.')
+    ref.add_argument('--duration', type=positive_float, default=3.0, metavar='S',
+                     help='simulated time of each reach, s (default 3)')
+    ref.add_argument('--batch', type=positive_int, default=1000, metavar='N',
+                     help='reaches in the batch (default 1000)')
+    ref.add_argument('--workers', type=positive_int, default=1, metavar='N',
+                     help='processes sharing the batch (default 1)')
+    ref.add_argument('--repeat', type=positive_int, default=3, metavar='N',
+                     help='single-reach repetitions; the best is reported (default 3)')
+    ref.add_argument('--json', action='store_true', help='print one JSON object')
+    graph = sub.add_parser('graph', help='rate, jitter, latency and lockstep speed of the graph')
+    try:
+        from neuroarm_ros.cli import bench_graph
+    except ImportError as exc:  # rclpy missing: say so when used
+        graph.set_defaults(_unavailable=str(exc))
+    else:
+        bench_graph.add_arguments(graph)
+
+
+def random_goals(arm, n: int, seed: int = 0) -> np.ndarray:
+    """``n`` goals drawn uniformly from the upper workspace (model.arm.Arm.upper_workspace)."""
+    rng = np.random.default_rng(seed)
+    goals = []
+    while len(goals) < n:
+        cand = rng.uniform([0.15, -0.35], [0.75, 0.45], size=(4 * n, 2))
+        goals.extend(g for g in cand if arm.in_upper_workspace(g))
+    return np.array(goals[:n])
+
+
+def _batch(goals: np.ndarray, duration: float) -> int:
+    from neuroarm_ros.model import load_arm
+    from neuroarm_ros.model.reference import simulate_batch
+    traj = simulate_batch(load_arm(), goals, duration, stride=int(round(duration / 0.005)))
+    return int(np.isfinite(traj.hand[-1]).all(axis=-1).sum())
+
+
+def bench_reference(duration: float, batch: int, workers: int, repeat: int) -> dict:
+    """Measure the reference solver; return the figures as a dict."""
+    from neuroarm_ros.model import load_arm
+    from neuroarm_ros.model.reference import simulate
+    arm = load_arm()
+    single = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        simulate(arm, (0.55, 0.0), duration)
+        single.append(time.perf_counter() - t0)
+    goals = random_goals(arm, batch)
+    chunks = np.array_split(goals, workers)
+    t0 = time.perf_counter()
+    if workers == 1:
+        finite = _batch(goals, duration)
+    else:
+        with ProcessPoolExecutor(workers) as pool:
+            finite = sum(pool.map(_batch, chunks, [duration] * workers))
+    batch_wall = time.perf_counter() - t0
+    best = min(single)
+    return {
+        'duration_s': duration,
+        'single_wall_s': best,
+        'single_rtf': duration / best,
+        'batch': batch,
+        'batch_workers': workers,
+        'batch_wall_s': batch_wall,
+        'batch_rtf': batch * duration / batch_wall,
+        'batch_finite': finite,
+        'cpu_count': os.cpu_count(),
+    }
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the chosen benchmark."""
+    if args.bench == 'graph':
+        if getattr(args, '_unavailable', None):
+            print(f'neuroarm bench graph: unavailable: {args._unavailable}')
+            return 1
+        from neuroarm_ros.cli import bench_graph
+        return bench_graph.run(args)
+    result = bench_reference(args.duration, args.batch, args.workers, args.repeat)
+    if args.json:
+        print(json.dumps(result))
+        return 0
+    print(f'single reach: {result["duration_s"]:g} s simulated in '
+          f'{result["single_wall_s"] * 1e3:.1f} ms -> {result["single_rtf"]:.1f}x real time\n'
+          f'batch: {result["batch"]} reaches x {result["duration_s"]:g} s in '
+          f'{result["batch_wall_s"]:.2f} s on {result["batch_workers"]} process(es) -> '
+          f'{result["batch_rtf"]:.0f}x real time in aggregate '
+          f'({result["batch_finite"]} finite)')
+    return 0

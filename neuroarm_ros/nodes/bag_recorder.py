@@ -1,0 +1,281 @@
+# Copyright 2026 The neuroarm_ros authors
+# SPDX-License-Identifier: Apache-2.0
+"""The ``bag_recorder`` node: every topic of the arm graph into a rosbag2 bag.
+
+Thin by design: one subscription a topic with ``raw=True`` (the serialized CDR
+bytes, never deserialized), each message handed to
+:class:`neuroarm_ros.bag.writer.BagWriter`, which does the storage, the splits and
+the bounded crash loss (a sealed MCAP chunk every ``flush_interval``).
+
+Topics: the graph's topic table (relative names, resolved in the node's namespace)
+is subscribed at start with known types, so nothing published after the recorder
+is up is missed; ``topics`` replaces that list, ``regex`` and ``all_topics`` add
+topics found by graph discovery (types and QoS taken from their publishers, as
+``ros2 bag record`` does). The offered QoS of the publishers goes to the metadata.
+
+SIGINT and SIGTERM: the node keeps taking messages until none arrived for 0.2 s
+(at most ``drain_timeout``), then closes the bag (summary, footer, metadata.yaml).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+import re
+import signal
+import sys
+import time
+
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
+from rcl_interfaces.msg import ParameterType
+import rclpy
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.experimental import EventsExecutor
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.signals import SignalHandlerOptions
+
+from neuroarm_ros.bag.errors import BagError
+from neuroarm_ros.bag.metadata import make_qos
+from neuroarm_ros.bag.writer import BagWriter, DEFAULT_FLUSH_INTERVAL, STORAGES
+
+__all__ = ['BagRecorder', 'GRAPH_TOPICS', 'default_bag_path', 'main']
+
+#: The graph's topics (relative names) and types, and whether the publisher latches
+#: (transient local) or is best effort; see the topic table of the README.
+GRAPH_TOPICS: dict[str, tuple[str, str]] = {
+    'goal': ('geometry_msgs/msg/PointStamped', 'latched'),
+    'joint_states': ('sensor_msgs/msg/JointState', 'reliable'),
+    'hand': ('geometry_msgs/msg/PointStamped', 'reliable'),
+    'muscle_states': ('sensor_msgs/msg/JointState', 'reliable'),
+    'posture_state': ('sensor_msgs/msg/JointState', 'reliable'),
+    'torque_command': ('sensor_msgs/msg/JointState', 'reliable'),
+    'motor_command': ('sensor_msgs/msg/JointState', 'reliable'),
+    'motoneuron_state': ('sensor_msgs/msg/JointState', 'reliable'),
+    'clock': ('rosgraph_msgs/msg/Clock', 'best_effort'),
+    'arm_markers': ('visualization_msgs/msg/MarkerArray', 'reliable'),
+    'diagnostics': ('diagnostic_msgs/msg/DiagnosticArray', 'reliable'),
+}
+
+
+def default_bag_path() -> Path:
+    """``bags/<local time>`` below the working directory, e.g. ``bags/2026-01-31_12-00-00``."""
+    return Path('bags') / time.strftime('%Y-%m-%d_%H-%M-%S')
+
+
+def _ros_to_rosbags_type(name: str) -> str:
+    return name if '/msg/' in name else name.replace('/', '/msg/', 1)
+
+
+class BagRecorder(Node):
+    """Record topics into a rosbag2 bag; see the module docstring.
+
+    Parameters (ROS): ``bag`` (path, default ``bags/<time>``), ``storage`` (mcap|sqlite3),
+    ``compression`` ('' or zstd), ``topics`` (names; default the graph's table),
+    ``regex`` (also record discovered
+    topics whose full name matches), ``all_topics`` (record every discovered topic),
+    ``split_duration`` (s, 0 = none), ``split_size`` (bytes, 0 = none), ``flush_interval``
+    (s, bounds the loss on a crash), ``depth`` (subscription queue), ``discovery_period`` (s).
+    """
+
+    def __init__(self, **kwargs) -> None:
+        """Declare parameters, open the bag and subscribe to the configured topics."""
+        super().__init__('bag_recorder', **kwargs)
+        self._declare()
+        p = self._params()
+        self.writer = BagWriter(
+            p['bag'], storage=p['storage'], split_duration=p['split_duration'] or None,
+            split_size=p['split_size'] or None, flush_interval=p['flush_interval'],
+            compression=p['compression'] or None,
+            custom_data={'recorder': 'neuroarm_ros bag_recorder',
+                         'namespace': self.get_namespace()})
+        self.writer.open()
+        self.depth = p['depth']
+        self.regex = re.compile(p['regex']) if p['regex'] else None
+        self.all_topics = p['all_topics']
+        self._subs: dict[str, object] = {}
+        self._handles: dict[str, int] = {}
+        self._types: dict[str, str] = {}
+        self.received = 0
+        self.last_message = time.monotonic()
+        self._wanted_by_name: set[str] = set()
+        for name in p['topics'] or list(GRAPH_TOPICS):
+            full = self.resolve_topic_name(name)
+            known = GRAPH_TOPICS.get(full.rsplit('/', 1)[-1])
+            if known:
+                self._subscribe(full, *known)
+            else:
+                self._wanted_by_name.add(full)
+        if self.regex or self.all_topics or self._wanted_by_name:
+            self._discover()
+            self.create_timer(p['discovery_period'], self._discover)
+        self.get_logger().info(
+            f'recording {len(self._subs)} topics to {self.writer.path} ({p["storage"]})')
+
+    # -- parameters -----------------------------------------------------------------------
+
+    def _declare(self) -> None:
+        def desc(text, ptype, **kw):
+            return ParameterDescriptor(description=text, type=ptype, read_only=True, **kw)
+        s, d, i, b = (ParameterType.PARAMETER_STRING, ParameterType.PARAMETER_DOUBLE,
+                      ParameterType.PARAMETER_INTEGER, ParameterType.PARAMETER_BOOL)
+        self.declare_parameter('bag', '', desc('bag directory; empty: bags/<local time>', s))
+        self.declare_parameter('storage', 'mcap', desc('storage: mcap or sqlite3', s))
+        self.declare_parameter(
+            'topics', [''], desc('topics to record; empty: the graph topic table',
+                                 ParameterType.PARAMETER_STRING_ARRAY))
+        self.declare_parameter('compression', '', desc(
+            "'zstd' compresses MCAP chunks (about 3x smaller); empty: none", s))
+        self.declare_parameter('regex', '', desc('also record discovered topics matching', s))
+        self.declare_parameter('all_topics', False, desc('record every discovered topic', b))
+        self.declare_parameter('split_duration', 0.0, desc(
+            'new file after this message-time span, s (0: never)', d,
+            floating_point_range=[FloatingPointRange(from_value=0.0, to_value=1e9)]))
+        self.declare_parameter('split_size', 0, desc(
+            'new file after this many bytes (0: never)', i,
+            integer_range=[IntegerRange(from_value=0, to_value=2**62, step=1)]))
+        self.declare_parameter('flush_interval', DEFAULT_FLUSH_INTERVAL, desc(
+            'seal data to disk every this many s; bounds the loss on a crash', d,
+            floating_point_range=[FloatingPointRange(from_value=0.01, to_value=1.0)]))
+        self.declare_parameter('depth', 1000, desc(
+            'subscription queue depth, messages', i,
+            integer_range=[IntegerRange(from_value=1, to_value=100000, step=1)]))
+        self.declare_parameter('executor', 'events', desc(
+            'events (rclpy EventsExecutor, measured about 2x the throughput) or single', s))
+        self.declare_parameter('discovery_period', 0.5, desc(
+            'graph discovery period for regex/all_topics, s', d,
+            floating_point_range=[FloatingPointRange(from_value=0.05, to_value=60.0)]))
+
+    def _params(self) -> dict:
+        p = {name: self.get_parameter(name).value for name in (
+            'bag', 'storage', 'compression', 'topics', 'regex', 'all_topics',
+            'split_duration', 'split_size',
+            'flush_interval', 'depth', 'discovery_period')}
+        p['topics'] = [t for t in (p['topics'] or []) if t]
+        p['bag'] = p['bag'] or str(default_bag_path())
+        if p['storage'] not in STORAGES:
+            raise BagError(f'storage {p["storage"]!r} unknown; expected mcap or sqlite3')
+        if p['regex']:
+            try:
+                re.compile(p['regex'])
+            except re.error as exc:
+                raise BagError(f'regex {p["regex"]!r} is invalid: {exc}') from None
+        return p
+
+    # -- subscriptions --------------------------------------------------------------------
+
+    def _qos(self, kind: str) -> QoSProfile:
+        return QoSProfile(
+            history=HistoryPolicy.KEEP_LAST, depth=self.depth,
+            reliability=(ReliabilityPolicy.BEST_EFFORT if kind == 'best_effort'
+                         else ReliabilityPolicy.RELIABLE),
+            durability=(DurabilityPolicy.TRANSIENT_LOCAL if kind == 'latched'
+                        else DurabilityPolicy.VOLATILE))
+
+    def _subscribe(self, topic: str, msgtype: str, kind: str) -> None:
+        module, _, name = msgtype.partition('/msg/')
+        try:
+            msgclass = getattr(__import__(f'{module}.msg', fromlist=[name]), name)
+        except (ImportError, AttributeError):
+            self.get_logger().warning(f'{topic}: type {msgtype} not installed, not recorded')
+            return
+        self._types[topic] = msgtype
+        self._subs[topic] = self.create_subscription(
+            msgclass, topic, lambda data, t=topic: self._on_message(t, data),
+            self._qos(kind), raw=True)
+
+    def _discover(self) -> None:
+        for topic, types in self.get_topic_names_and_types():
+            if topic in self._subs or not types:
+                continue
+            hidden = any(part.startswith('_') for part in topic.split('/'))
+            if not (topic in self._wanted_by_name or (self.regex and self.regex.search(topic))
+                    or (self.all_topics and not hidden)):
+                continue
+            infos = self.get_publishers_info_by_topic(topic)
+            if not infos:
+                continue
+            if all(i.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL
+                   for i in infos):
+                kind = 'latched'
+            elif all(i.qos_profile.reliability == ReliabilityPolicy.RELIABLE for i in infos):
+                kind = 'reliable'
+            else:
+                kind = 'best_effort'
+            self._subscribe(topic, _ros_to_rosbags_type(types[0]), kind)
+            self.get_logger().info(f'recording {topic} ({types[0]})')
+
+    def _offered_qos(self, topic: str) -> list:
+        out = []
+        for info in self.get_publishers_info_by_topic(topic):
+            q = info.qos_profile
+            out.append(make_qos(
+                q.history.value, q.depth, q.reliability.value, q.durability.value,
+                q.deadline.nanoseconds, q.lifespan.nanoseconds, q.liveliness.value,
+                q.liveliness_lease_duration.nanoseconds,
+                q.avoid_ros_namespace_conventions))
+        return out
+
+    def _on_message(self, topic: str, data: bytes) -> None:
+        now = time.time_ns()
+        handle = self._handles.get(topic)
+        if handle is None:
+            handle = self.writer.add_topic(topic, self._types[topic],
+                                           offered_qos=self._offered_qos(topic))
+            self._handles[topic] = handle
+        self.writer.write(handle, now, data)
+        self.received += 1
+        self.last_message = time.monotonic()
+
+    def close(self) -> Path | None:
+        """Close the bag (metadata.yaml written); return its path, or None if closed."""
+        if not self.writer.is_open:
+            return None
+        self.writer.close()
+        counts = self.writer.topic_counts()
+        self.get_logger().info(
+            f'bag {self.writer.path} closed: {sum(counts.values())} messages on '
+            f'{len(counts)} topics')
+        return self.writer.path
+
+
+def main(args: list[str] | None = None) -> int:
+    """Run the recorder until SIGINT/SIGTERM; return the exit status."""
+    stop = {'signal': None}
+
+    def on_signal(signum, _frame):
+        stop['signal'] = signum
+
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    signal.signal(signal.SIGINT, on_signal)
+    signal.signal(signal.SIGTERM, on_signal)
+    try:
+        node = BagRecorder()
+    except (BagError, rclpy.exceptions.ParameterException) as exc:
+        print(f'bag_recorder: {exc}', file=sys.stderr)
+        rclpy.try_shutdown()
+        return 1
+    if node.get_parameter('executor').value == 'events':
+        executor = EventsExecutor()
+    else:
+        executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    drain_timeout = 1.0
+    try:
+        while stop['signal'] is None:
+            executor.spin_once(timeout_sec=0.1)
+        # Drain: keep taking what is in flight until quiet for 0.2 s (at most drain_timeout).
+        deadline = time.monotonic() + drain_timeout
+        while time.monotonic() < deadline and time.monotonic() - node.last_message < 0.2:
+            executor.spin_once(timeout_sec=0.05)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.close()
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

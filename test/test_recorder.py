@@ -1,0 +1,215 @@
+# Copyright 2026 The neuroarm_ros authors
+# SPDX-License-Identifier: Apache-2.0
+"""The bag_recorder node as a process: loss-free counts, SIGINT/SIGTERM, SIGKILL."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+import signal
+import subprocess
+import sys
+import time
+
+import domain_coordinator
+import pytest
+from rosbags.rosbag2 import Reader
+
+from neuroarm_ros.bag.repair import repair_bag
+from neuroarm_ros.bag.writer import jazzy_typestore
+
+__all__: list[str] = []
+
+ROOT = Path(__file__).resolve().parents[1]
+#: Ticks/s of the burst: 5x real time, above the lockstep rate the graph reaches here.
+LOCKSTEP_RATE = 1000
+STORE = jazzy_typestore()
+SIGNALS = ['joint_states', 'muscle_states', 'posture_state', 'torque_command',
+           'motor_command', 'motoneuron_state']
+
+# Publishes N ticks on the six JointState signals, hand and clock (the graph's QoS: depth
+# 10 reliable; clock best effort), plus one latched goal; position[0] = tick index;
+# stamps = tick * 5 ms. RATE 0: as fast as possible; prints the wall time of each second.
+PUBLISHER = """
+import sys, time
+import rclpy
+from rclpy.qos import QoSProfile, ReliabilityPolicy, DurabilityPolicy
+from sensor_msgs.msg import JointState
+from geometry_msgs.msg import PointStamped
+from rosgraph_msgs.msg import Clock
+n, rate = int(sys.argv[1]), float(sys.argv[2])
+rclpy.init()
+node = rclpy.create_node('fake_graph', namespace='/arm')
+sig = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+be = QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT)
+names = %r
+pubs = [node.create_publisher(JointState, t, sig) for t in names]
+hand = node.create_publisher(PointStamped, 'hand', sig)
+clock = node.create_publisher(Clock, 'clock', be)
+goal = node.create_publisher(PointStamped, 'goal', latched)
+deadline = time.monotonic() + 30
+while any(p.get_subscription_count() == 0 for p in pubs + [hand, clock, goal]):
+    time.sleep(0.02)
+    if time.monotonic() > deadline:
+        sys.exit('no recorder')
+time.sleep(0.3)
+g = PointStamped()
+g.header.frame_id = 'shoulder'
+g.point.x, g.point.z = 0.5, 0.1
+goal.publish(g)
+js = JointState(name=['a', 'b', 'c'], position=[0.0, 0.0, 0.0])
+hp = PointStamped()
+ck = Clock()
+print('start', time.time_ns(), flush=True)
+t0 = time.monotonic()
+for i in range(n):
+    sec, nsec = divmod(i * 5_000_000, 10**9)
+    js.header.stamp.sec, js.header.stamp.nanosec = sec, nsec
+    js.position[0] = float(i)
+    for p in pubs:
+        p.publish(js)
+    hp.header.stamp = js.header.stamp
+    hp.point.x = float(i)
+    hand.publish(hp)
+    ck.clock = js.header.stamp
+    clock.publish(ck)
+    if rate:
+        d = t0 + (i + 1) / rate - time.monotonic()
+        if d > 0:
+            time.sleep(d)
+print('done', n / (time.monotonic() - t0), flush=True)
+time.sleep(0.5)
+""" % SIGNALS
+
+
+def _env(domain):
+    return dict(os.environ, PYTHONPATH=str(ROOT), ROS_DOMAIN_ID=str(domain),
+                ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
+
+
+def _start_recorder(bag, domain, *params):
+    args = [sys.executable, '-m', 'neuroarm_ros.nodes.bag_recorder', '--ros-args',
+            '-r', '__ns:=/arm', '-p', f'bag:={bag}']
+    for p in params:
+        args += ['-p', p]
+    return subprocess.Popen(args, env=_env(domain), stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True)
+
+
+def _publish(n, rate, domain, timeout=120):
+    return subprocess.Popen([sys.executable, '-c', PUBLISHER, str(n), str(rate)],
+                            env=_env(domain), stdout=subprocess.PIPE, text=True)
+
+
+def _counts(bag):
+    with Reader(bag) as reader:
+        return {c.topic: c.msgcount for c in reader.connections}
+
+
+def _values(bag, topic):
+    with Reader(bag) as reader:
+        conns = [c for c in reader.connections if c.topic == topic]
+        msgs = [STORE.deserialize_cdr(d, c.msgtype) for c, _, d in reader.messages(conns)]
+    if topic.endswith('hand'):
+        return [m.point.x for m in msgs]
+    return [m.position[0] for m in msgs]
+
+
+@pytest.mark.parametrize('stop', [signal.SIGINT, signal.SIGTERM])
+def test_loss_free_burst_and_clean_stop(tmp_path, stop):
+    """A lockstep-like burst (as fast as the publisher goes) is recorded completely."""
+    n = 1500
+    bag = tmp_path / 'bag'
+    with domain_coordinator.domain_id() as domain:
+        rec = _start_recorder(bag, domain)
+        try:
+            pub = _publish(n, LOCKSTEP_RATE, domain)
+            out, _ = pub.communicate(timeout=120)
+            assert pub.returncode == 0, out
+            time.sleep(0.5)
+            rec.send_signal(stop)
+            log, _ = rec.communicate(timeout=30)
+        finally:
+            if rec.poll() is None:
+                rec.kill()
+    assert rec.returncode == 0, log
+    assert (bag / 'metadata.yaml').exists()
+    counts = _counts(bag)
+    for rel in SIGNALS + ['hand']:
+        assert counts[f'/arm/{rel}'] == n, (rel, counts, out)
+    assert counts['/arm/goal'] == 1
+    assert counts['/arm/clock'] >= 0.99 * n        # best effort, as the graph offers it
+    assert _values(bag, '/arm/motor_command') == [float(i) for i in range(n)]
+    assert _values(bag, '/arm/hand') == [float(i) for i in range(n)]
+
+
+def test_sigkill_leaves_all_but_the_last_second(tmp_path):
+    """Sigkill leaves all but the last second."""
+    bag = tmp_path / 'bag'
+    with domain_coordinator.domain_id() as domain:
+        rec = _start_recorder(bag, domain)
+        try:
+            pub = _publish(2000, 200, domain)        # 10 s at 200 Hz; killed after ~2 s
+            line = pub.stdout.readline()
+            assert line.startswith('start'), line
+            time.sleep(2.0)
+            t_kill = time.time_ns()
+            rec.kill()
+            rec.wait(timeout=10)
+            pub.kill()
+            pub.wait(timeout=10)
+        finally:
+            for p in (rec, pub):
+                if p.poll() is None:
+                    p.kill()
+    assert not (bag / 'metadata.yaml').exists()
+    repair_bag(bag)
+    with Reader(bag) as reader:
+        last = max(t for _, t, _ in reader.messages())
+    assert (t_kill - last) / 1e9 < 1.0
+    values = _values(bag, '/arm/joint_states')
+    assert values == [float(i) for i in range(len(values))]
+    assert len(values) >= 200                       # more than 1 s of 200 Hz survived
+
+
+def test_bad_parameter_is_one_line(tmp_path):
+    """Bad parameter is one line."""
+    with domain_coordinator.domain_id() as domain:
+        rec = _start_recorder(tmp_path / 'b', domain, 'storage:=rosbag1')
+        log, _ = rec.communicate(timeout=60)
+    assert rec.returncode == 1
+    assert "storage 'rosbag1' unknown" in log and 'Traceback' not in log
+
+
+def test_refuses_to_overwrite(tmp_path):
+    """Refuses to overwrite."""
+    (tmp_path / 'b').mkdir()
+    with domain_coordinator.domain_id() as domain:
+        rec = _start_recorder(tmp_path / 'b', domain)
+        log, _ = rec.communicate(timeout=60)
+    assert rec.returncode == 1 and 'exists already' in log and 'Traceback' not in log
+
+
+@pytest.mark.slow
+def test_loss_free_200_hz_for_60_s(tmp_path):
+    """At the graph's real-time rate for 60 s every message is recorded (slow: ~65 s)."""
+    n = 12000
+    bag = tmp_path / 'bag'
+    with domain_coordinator.domain_id() as domain:
+        rec = _start_recorder(bag, domain)
+        try:
+            pub = _publish(n, 200, domain)
+            out, _ = pub.communicate(timeout=180)
+            assert pub.returncode == 0, out
+            time.sleep(0.5)
+            rec.send_signal(signal.SIGINT)
+            log, _ = rec.communicate(timeout=30)
+        finally:
+            if rec.poll() is None:
+                rec.kill()
+    assert rec.returncode == 0, log
+    counts = _counts(bag)
+    for rel in SIGNALS + ['hand', 'clock']:
+        assert counts[f'/arm/{rel}'] == n, (rel, counts)
