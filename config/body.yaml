@@ -61,28 +61,28 @@ muscle_model:  # Eq. 5-6
 # Muscle length L = optimal_length + G (q - q_neutral): xi = 1 at the neutral posture (MODEL.md).
 muscles:
   shoulder_flexor:  # anterior deltoid + clavicular pectoralis major
-    moment_arm: {value: [-0.040, 0.0, 0.0], unit: m, source: "Katayama & Kawato 1993, shoulder mono 4.0 cm"}
-    max_force: {value: 1400.0, unit: N, source: "chosen: with the biceps gives 86 N m flexion, human 90 N m at 0 deg (REFERENCE.md)"}
+    moment_arm: {value: [-0.0436, 0.0, 0.0], unit: m, source: "chosen within 4.0 (Katayama & Kawato 1993) - 5.4 cm (J Neurosci 2009): 4.0 x 1.09, MODEL.md Muscles"}
+    max_force: {value: 1284.0, unit: N, source: "chosen: 1400 / 1.09; with the biceps 86 N m flexion, human 90 N m at 0 deg (REFERENCE.md)"}
     optimal_length: {value: 0.134, unit: m, source: "OpenSim arm26 fibre-length range 0.086-0.134 m, upper end (REFERENCE.md)"}
   shoulder_extensor:  # posterior deltoid + latissimus dorsi
-    moment_arm: {value: [0.040, 0.0, 0.0], unit: m, source: "Katayama & Kawato 1993, shoulder mono 4.0 cm"}
-    max_force: {value: 1000.0, unit: N, source: "chosen: with the triceps long head gives 62 N m extension, about 2/3 of flexion"}
+    moment_arm: {value: [0.0436, 0.0, 0.0], unit: m, source: "chosen within 4.0-5.4 cm: 4.0 x 1.09, MODEL.md Muscles"}
+    max_force: {value: 917.0, unit: N, source: "chosen: 1000 / 1.09; with the triceps long head 62 N m extension, about 2/3 of flexion"}
     optimal_length: {value: 0.134, unit: m, source: "OpenSim arm26 fibre-length range, upper end (REFERENCE.md)"}
   biceps:  # biarticular shoulder and elbow flexor
-    moment_arm: {value: [-0.028, -0.035, 0.0], unit: m, source: "Katayama & Kawato 1993, biarticular 2.8 / 3.5 cm"}
-    max_force: {value: 1059.9, unit: N, source: "OpenSim arm26 BIClong 624.3 + BICshort 435.6 N"}
+    moment_arm: {value: [-0.0305, -0.0382, 0.0], unit: m, source: "chosen within 2.8-3.9 / 3.0-4.3 cm (Katayama & Kawato 1993; J Neurosci 2009): 2.8 / 3.5 x 1.09"}
+    max_force: {value: 972.4, unit: N, source: "OpenSim arm26 BIClong 624.3 + BICshort 435.6 N, / 1.09"}
     optimal_length: {value: 0.134, unit: m, source: "OpenSim arm26 BIClong/BICshort fibre lengths about 0.116-0.134 m"}
   triceps_long:  # biarticular shoulder and elbow extensor
-    moment_arm: {value: [0.028, 0.035, 0.0], unit: m, source: "Katayama & Kawato 1993, biarticular 2.8 / 3.5 cm"}
-    max_force: {value: 798.5, unit: N, source: "OpenSim arm26 TRIlong 798.5 N"}
+    moment_arm: {value: [0.0305, 0.0382, 0.0], unit: m, source: "chosen within 2.8-3.9 / 3.0-4.3 cm: 2.8 / 3.5 x 1.09"}
+    max_force: {value: 732.6, unit: N, source: "OpenSim arm26 TRIlong 798.5 N, / 1.09"}
     optimal_length: {value: 0.134, unit: m, source: "OpenSim arm26 TRIlong fibre length 0.134 m"}
   brachialis:  # elbow flexor (brachialis + brachioradialis)
-    moment_arm: {value: [0.0, -0.025, 0.0], unit: m, source: "Katayama & Kawato 1993, elbow mono 2.5 cm"}
-    max_force: {value: 987.3, unit: N, source: "OpenSim arm26 BRA 987.3 N"}
+    moment_arm: {value: [0.0, -0.02725, 0.0], unit: m, source: "chosen within 2.5 (Katayama & Kawato 1993) - 3.2 cm (J Neurosci 2009): 2.5 x 1.09"}
+    max_force: {value: 905.8, unit: N, source: "OpenSim arm26 BRA 987.3 N, / 1.09"}
     optimal_length: {value: 0.086, unit: m, source: "OpenSim arm26 BRA fibre length 0.086 m"}
   triceps_short:  # elbow extensor (lateral + medial heads)
-    moment_arm: {value: [0.0, 0.025, 0.0], unit: m, source: "Katayama & Kawato 1993, elbow mono 2.5 cm"}
-    max_force: {value: 1248.6, unit: N, source: "OpenSim arm26 TRIlat 624.3 + TRImed 624.3 N"}
+    moment_arm: {value: [0.0, 0.02725, 0.0], unit: m, source: "chosen within 2.5-3.2 cm: 2.5 x 1.09"}
+    max_force: {value: 1145.5, unit: N, source: "OpenSim arm26 TRIlat 624.3 + TRImed 624.3 N, / 1.09"}
     optimal_length: {value: 0.114, unit: m, source: "OpenSim arm26 TRIlat/TRImed fibre length 0.114 m"}
   wrist_flexor:  # FCR + FCU + finger flexors
     moment_arm: {value: [0.0, 0.0, -0.015], unit: m, source: "wrist moment arms 1.0-1.8 cm, mid value (REFERENCE.md)"}

@@ -16,6 +16,8 @@ plant:
     resend_period: 0.1      # s wall: lockstep re-publishes the waiting tick this often
     real_time_factor: 1.0   # realtime: simulation s per wall s (1 = 200 Hz)
     duration: 0.0           # s simulation: stop stepping here; 0 = never
+    start_subscribers: 2    # first step once joint_states has this many subscriptions
+                            # (the two networks; neuroarm run adds 1 for the recorder)
     marker_rate: 30.0       # Hz wall, at most 30
 
 posture_network:

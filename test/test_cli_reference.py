@@ -59,8 +59,9 @@ def test_json_metrics_equal_model_metrics(capsys):
 def test_scenarios_and_start(capsys):
     assert main(['reference', '--scenario', 'downward', '--duration', '0.2', '--json']) == 0
     got = json.loads(capsys.readouterr().out)
-    start = ARM.skeleton.hand(np.array([0.8, 1.3, 0.2]))
-    np.testing.assert_allclose(got['start'], start)
+    # downward starts where the forward reach ends.
+    forward = simulate(ARM, (0.55, 0.0), 3.0)
+    np.testing.assert_allclose(got['start'], forward.hand[-1])
     assert main(['reference', '--goal', '0.4', '0.2', '--start', '1.0', '1.0', '0.0',
                  '--duration', '0.1']) == 0
 

@@ -29,7 +29,9 @@ def test_shipped_config_loads_with_si_values():
     assert [j.k for j in body.joints][1] == (1.0, 3.96, 0.70, 1.0, 3.14, 1.73)
     assert len(body.muscles) == 8
     net = load_network()
-    assert (net.mu, net.w_up, net.w_down, net.lam, net.xi) == (0.01, 10.0, 4.0, 100.0, 25.0)
+    # Printed in the paper and kept: mu, w_down, xi, kappa', dt (MODEL.md Coefficients).
+    assert (net.mu, net.w_down, net.xi, net.kappa_prime) == (0.01, 4.0, 25.0, 5.0)
+    assert net.feedback == 'measured' and net.position_unit == 1.0
     assert net.dt == 0.005
     assert set(load_scenarios()) >= {'forward', 'upward', 'downward'}
 

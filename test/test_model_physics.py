@@ -180,13 +180,20 @@ def test_muscle_model_curves():
     assert force_velocity(np.array(0.0)) == 1.0
     assert force_velocity(np.array(-1.0)) < 0.01                  # fast shortening
     assert force_velocity(np.array(1.0)) > 1.99                   # eccentric
-    # Over the soft joint ranges every muscle stays on the working part of k(xi).
+    # Over the soft joint ranges every muscle stays on k(xi)'s working part, except that the
+    # shoulder extensors, short at the end of the 2.1 rad shoulder range, fall to the k = 0
+    # floor there (docs/MODEL.md Muscles).
     lo, hi = ARM.soft_range[:, 0], ARM.soft_range[:, 1]
     grid = np.stack(np.meshgrid(*[np.linspace(a, b, 9) for a, b in zip(lo, hi)]),
                     -1).reshape(-1, 3)
     xi = ARM.muscles.lengths(grid) / ARM.muscles.optimal_length
-    assert xi.min() > 0.6 and xi.max() < 1.5
-    assert force_length(xi).min() > 0.1
+    assert xi.min() > 0.55 and xi.max() < 1.5
+    others = [i for i, n in enumerate(ARM.muscle_names)
+              if n not in ('shoulder_extensor', 'triceps_long')]
+    assert force_length(xi[:, others]).min() > 0.1
+    inner = np.stack(np.meshgrid(*[np.linspace(a + 0.2, b - 0.2, 9) for a, b in zip(lo, hi)]),
+                     -1).reshape(-1, 3)
+    assert force_length(ARM.muscles.lengths(inner) / ARM.muscles.optimal_length).min() > 0.1
 
 
 def test_activation_dynamics_first_order_lag():

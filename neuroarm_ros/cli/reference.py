@@ -15,7 +15,7 @@ from neuroarm_ros.cli.args import finite_float, positive_float
 from neuroarm_ros.model import load_arm, ModelError
 from neuroarm_ros.model.config import load_scenarios
 from neuroarm_ros.model.metrics import reach_metrics
-from neuroarm_ros.model.reference import simulate, Trajectory
+from neuroarm_ros.model.reference import scenario_start, simulate, Trajectory
 
 __all__ = ['HELP', 'add_arguments', 'csv_header', 'run', 'write_csv']
 
@@ -78,8 +78,9 @@ def _jobs(args, arm) -> list[tuple[str, np.ndarray, np.ndarray | None, float]]:
                              f'(known: {", ".join(scenarios)}, all)')
         if args.goal is not None and len(chosen) > 1:
             raise ModelError('--goal cannot be combined with --scenario all')
-        return [(s.name, np.array(args.goal) if args.goal else s.goal, s.start,
-                 args.duration or s.duration) for s in chosen]
+        return [(s.name, np.array(args.goal) if args.goal else s.goal,
+                 scenario_start(arm, s, scenarios), args.duration or s.duration)
+                for s in chosen]
     if args.goal is None:
         raise ModelError('give --goal X Z or --scenario NAME')
     start = None

@@ -315,12 +315,17 @@ def load_network(path: str | os.PathLike | None = None) -> NetworkConfig:
 
 @dataclass(frozen=True)
 class Scenario:
-    """A reach: goal (2,) m, start (None = rest, or (3,) rad held), duration s."""
+    """A reach: goal (2,) m, start, duration s.
+
+    ``start`` is None (the arm at rest), joint angles (3,) rad (the arm held there), or the
+    name of another scenario (the state that scenario's reach ends in: reaches chained as
+    the goal publisher chains them).
+    """
 
     name: str
     description: str
     goal: np.ndarray
-    start: np.ndarray | None
+    start: np.ndarray | str | None
     duration: float
 
 
@@ -340,7 +345,24 @@ def load_scenarios(path: str | os.PathLike | None = None) -> dict[str, Scenario]
             raise ConfigError(f'{path}: {where}.description must be text')
         goal = r.vector(s, 'goal', where, 2)
         start_value = r.entry(s, 'start', where)
-        start = None if start_value == 'rest' else r.vector(s, 'start', where, 3)
+        if start_value == 'rest':
+            start = None
+        elif isinstance(start_value, str):
+            if start_value not in sec or start_value == name:
+                raise ConfigError(f'{path}: {where}.start must be rest, three angles or '
+                                  f'another scenario, got {start_value!r}')
+            start = start_value
+        else:
+            start = r.vector(s, 'start', where, 3)
         duration = r.number(s, 'duration', where, positive=True)
         out[str(name)] = Scenario(str(name), s['description'], goal, start, duration)
+    for scenario in out.values():
+        seen = {scenario.name}
+        link = scenario.start
+        while isinstance(link, str):
+            if link in seen:
+                raise ConfigError(f'{path}: scenarios.{scenario.name}.start: the chain of '
+                                  'starts loops')
+            seen.add(link)
+            link = out[link].start
     return out

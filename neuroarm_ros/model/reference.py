@@ -17,8 +17,8 @@ import numpy as np
 from neuroarm_ros.model.arm import Arm, PlantState
 from neuroarm_ros.model.integrate import rk4_step
 
-__all__ = ['Trajectory', 'coupled_rate', 'held_state', 'initial_state', 'simulate',
-           'simulate_batch']
+__all__ = ['Trajectory', 'coupled_rate', 'final_state', 'held_state', 'initial_state',
+           'scenario_start', 'simulate', 'simulate_batch']
 
 Q, QD, A, U, V = slice(0, 3), slice(3, 6), slice(6, 14), slice(14, 17), slice(17, 25)
 
@@ -79,9 +79,13 @@ def held_state(arm: Arm, q: np.ndarray, duration: float = 4.0) -> np.ndarray:
 
 
 def initial_state(arm: Arm, start: PlantState | np.ndarray | None = None) -> np.ndarray:
-    """Packed initial state: the rest state (None), a held posture (angles), or a PlantState.
+    """Packed initial state from ``start``.
 
-    A PlantState starts the networks at u = q, v = 0.
+    Args:
+        arm: the model.
+        start: None (the rest state), joint angles (3,) (a held posture, :func:`held_state`),
+            a packed 25-state vector (e.g. :func:`final_state` of an earlier reach), or a
+            PlantState (the networks then start at u = q, v = 0).
     """
     if start is None:
         s = arm.rest_state()
@@ -89,7 +93,26 @@ def initial_state(arm: Arm, start: PlantState | np.ndarray | None = None) -> np.
     if isinstance(start, PlantState):
         q = np.asarray(start.q, dtype=float)
         return np.concatenate((q, start.qd, start.a, q, np.zeros(q.shape[:-1] + (8,))), axis=-1)
-    return held_state(arm, np.asarray(start, dtype=float))
+    start = np.asarray(start, dtype=float)
+    if start.shape[-1] == 25:
+        return start.copy()
+    return held_state(arm, start)
+
+
+def final_state(traj: Trajectory) -> np.ndarray:
+    """The packed 25-state vector a trajectory ends in (to chain reaches)."""
+    return np.concatenate((traj.q[-1], traj.qd[-1], traj.a[-1], traj.u[-1], traj.v[-1]),
+                          axis=-1)
+
+
+def scenario_start(arm: Arm, scenario, scenarios: dict):
+    """The ``start`` argument for :func:`simulate` of a scenario, running chained ones."""
+    if isinstance(scenario.start, str):
+        before = scenarios[scenario.start]
+        traj = simulate(arm, before.goal, before.duration,
+                        start=scenario_start(arm, before, scenarios))
+        return final_state(traj)
+    return scenario.start
 
 
 def _run(arm: Arm, x: np.ndarray, goal: np.ndarray, duration: float, stride: int,

@@ -1,0 +1,146 @@
+# Copyright 2026 The neuroarm_ros authors
+# SPDX-License-Identifier: Apache-2.0
+"""The arm moves as the paper says: reaches of the scenarios and of random goals (issue 2).
+
+Each reach is judged by the issue's criteria. The few reaches that still miss one are pinned
+in KNOWN_MISSES (docs/MODEL.md "Known departures"): the test fails if any other reach misses
+any criterion, if a pinned reach misses another one, or if a pinned miss goes away (then the
+pin and the documentation must be updated).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from neuroarm_ros.cli.bench import random_goals
+from neuroarm_ros.model import load_arm
+from neuroarm_ros.model.config import load_scenarios
+from neuroarm_ros.model.metrics import reach_metrics
+from neuroarm_ros.model.pipeline import simulate_pipeline
+from neuroarm_ros.model.reference import scenario_start, simulate, simulate_batch
+
+__all__: list[str] = []
+
+ARM = load_arm()
+SCENARIOS = load_scenarios()
+DURATION = 4.0
+SETTLED = 3.0
+LOW = ARM.soft_range[:, 0] - 0.1
+HIGH = ARM.soft_range[:, 1] + 0.1
+
+#: Measured misses (docs/MODEL.md "Known departures"): a second speed lobe of 10-15 % of the
+#: peak after a small overshoot for goals below the shoulder, an early peak for the highest
+#: goals, and the downward reach's early drop (delta restarts with the goal).
+KNOWN_MISSES = {
+    'downward': {'peaks', 'movement_time'},
+    (0.475, -0.128): {'peaks'},
+    (0.46, -0.257): {'peaks'},
+    (0.518, 0.384): {'peak_time_rel'},
+    (0.506, -0.142): {'peaks'},
+    (0.554, 0.385): {'movement_time', 'peak_time_rel'},
+    (0.565, -0.207): {'peaks'},
+}
+
+
+def check_reach(t, q, a, y, hand, goal, anti_gravity: bool) -> dict[str, str]:
+    """Return the criteria a reach misses, each with what was measured (empty: it passes)."""
+    if not (np.all(np.isfinite(q)) and np.all(np.isfinite(hand))):
+        return {'finite': 'NaN in the state'}
+    missed = {}
+    err = np.linalg.norm(hand[t >= SETTLED - 1e-9] - goal, axis=-1).max()
+    if err > 0.01:
+        missed['error'] = f'{err * 100:.1f} cm from the goal after 3 s'
+    if a.min() < 0 or a.max() > 1 or y.min() < 0 or y.max() > 1:
+        missed['range'] = 'a or y outside [0, 1]'
+    if np.any(q < LOW) or np.any(q > HIGH):
+        missed['joints'] = f'joints {q.min(0).round(2)}..{q.max(0).round(2)}'
+    m = reach_metrics(t, hand, goal)
+    if m.speed_peaks != 1:
+        missed['peaks'] = f'{m.speed_peaks} speed peaks'
+    if not 0.4 <= m.movement_time <= 1.5:
+        missed['movement_time'] = f'{m.movement_time:.2f} s'
+    if not 0.5 <= m.peak_speed <= 2.0:
+        missed['peak_speed'] = f'{m.peak_speed:.2f} m/s'
+    if anti_gravity:
+        if m.curvature < 0.03:
+            missed['curvature'] = f'{m.curvature:.3f}'
+        if not 0.3 <= m.peak_time_rel <= 0.6:
+            missed['peak_time_rel'] = f'{m.peak_time_rel:.3f}'
+    return missed
+
+
+@pytest.mark.parametrize('name', sorted(SCENARIOS))
+def test_scenario_reaches_like_a_human(name):
+    s = SCENARIOS[name]
+    traj = simulate(ARM, s.goal, DURATION, start=scenario_start(ARM, s, SCENARIOS))
+    anti_gravity = bool(s.goal[1] > traj.hand[0, 1])
+    missed = check_reach(traj.t, traj.q, traj.a, traj.y, traj.hand, s.goal, anti_gravity)
+    assert set(missed) == KNOWN_MISSES.get(name, set()), missed
+    # Whatever else, every reach ends on its goal.
+    assert np.linalg.norm(traj.hand[-1] - s.goal) < 0.01
+
+
+def test_fig3_reaches_are_anti_gravitational_and_curved():
+    for name in ('forward', 'upward'):
+        s = SCENARIOS[name]
+        assert s.start is None and s.goal[1] >= 0.0          # from rest, at or above the shoulder
+        traj = simulate(ARM, s.goal, DURATION)
+        m = reach_metrics(traj.t, traj.hand, s.goal)
+        assert m.curvature > 0.05                            # minimum jerk: 0
+        assert m.min_jerk_deviation > 0.05
+
+
+def test_random_upper_workspace_goals_reach_like_a_human():
+    goals = random_goals(ARM, 20, seed=1)
+    assert all(ARM.in_upper_workspace(g) for g in goals)
+    traj = simulate_batch(ARM, goals, DURATION)
+    missed = {}
+    for b, goal in enumerate(goals):
+        anti_gravity = bool(goal[1] > traj.hand[0, b, 1])
+        found = check_reach(traj.t, traj.q[:, b], traj.a[:, b], traj.y[:, b],
+                            traj.hand[:, b], goal, anti_gravity)
+        if found:
+            missed[tuple(float(x) for x in goal.round(3))] = set(found)
+        assert np.linalg.norm(traj.hand[-1, b] - goal) < 0.01
+    known = {k: v for k, v in KNOWN_MISSES.items() if isinstance(k, tuple)}
+    assert missed == known
+    assert len(missed) <= 6
+
+
+def test_batch_equals_single_reaches():
+    goals = random_goals(ARM, 3, seed=5)
+    batch = simulate_batch(ARM, goals, 1.0)
+    for b, goal in enumerate(goals):
+        single = simulate(ARM, goal, 1.0)
+        np.testing.assert_allclose(batch.hand[:, b], single.hand, atol=1e-12)
+        np.testing.assert_allclose(batch.v[:, b], single.v, atol=1e-10)
+
+
+def test_rest_is_still_without_a_goal_change():
+    traj = simulate(ARM, ARM.skeleton.hand(ARM.rest_posture()), 2.0)
+    np.testing.assert_allclose(traj.q, np.broadcast_to(traj.q[0], traj.q.shape), atol=1e-9)
+    assert np.abs(traj.a).max() < 1e-12
+
+
+def test_new_goal_away_from_rest_starts_with_a_drop():
+    # Pinned departure (docs/MODEL.md): delta(t) restarts with every goal, and at t = 0 its
+    # pull of u toward the rest posture is strongest, so a goal set while the arm is held away
+    # from rest - even the point the hand is at - first lets the hand sag, then brings it back.
+    q = np.array([0.8, 1.3, 0.2])
+    traj = simulate(ARM, ARM.skeleton.hand(q), DURATION, start=q)
+    sag = np.linalg.norm(traj.hand - traj.hand[0], axis=-1)
+    assert 0.1 < sag.max() < 0.8
+    assert sag[-1] < 0.01
+
+
+@pytest.mark.parametrize('name', ['forward', 'upward'])
+def test_pipeline_against_reference(name):
+    # The one-tick-per-hop pipeline (what the node graph computes) differs from the coupled
+    # solver by the loop delay of the hops; the product bound is 5 mm final, 1 cm RMS path.
+    s = SCENARIOS[name]
+    ref = simulate(ARM, s.goal, s.duration)
+    pipe = simulate_pipeline(ARM, s.goal, s.duration)
+    d = np.linalg.norm(ref.hand - pipe.hand, axis=-1)
+    assert d[-1] < 0.005
+    assert np.sqrt(np.mean(d ** 2)) < 0.01
