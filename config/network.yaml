@@ -13,7 +13,7 @@ posture:  # Eq. 9-11, 10*
   position_unit: {value: 1.0, unit: m, source: "chosen: the unit of x and J in the kappa term; MODEL.md Units"}
   w_up: {value: 6.3, unit: N m/rad, source: "paper 10; changed: MODEL.md Coefficients (damping ratio 0.45 -> 0.6, the overshoot's second speed peak)"}
   w_down: {value: 4.0, unit: N m/rad, source: "paper Sec. 3 (downward motion); downward = goal below the hand when set"}
-  lambda: {value: 18.0, unit: dimensionless, source: "paper 100; changed: MODEL.md Coefficients (the lambda term passes the activation lag into u and adds overshoot)"}
+  lambda: {value: 100.0, unit: dimensionless, source: paper Sec. 3}
 
 motoneuron:  # Eq. 12-14
   mu_prime: {value: 0.028, unit: s^-1 per unit of I_v gradient, source: "paper 0.02; changed: MODEL.md Coefficients (optimisation optimum, 1 reach fewer failing)"}

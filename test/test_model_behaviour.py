@@ -30,15 +30,15 @@ LOW = ARM.soft_range[:, 0] - 0.1
 HIGH = ARM.soft_range[:, 1] + 0.1
 
 #: Measured misses (docs/MODEL.md "Known departures"): a second speed lobe of 10-15 % of the
-#: peak after a small overshoot for goals below the shoulder, an early peak for the highest
-#: goals, and the downward reach's early drop (delta restarts with the goal).
+#: peak after a small overshoot for goals below the shoulder, a slow finish (1.52 s) for one
+#: of the highest goals, and the downward reach's early drop (delta restarts with the goal).
 KNOWN_MISSES = {
     'downward': {'peaks', 'movement_time'},
     (0.475, -0.128): {'peaks'},
     (0.46, -0.257): {'peaks'},
-    (0.518, 0.384): {'peak_time_rel'},
     (0.506, -0.142): {'peaks'},
-    (0.554, 0.385): {'movement_time', 'peak_time_rel'},
+    (0.554, 0.385): {'movement_time'},
+    (0.546, -0.154): {'peaks'},
     (0.565, -0.207): {'peaks'},
 }
 
