@@ -1,0 +1,75 @@
+# Copyright 2026 The neuroarm_ros authors
+# SPDX-License-Identifier: Apache-2.0
+"""Reproduce the evidence table of docs/MODEL.md: readings of the coefficients vs the criteria.
+
+Run from the repository root: ``.venv/bin/python docs/readings.py [SEED]``. Each row runs the
+two Fig. 3 scenarios and 20 random upper-workspace goals (seed 1 by default) for 4 s with the
+coupled reference solver and counts the reaches that miss a criterion of issue 2.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+import sys
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / 'test'))
+
+from neuroarm_ros.model.arm import Arm  # noqa: E402
+from neuroarm_ros.model.reference import simulate_batch  # noqa: E402
+import test_model_behaviour as behaviour  # noqa: E402
+
+PAPER = dict(delta=500.0, delta_exponent=-2.0, kappa=800.0, kappa_exponent=-2.0, w_up=10.0,
+             mu_prime=0.02, kappa_max=1e12)
+ROWS = [
+    ('as printed, SI', PAPER),
+    ('as printed, positions in dm', dict(PAPER, position_unit=0.1)),
+    ('as printed, dm, kappa constant', dict(PAPER, position_unit=0.1, kappa_exponent=0.0)),
+    ('as printed, kappa growing (t+1)^2, SI', dict(PAPER, kappa_exponent=2.0,
+                                                    kappa_max=26400.0)),
+    ('shipped, feedback commanded', dict(feedback='commanded')),
+    ('shipped, kappa_exponent -2', dict(kappa_exponent=-2.0)),
+    ('shipped, kappa 800', dict(kappa=800.0)),
+    ('shipped, no kappa cap', dict(kappa_max=1e12)),
+    ('shipped, delta_exponent -2', dict(delta_exponent=-2.0)),
+    ('shipped, delta 500', dict(delta=500.0)),
+    ('shipped, w_up 10', dict(w_up=10.0)),
+    ('shipped, mu_prime 0.02', dict(mu_prime=0.02)),
+    ('shipped, lambda 18', dict(lam=18.0)),
+    ('shipped, position_unit 0.1 m', dict(position_unit=0.1)),
+    ('shipped', {}),
+]
+
+
+def main(seed: int = 1) -> None:
+    """Print one Markdown table row a reading."""
+    base = behaviour.ARM
+    goals = np.concatenate([np.array([(0.55, 0.0), (0.45, 0.25)]),
+                            behaviour.random_goals(base, 20, seed=seed)])
+    print('| reading | reaches failing | by criterion | median final error, cm |')
+    print('|---|---|---|---|')
+    for name, changes in ROWS:
+        arm = Arm(base.body, dataclasses.replace(base.network, **changes))
+        with np.errstate(all='ignore'):
+            traj = simulate_batch(arm, goals, behaviour.DURATION)
+        counts: dict[str, int] = {}
+        failing = 0
+        errors = []
+        for b, goal in enumerate(goals):
+            anti_gravity = bool(goal[1] > traj.hand[0, b, 1])
+            missed = behaviour.check_reach(traj.t, traj.q[:, b], traj.a[:, b], traj.y[:, b],
+                                           traj.hand[:, b], goal, anti_gravity)
+            failing += bool(missed)
+            for key in missed:
+                counts[key] = counts.get(key, 0) + 1
+            errors.append(np.linalg.norm(traj.hand[-1, b] - goal))
+        by = ', '.join(f'{k} {v}' for k, v in sorted(counts.items()))
+        finite = [e for e in errors if np.isfinite(e)]
+        median = f'{np.median(finite) * 100:.1f}' if finite else 'NaN'
+        print(f'| {name} | {failing}/{len(goals)} | {by} | {median} |')
+
+
+if __name__ == '__main__':
+    main(int(sys.argv[1]) if len(sys.argv) > 1 else 1)
