@@ -29,7 +29,7 @@ class PostureNetwork:
         return self.p.delta * (np.maximum(t, 0.0) + 1.0) ** self.p.delta_exponent
 
     def kappa(self, t: np.ndarray | float) -> np.ndarray | float:
-        """Return the coefficient kappa at t s after the goal was set (Sec. 3), at most kappa_max."""
+        """Return the coefficient kappa at t s after the goal was set (Sec. 3), <= kappa_max."""
         k = self.p.kappa * (np.maximum(t, 0.0) + 1.0) ** self.p.kappa_exponent
         return np.minimum(k, self.p.kappa_max)
 

@@ -183,7 +183,8 @@ class Skeleton:
         """Joint accelerations from Eq. 1: M qdd = tau - h - g, with tau every other torque.
 
         Args:
-            q, qd: joint angles and velocities (..., 3).
+            q: joint angles (..., 3) rad.
+            qd: joint velocities (..., 3) rad/s.
             tau: the sum of the other torques of Eq. 1, T + alpha - beta (..., 3), N m.
             gravity: g(q) if the caller has it already.
         """
