@@ -1,0 +1,530 @@
+# Copyright 2026 The neuroarm_ros authors
+# SPDX-License-Identifier: Apache-2.0
+"""``neuroarm run``: the arm graph, one process a node (or all in one with --in-process).
+
+Starts ``plant``, ``posture_network``, ``motoneuron_network`` and ``goal_publisher`` (and the
+``bag_recorder`` unless ``--no-record``) as ``python -m neuroarm_ros.nodes.<name>``, each in a
+session (process group) of its own, with ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`` unless
+set. The run ends when ``--duration`` of simulation time has passed (the plant reports
+``finished``), or, without ``--duration``, when a finite goal sequence is done; otherwise it
+runs until Ctrl-C or SIGTERM. Stopping sends SIGINT to every child's process group, then
+SIGKILL to what is left after 1.5 s; a watchdog process kills the groups if this process
+dies without cleaning up. A child that exits on its own is reported and the run exits 1
+(2 if it refused its parameters at start-up).
+
+On a terminal one status line is kept up to date (simulation time, goal, hand error, loop
+rate, late commands); otherwise a line is printed per reach.
+"""
+
+from __future__ import annotations
+
+import argparse
+import collections
+import importlib.util
+import math
+import os
+from pathlib import Path
+import signal
+import subprocess
+import sys
+import threading
+import time
+from typing import NamedTuple, TextIO
+
+from neuroarm_ros.cli.args import positive_float
+
+__all__ = ['HELP', 'NODES', 'RunPlan', 'add_arguments', 'node_arguments', 'plan_from_args',
+           'run']
+
+HELP = 'run the arm graph: plant, networks, goal publisher and recorder'
+
+#: The graph's nodes, in start order (the plant last, so the networks are listening).
+NODES = ('posture_network', 'motoneuron_network', 'goal_publisher', 'plant')
+RECORDER = 'bag_recorder'
+
+#: Seconds between SIGINT and SIGKILL when stopping the children.
+STOP_GRACE = 1.5
+
+_WATCHDOG = r"""
+import os, signal, sys, time
+groups = []
+for line in sys.stdin:
+    line = line.strip()
+    if line.isdigit():
+        groups.append(int(line))
+for sig in (signal.SIGINT, signal.SIGKILL):
+    for pgid in groups:
+        try:
+            os.killpg(pgid, sig)
+        except OSError:
+            pass
+    if sig == signal.SIGINT:
+        time.sleep(1.0)
+"""
+
+
+class UsageError(ValueError):
+    """A bad argument that argparse cannot see (a goal out of reach, a bad goals file)."""
+
+
+class RunPlan(NamedTuple):
+    """What to start, from the command line."""
+
+    mode: str
+    namespace: str
+    params: str | None
+    goal: tuple[float, float] | None
+    goals_file: str | None
+    duration: float | None
+    in_process: bool
+    record: bool
+    bag: str | None
+    log_level: str
+
+
+def _namespace(text: str) -> str:
+    """A ROS namespace: '/'-separated names of letters, digits and underscores."""
+    ns = '/' + text.strip('/')
+    parts = ns.split('/')[1:]
+    if ns != '/' and not all(p and (p[0].isalpha() or p[0] == '_')
+                             and all(c.isalnum() or c == '_' for c in p) for p in parts):
+        raise argparse.ArgumentTypeError(
+            f'{text!r} is not a ROS namespace (names of letters, digits, _ separated by /)')
+    return ns
+
+
+def _existing_file(text: str) -> str:
+    if not Path(text).is_file():
+        raise argparse.ArgumentTypeError(f'{text!r}: no such file')
+    return str(Path(text).resolve())
+
+
+def _coordinate(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f'{text!r} is not a number') from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f'{text!r} is not finite')
+    return value
+
+
+def _one_line_error(parser: argparse.ArgumentParser):
+    """``parser.error`` printing one line (no usage block) and exiting with status 2."""
+    def error(message: str):
+        print(f'{parser.prog}: error: {message} (see --help)', file=sys.stderr)
+        raise SystemExit(2)
+    return error
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """The options of ``neuroarm run``."""
+    parser.error = _one_line_error(parser)
+    parser.add_argument('--params', type=_existing_file, metavar='FILE',
+                        help='ros__parameters YAML overriding config/nodes.yaml')
+    parser.add_argument('--mode', choices=('realtime', 'lockstep'), default='realtime',
+                        help='timing mode (default: realtime, 200 Hz)')
+    goals = parser.add_mutually_exclusive_group()
+    goals.add_argument('--goal', nargs=2, type=_coordinate, metavar=('X', 'Z'),
+                       help='one goal, metres in frame shoulder (x forward, z up)')
+    goals.add_argument('--goals', type=_existing_file, metavar='FILE',
+                       help='goal sequence YAML (default: config/goals.yaml)')
+    parser.add_argument('--duration', type=positive_float, metavar='S',
+                        help='simulation seconds to run (default: until the goals are done)')
+    parser.add_argument('--namespace', type=_namespace, default='/', metavar='NS',
+                        help='ROS namespace of the graph (default: /)')
+    parser.add_argument('--in-process', action='store_true',
+                        help='all nodes in this process, one executor')
+    parser.add_argument('--no-record', action='store_true', help='do not start the recorder')
+    parser.add_argument('--bag', metavar='PATH', help='bag directory (default: bags/<time>)')
+    parser.add_argument('--log-level', choices=('debug', 'info', 'warn', 'error'),
+                        default='warn', help='log level of the nodes (default: warn)')
+
+
+def plan_from_args(args: argparse.Namespace) -> RunPlan:
+    """Check what argparse could not (goals against the workspace) and build the plan.
+
+    Raises:
+        UsageError: an unreachable goal or a bad goals file.
+    """
+    from neuroarm_ros.model import load_arm
+    from neuroarm_ros.nodes.common import StartupError
+    from neuroarm_ros.nodes.goal_publisher import load_goals
+    arm = load_arm()
+    goal = None
+    if args.goal is not None:
+        try:
+            arm.check_goal(args.goal)
+        except ValueError as exc:
+            raise UsageError(f'--goal: {exc}') from None
+        goal = (float(args.goal[0]), float(args.goal[1]))
+    if args.goals is not None:
+        try:
+            load_goals(args.goals, arm)
+        except StartupError as exc:
+            raise UsageError(f'--goals: {exc}') from None
+    return RunPlan(args.mode, args.namespace, args.params, goal, args.goals, args.duration,
+                   args.in_process, not args.no_record, args.bag, args.log_level)
+
+
+def node_arguments(plan: RunPlan, name: str) -> list[str]:
+    """The ``--ros-args`` of node ``name`` for ``plan``."""
+    argv = ['--ros-args', '-r', f'__ns:={plan.namespace}']
+    if plan.params:
+        argv += ['--params-file', plan.params]
+    argv += ['-p', f'mode:={plan.mode}']
+    if name == 'plant' and plan.duration is not None:
+        argv += ['-p', f'duration:={float(plan.duration)!r}']
+    if name == 'plant' and plan.record:
+        argv += ['-p', 'start_subscribers:=3']    # the networks and the recorder
+    if name == 'goal_publisher':
+        if plan.goal is not None:
+            argv += ['-p', f'goal:=[{plan.goal[0]!r}, {plan.goal[1]!r}]']
+        if plan.goals_file is not None:
+            argv += ['-p', f'goals_file:={plan.goals_file}']
+    if name == RECORDER and plan.bag:
+        argv += ['-p', f'bag:={plan.bag}']
+    return argv
+
+
+# --- output -------------------------------------------------------------------------------
+class Reporter:
+    """The live status line on a terminal, a line per reach otherwise."""
+
+    def __init__(self, stream: TextIO):
+        """Write to ``stream``; a status line only if it is a terminal."""
+        self.stream = stream
+        self.tty = stream.isatty()
+        self._lock = threading.Lock()
+        self._status = ''
+
+    def line(self, text: str) -> None:
+        """Write ``text`` above the status line, then redraw the status."""
+        with self._lock:
+            if self.tty and self._status:
+                self.stream.write('\r\033[K')
+            self.stream.write(text + '\n')
+            if self.tty and self._status:
+                self.stream.write(self._status)
+            self.stream.flush()
+
+    def status(self, text: str) -> None:
+        """Replace the status line (terminal only)."""
+        if not self.tty:
+            return
+        with self._lock:
+            self._status = text
+            self.stream.write('\r\033[K' + text)
+            self.stream.flush()
+
+    def close(self) -> None:
+        """End the status line."""
+        with self._lock:
+            if self.tty and self._status:
+                self.stream.write('\n')
+                self.stream.flush()
+            self._status = ''
+
+
+class Monitor:
+    """Follows the graph's diagnostics: status, reach outcomes, the end of the run."""
+
+    def __init__(self, node, plan: RunPlan, reporter: Reporter):
+        """Subscribe ``node`` to ``diagnostics``."""
+        from diagnostic_msgs.msg import DiagnosticArray
+
+        from neuroarm_ros.nodes.qos import DIAGNOSTICS_QOS
+        self.plan = plan
+        self.reporter = reporter
+        self.plant: dict[str, str] = {}
+        self.reaches = 0
+        self.failed_reaches = 0
+        self.finished = False
+        self.done = False
+        node.create_subscription(DiagnosticArray, 'diagnostics', self._on_diagnostics,
+                                 DIAGNOSTICS_QOS)
+
+    def _on_diagnostics(self, msg) -> None:
+        for status in msg.status:
+            values = {kv.key: kv.value for kv in status.values}
+            name = status.name.rsplit('/', 1)[-1]
+            if name == 'plant':
+                self.plant = values
+                if values.get('finished') == 'True':
+                    self.finished = True
+                if values.get('diverged') == 'True':
+                    self.reporter.line(f'neuroarm run: plant: {status.message}')
+                self.reporter.status(self.status_line())
+            elif name == 'goal_publisher':
+                count = int(values.get('reaches', '0'))
+                if count > self.reaches and 'last_reach' in values:
+                    self.reaches = count
+                    self.failed_reaches = int(values.get('timed_out', '0'))
+                    self.reporter.line(values['last_reach'])
+                if values.get('done') == 'True':
+                    self.done = True
+
+    def status_line(self) -> str:
+        """``t 12.34 s | goal (0.45, 0.20) | error 3.2 mm | 200.0 Hz | late 0``."""
+        p = self.plant
+        text = f't {float(p.get("sim_time_s", "0")):8.2f} s'
+        if 'goal_x_m' in p:
+            text += (f' | goal ({float(p["goal_x_m"]):.2f}, {float(p["goal_z_m"]):.2f})'
+                     f' | error {float(p["hand_error_m"]) * 1e3:6.1f} mm')
+        text += f' | {float(p.get("rate_hz", "0")):6.1f} Hz | late {p.get("late_commands", 0)}'
+        if p.get('stale') == 'True':
+            text += ' | STALE'
+        if p.get('paused') == 'True':
+            text += ' | paused'
+        return text
+
+    def complete(self) -> bool:
+        """Whether the run is over: duration reached, or a finite sequence done."""
+        if self.plan.duration is not None:
+            return self.finished
+        return self.done
+
+
+# --- processes ----------------------------------------------------------------------------
+class Child:
+    """A node process in a session of its own; its output relayed line by line."""
+
+    def __init__(self, name: str, argv: list[str], env: dict, reporter: Reporter):
+        """Start ``argv``."""
+        self.name = name
+        self.proc = subprocess.Popen(
+            argv, env=env, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT, start_new_session=True, text=True, bufsize=1)
+        self.tail: collections.deque[str] = collections.deque(maxlen=20)
+        self._reporter = reporter
+        self._thread = threading.Thread(target=self._relay, daemon=True)
+        self._thread.start()
+
+    def _relay(self) -> None:
+        for line in self.proc.stdout:
+            line = line.rstrip('\n')
+            self.tail.append(line)
+            self._reporter.line(f'[{self.name}] {line}')
+
+    @property
+    def pgid(self) -> int:
+        """The process group (= pid, a session leader)."""
+        return self.proc.pid
+
+    def signal(self, sig: int) -> None:
+        """Signal the child's whole process group."""
+        try:
+            os.killpg(self.pgid, sig)
+        except OSError:
+            pass
+
+    def join_output(self) -> None:
+        """Wait for the relay of the child's last lines."""
+        self._thread.join(timeout=0.5)
+
+
+def _child_env() -> dict:
+    env = dict(os.environ)
+    env.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+    env['PYTHONUNBUFFERED'] = '1'
+    root = str(Path(__file__).resolve().parents[2])
+    env['PYTHONPATH'] = root + (os.pathsep + env['PYTHONPATH'] if env.get('PYTHONPATH') else '')
+    return env
+
+
+def _recorder_available() -> bool:
+    return importlib.util.find_spec(f'neuroarm_ros.nodes.{RECORDER}') is not None
+
+
+class _Stop:
+    """Records SIGINT / SIGTERM instead of raising."""
+
+    def __init__(self):
+        self.signum = 0
+        self._old = {}
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            self._old[sig] = signal.signal(sig, self._handler)
+
+    def _handler(self, signum, _frame) -> None:
+        self.signum = signum
+
+    def restore(self) -> None:
+        for sig, handler in self._old.items():
+            signal.signal(sig, handler)
+
+
+def _exit_status(stop: _Stop, monitor: Monitor) -> int:
+    if stop.signum:
+        return 128 + stop.signum
+    return 0
+
+
+def _start_ros(log_level: str):
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.signals import SignalHandlerOptions
+    context = Context()
+    rclpy.init(args=['--ros-args', '--log-level', log_level], context=context,
+               signal_handler_options=SignalHandlerOptions.NO)
+    return context
+
+
+def _run_processes(plan: RunPlan, reporter: Reporter, stop: _Stop) -> int:
+    from rclpy.node import Node
+
+    from neuroarm_ros.nodes.common import make_executor
+    env = _child_env()
+    names = list(NODES)
+    if plan.record:
+        if _recorder_available():
+            names.insert(0, RECORDER)
+        else:
+            reporter.line('neuroarm run: recorder not installed; running without recording')
+    watchdog = subprocess.Popen([sys.executable, '-c', _WATCHDOG], stdin=subprocess.PIPE,
+                                text=True, start_new_session=True)
+    children: list[Child] = []
+    context = _start_ros(plan.log_level)
+    node = Node('neuroarm_run', namespace=plan.namespace, context=context)
+    monitor = Monitor(node, plan, reporter)
+    executor = make_executor(context)
+    executor.add_node(node)
+    status = 0
+    try:
+        for name in names:
+            argv = [sys.executable, '-m', f'neuroarm_ros.nodes.{name}',
+                    *node_arguments(plan, name), '--log-level', plan.log_level]
+            child = Child(name, argv, env, reporter)
+            children.append(child)
+            watchdog.stdin.write(f'{child.pgid}\n')
+            watchdog.stdin.flush()
+        while not stop.signum and not monitor.complete():
+            executor.spin_once(timeout_sec=0.05)
+            dead = [c for c in children if c.proc.poll() is not None]
+            if dead:
+                child = dead[0]
+                child.join_output()
+                code = child.proc.returncode
+                last = child.tail[-1] if child.tail else ''
+                reporter.line(f'neuroarm run: {child.name} exited with status {code}'
+                              + (f': {last}' if last else ''))
+                status = 2 if code == 2 else 1
+                break
+        if not status:
+            status = _exit_status(stop, monitor)
+    finally:
+        _stop_children(children)
+        watchdog.stdin.close()
+        watchdog.wait(timeout=3.0)
+        executor.shutdown(timeout_sec=1.0)
+        node.destroy_node()
+        context.try_shutdown()
+    if not status and monitor.failed_reaches:
+        reporter.line(f'neuroarm run: {monitor.failed_reaches} of {monitor.reaches} reaches '
+                      'timed out')
+    return status
+
+
+def _stop_children(children: list[Child]) -> None:
+    """SIGINT to every group, SIGKILL after STOP_GRACE to what is left."""
+    live = [c for c in children if c.proc.poll() is None]
+    for child in live:
+        child.signal(signal.SIGINT)
+    deadline = time.monotonic() + STOP_GRACE
+    for child in live:
+        try:
+            child.proc.wait(timeout=max(deadline - time.monotonic(), 0.01))
+        except subprocess.TimeoutExpired:
+            pass
+    for child in children:
+        if child.proc.poll() is None:
+            child.signal(signal.SIGKILL)
+            child.proc.wait(timeout=1.0)
+        else:
+            child.signal(signal.SIGKILL)   # grandchildren, if any
+        child.join_output()
+
+
+def _run_in_process(plan: RunPlan, reporter: Reporter, stop: _Stop) -> int:
+    from rclpy.node import Node
+    from rclpy.parameter import Parameter
+
+    from neuroarm_ros.model import load_arm
+    from neuroarm_ros.nodes.common import make_executor, StartupError
+    from neuroarm_ros.nodes.goal_publisher import GoalPublisher
+    from neuroarm_ros.nodes.motoneuron_network import MotoneuronNetwork
+    from neuroarm_ros.nodes.plant import Plant
+    from neuroarm_ros.nodes.posture_network import PostureNetwork
+    classes = {'plant': Plant, 'posture_network': PostureNetwork,
+               'motoneuron_network': MotoneuronNetwork, 'goal_publisher': GoalPublisher}
+    recorder = None
+    if plan.record:
+        if _recorder_available():
+            argv = [sys.executable, '-m', f'neuroarm_ros.nodes.{RECORDER}',
+                    *node_arguments(plan, RECORDER), '--log-level', plan.log_level]
+            recorder = Child(RECORDER, argv, _child_env(), reporter)
+        else:
+            reporter.line('neuroarm run: recorder not installed; running without recording')
+    context = _start_ros(plan.log_level)
+    arm = load_arm()
+    executor = make_executor(context)
+    nodes = []
+    status = 0
+    try:
+        node = Node('neuroarm_run', namespace=plan.namespace, context=context)
+        nodes.append(node)
+        monitor = Monitor(node, plan, reporter)
+        for name in NODES:
+            argv = ['--ros-args']
+            if plan.params:
+                argv += ['--params-file', plan.params]
+            overrides = [Parameter('mode', value=plan.mode)]
+            if name == 'plant' and plan.duration is not None:
+                overrides.append(Parameter('duration', value=float(plan.duration)))
+            if name == 'goal_publisher' and plan.goal is not None:
+                overrides.append(Parameter('goal', value=list(plan.goal)))
+            if name == 'goal_publisher' and plan.goals_file is not None:
+                overrides.append(Parameter('goals_file', value=plan.goals_file))
+            try:
+                nodes.append(classes[name](arm, context=context, namespace=plan.namespace,
+                                           cli_args=argv, parameter_overrides=overrides))
+            except StartupError as exc:
+                reporter.line(f'neuroarm run: {name}: {exc}')
+                return 2
+        for node in nodes:
+            executor.add_node(node)
+        while not stop.signum and not monitor.complete():
+            executor.spin_once(timeout_sec=0.05)
+            if recorder is not None and recorder.proc.poll() is not None:
+                reporter.line(f'neuroarm run: {RECORDER} exited with status '
+                              f'{recorder.proc.returncode}')
+                status = 1
+                break
+        if not status:
+            status = _exit_status(stop, monitor)
+    finally:
+        executor.shutdown(timeout_sec=1.0)
+        for node in reversed(nodes):
+            node.destroy_node()
+        context.try_shutdown()
+        if recorder is not None:
+            _stop_children([recorder])
+    return status
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the graph; return the exit status (0 done, 1 failure, 2 bad arguments)."""
+    try:
+        plan = plan_from_args(args)
+    except UsageError as exc:
+        print(f'neuroarm run: error: {exc}', file=sys.stderr)
+        return 2
+    os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+    reporter = Reporter(sys.stdout)
+    stop = _Stop()
+    try:
+        if plan.in_process:
+            return _run_in_process(plan, reporter, stop)
+        return _run_processes(plan, reporter, stop)
+    finally:
+        reporter.close()
+        stop.restore()

@@ -1,0 +1,162 @@
+# Copyright 2026 The neuroarm_ros authors
+# SPDX-License-Identifier: Apache-2.0
+"""What every neuroarm node shares: the arm model, its parameters, diagnostics, ``main``.
+
+:class:`ArmNode` declares the parameters common to all nodes (``mode``, ``body_config``,
+``network_config``), then the node's own table, loads the arm model and starts the 1 Hz
+diagnostics timer (steady wall clock, so it ticks also while the simulation is paused).
+:func:`run_node` is the body of every node's ``main``: one line and exit status 2 for a
+refused parameter or configuration, a clean shutdown on Ctrl-C or SIGTERM.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import sys
+from typing import Any
+
+import rclpy
+from rclpy.clock import Clock, ClockType
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
+from rclpy.task import Future
+
+from neuroarm_ros.nodes.diagnostics import Diagnostics
+from neuroarm_ros.nodes.params import declare, ParameterError, ParamSpec
+from neuroarm_ros.nodes.simtime import dt_ns
+
+__all__ = ['ArmNode', 'COMMON_PARAMS', 'MODES', 'StartupError', 'make_executor', 'run_node',
+           'STEADY']
+
+#: Timing modes of the graph (plant parameter ``mode``, shared by all nodes).
+MODES = ('realtime', 'lockstep')
+
+#: The steady wall clock, for timers that must tick whatever the simulation time does.
+STEADY = Clock(clock_type=ClockType.STEADY_TIME)
+
+COMMON_PARAMS = (
+    ParamSpec('mode', 'string', 'timing mode of the graph: realtime (200 Hz wall timer) or '
+              'lockstep (each tick waits for its command; deterministic)',
+              choices=MODES, read_only=True),
+    ParamSpec('body_config', 'string', '[path] body YAML ("" = the shipped config/body.yaml)',
+              read_only=True),
+    ParamSpec('network_config', 'string',
+              '[path] network YAML ("" = the shipped config/network.yaml)', read_only=True),
+)
+
+
+class StartupError(ValueError):
+    """A node cannot start: refused parameter or configuration (one line)."""
+
+
+class ArmNode(Node):
+    """Base of the neuroarm nodes: parameters from config/nodes.yaml, the arm, diagnostics."""
+
+    #: Default node name, also the section of config/nodes.yaml with the defaults.
+    NAME = ''
+    #: The node's own parameters (besides COMMON_PARAMS).
+    PARAMS: tuple[ParamSpec, ...] = ()
+
+    def __init__(self, arm=None, **kwargs: Any):
+        """Declare parameters, load the model (unless ``arm`` is given), start diagnostics.
+
+        Args:
+            arm: a model :class:`~neuroarm_ros.model.Arm` to use instead of loading one
+                (tests, several nodes in one process).
+            **kwargs: passed to :class:`rclpy.node.Node` (``context``, ``namespace``,
+                ``parameter_overrides``, ``cli_args``, ``node_name``).
+
+        Raises:
+            StartupError: a parameter value or a config file is refused.
+        """
+        name = kwargs.pop('node_name', None) or self.NAME
+        super().__init__(name, **kwargs)
+        try:
+            self.p = declare(self, self.NAME, COMMON_PARAMS + self.PARAMS,
+                             on_change=self._params_changed)
+        except ParameterError as exc:
+            self.destroy_node()
+            raise StartupError(str(exc)) from None
+        if arm is None:
+            from neuroarm_ros.model import load_arm
+            try:
+                arm = load_arm(body=self.p['body_config'] or None,
+                               network=self.p['network_config'] or None)
+            except (OSError, ValueError) as exc:
+                message = f'{self.get_name()}: {exc}'
+                self.destroy_node()
+                raise StartupError(message) from None
+        self.arm = arm
+        arm.reachable((0.0, 0.0))    # build the workspace raster now, not at the first goal
+        self.dt = float(arm.dt)
+        self.dt_ns = dt_ns(self.dt)
+        self.lockstep = self.p['mode'] == 'lockstep'
+        self.diagnostics = Diagnostics(self)
+        #: Completed when the node has finished its work (goal sequence done, ...).
+        self.finished = Future()
+        self.exit_code = 0
+        self._diag_timer = self.create_timer(
+            1.0, lambda: self.publish_diagnostics(periodic=True), clock=STEADY)
+
+    def _params_changed(self, values: dict[str, Any]) -> None:
+        """Keep ``self.p`` current after accepted run-time parameter changes."""
+        self.p.update(values)
+        self.on_parameters(values)
+
+    def on_parameters(self, values: dict[str, Any]) -> None:
+        """React to accepted run-time parameter changes (override)."""
+
+    def publish_diagnostics(self, periodic: bool = False) -> None:
+        """Publish the node's DiagnosticStatus (override); ``periodic`` for the 1 Hz call."""
+
+
+def make_executor(context=None):
+    """The executor a neuroarm process spins: rclpy's EventsExecutor.
+
+    Measured with ``neuroarm bench graph`` (docs/dev/README_nodes.md): against the
+    SingleThreadedExecutor it halves the CPU per node and brings the 200 Hz loop from
+    ~157 Hz with 75 ms latency p99 to 200 Hz with ~6 ms on a loaded 2-core machine.
+    ``NEUROARM_EXECUTOR=single`` selects the SingleThreadedExecutor.
+    """
+    if os.environ.get('NEUROARM_EXECUTOR', 'events') == 'events':
+        from rclpy.experimental import EventsExecutor
+        return EventsExecutor(context=context)
+    return SingleThreadedExecutor(context=context)
+
+
+def run_node(node_class: type[ArmNode], args: list[str] | None = None) -> int:
+    """Create ``node_class`` and spin it until shutdown; return the exit status.
+
+    Status 2 and one line on stderr for a refused parameter or config file; 0 after Ctrl-C,
+    SIGTERM or the node finishing its work; the node's ``exit_code`` otherwise.
+    """
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    stop = []
+
+    def on_signal(signum, _frame):
+        stop.append(signum)      # checked between callbacks: no exception inside one
+
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, on_signal)
+    try:
+        node = node_class()
+    except StartupError as exc:
+        print(f'{node_class.NAME}: error: {exc}', file=sys.stderr)
+        rclpy.try_shutdown()
+        return 2
+    executor = make_executor()
+    executor.add_node(node)
+    try:
+        # spin_once in a loop: rclpy's EventsExecutor hangs in spin_until_future_complete
+        # without a timeout (rclpy 7.1.6)
+        while node.context.ok() and not node.finished.done() and not stop:
+            executor.spin_once(timeout_sec=0.1)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        executor.shutdown(timeout_sec=1.0)
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return node.exit_code

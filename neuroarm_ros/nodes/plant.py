@@ -1,0 +1,450 @@
+# Copyright 2026 The neuroarm_ros authors
+# SPDX-License-Identifier: Apache-2.0
+"""The plant node: the musculo-skeletal arm (Eq. 1-6) integrated by RK4 at dt = 5 ms.
+
+Tick k: the plant holds state s_k at simulation time t_k = k dt and publishes, stamped t_k,
+``joint_states`` (q, qd, effort = muscle torque T), ``hand``, ``muscle_states`` (a, F),
+``clock`` and (at most ``marker_rate``) ``arm_markers``. It then steps to s_{k+1} with the
+motor command y held over the step (:meth:`Arm.plant_step`):
+
+* ``realtime``: a steady 200 Hz wall timer steps with the freshest command. A command stamped
+  t_j arriving after the plant stepped past tick j is counted late; no new command for
+  ``command_timeout`` (50 ms) makes the commands stale: y = 0 (a silent motoneuron pool, the
+  activations decay) until commands come back.
+* ``lockstep``: the plant steps to k+1 as soon as the command stamped t_k arrives. It
+  re-publishes tick k every ``resend_period`` while waiting (a late-joining node gets it);
+  after ``lockstep_timeout`` without the command, once commands had come, it treats commands
+  as stale and steps on with y = 0 at the real-time pace until a command arrives again.
+
+Services: ``reset`` (std_srvs/Trigger) puts the arm back at rest and the simulation time back
+to 0; the networks see the time jump backwards and start again from the rest posture; the
+plant's timing statistics and late-command counts restart too.
+``pause`` (std_srvs/SetBool) stops and resumes stepping. A state that fails
+:meth:`Arm.plant_ok` is never published: the plant stops stepping, reports ERROR in
+diagnostics and holds the last good state until reset.
+"""
+
+from __future__ import annotations
+
+import sys
+
+from geometry_msgs.msg import PointStamped
+import numpy as np
+from rosgraph_msgs.msg import Clock as ClockMsg
+from sensor_msgs.msg import JointState
+from std_srvs.srv import SetBool, Trigger
+from visualization_msgs.msg import MarkerArray
+
+from neuroarm_ros.nodes.common import ArmNode, run_node, STEADY
+from neuroarm_ros.nodes.convert import (
+    FRAME, goal_from_msg, JointStateReader, JointStateWriter, MarkerPicture, MessageRejected)
+from neuroarm_ros.nodes.diagnostics import ERROR, OK, RingStats, WARN
+from neuroarm_ros.nodes.params import ParamSpec
+from neuroarm_ros.nodes.qos import CLOCK_QOS, GOAL_QOS, MARKER_QOS, SIGNAL_QOS
+from neuroarm_ros.nodes.simtime import set_stamp, stamp_ns, wall_ns
+
+__all__ = ['Plant', 'main']
+
+#: Ticks whose publication wall time is kept, to measure the loop latency.
+_HISTORY = 1024
+#: Wall ns between the subscribers' arrival and the first step (discovery to settle).
+_START_GRACE = 200_000_000
+
+
+class Plant(ArmNode):
+    """Integrates the arm, publishes its state each tick, steps on the motor command."""
+
+    NAME = 'plant'
+    PARAMS = (
+        ParamSpec('command_timeout', 'double',
+                  '[s] wall time without a new motor command after which commands are '
+                  'stale and y = 0', low=0.001, high=10.0),
+        ParamSpec('lockstep_timeout', 'double',
+                  '[s] lockstep: wall time to wait for the command of a tick before stepping '
+                  'on with y = 0', low=0.01, high=600.0),
+        ParamSpec('resend_period', 'double',
+                  '[s] lockstep: re-publish the waiting tick after this wall time',
+                  low=0.005, high=60.0),
+        ParamSpec('real_time_factor', 'double',
+                  '[1] realtime: simulation seconds per wall second (1 = 200 Hz)',
+                  low=0.01, high=10.0, read_only=True),
+        ParamSpec('duration', 'double',
+                  '[s] simulation time at which the plant stops stepping (0 = never)',
+                  low=0.0, high=1e7),
+        ParamSpec('start_subscribers', 'integer',
+                  '[1] do not step before joint_states has this many subscriptions (the two '
+                  'networks, plus a recorder or a test probe); 0 = start at once',
+                  low=0, high=1000),
+        ParamSpec('marker_rate', 'double',
+                  '[Hz] maximum wall rate of arm_markers (0 = none)', low=0.0, high=30.0),
+    )
+
+    def __init__(self, arm=None, **kwargs):
+        """Set up publishers, subscriptions, services and the timing of the chosen mode."""
+        super().__init__(arm, **kwargs)
+        arm = self.arm
+        self._cmd_reader = JointStateReader(arm.muscle_names, 'motor_command')
+        self._js = JointStateWriter(arm.joint_names)
+        self._ms = JointStateWriter(arm.muscle_names)
+        self._hand = PointStamped()
+        self._hand.header.frame_id = FRAME
+        self._clock_msg = ClockMsg()
+        self._markers = MarkerPicture()
+        self._pub_js = self.create_publisher(JointState, 'joint_states', SIGNAL_QOS)
+        self._pub_hand = self.create_publisher(PointStamped, 'hand', SIGNAL_QOS)
+        self._pub_ms = self.create_publisher(JointState, 'muscle_states', SIGNAL_QOS)
+        self._pub_clock = self.create_publisher(ClockMsg, 'clock', CLOCK_QOS)
+        self._pub_markers = self.create_publisher(MarkerArray, 'arm_markers', MARKER_QOS)
+        self.create_subscription(JointState, 'motor_command', self._on_command, SIGNAL_QOS)
+        self.create_subscription(PointStamped, 'goal', self._on_goal, GOAL_QOS)
+        self.create_service(Trigger, 'reset', self._on_reset)
+        self.create_service(SetBool, 'pause', self._on_pause)
+
+        self.goal: np.ndarray | None = None
+        self.paused = False
+        self.diverged = False
+        self.finished_sim = False
+        # counters (since start)
+        self.late_commands = 0
+        self.missed_commands = 0
+        self.rejected_commands = 0
+        self.rejected_goals = 0
+        self.stale_events = 0
+        self.resends = 0
+        self.resets = 0
+        self.ticks_total = 0
+        self._last_reject = ''
+        # timing statistics
+        self.jitter = RingStats(16384)       # |timer period - nominal|, s
+        self.latency = RingStats(16384)      # joint_states k published -> command k arrived, s
+        self._pub_wall = np.zeros(_HISTORY, dtype=np.int64)
+        self._pub_tick = np.full(_HISTORY, -1, dtype=np.int64)
+        self._last_timer_ns = 0
+        self._diag_ticks = 0
+        self._diag_wall = wall_ns()
+        self._diag_sim = 0
+        self._marker_wall = 0
+        self._restart(first=True)
+
+        self.period_ns = int(round(self.dt_ns / self.p['real_time_factor']))
+        if self.lockstep:
+            # the watchdog: resends, stale detection, stepping on while stale
+            self._tick_timer = self.create_timer(
+                self.period_ns * 1e-9, self._on_lockstep_watchdog, clock=STEADY)
+        else:
+            self._tick_timer = self.create_timer(
+                self.period_ns * 1e-9, self._on_timer, clock=STEADY)
+        self._publish_tick()
+
+    # --- state ------------------------------------------------------------------------------
+    def _restart(self, first: bool = False) -> None:
+        """Back to rest at tick 0 (start-up and the reset service)."""
+        self.k = 0
+        self.t_ns = 0
+        self.state = self.arm.rest_state()
+        self.outputs = self.arm.plant_outputs(self.state)
+        self.y = np.zeros(len(self.arm.muscle_names))
+        self._cmd = self.y
+        self._cmd_ns = -1            # stamp of the freshest accepted command
+        self._cmd_wall = wall_ns()   # its arrival (wall); start-up counts as fresh
+        self._pending_ns = -1        # lockstep: command for the current tick received (paused)
+        self._pre = None             # realtime: (k, y, s_{k+1}, outputs) prepared on arrival
+        self.stale = False
+        self.diverged = False
+        self.finished_sim = False
+        self._pub_tick[:] = -1
+        self._first_step_wall = 0
+        if first:
+            self._started = False
+            self._gate_since = 0
+            self.had_commands = False
+
+    def _publish_tick(self) -> None:
+        """Publish the current state s_k stamped t_k."""
+        ns = self.t_ns
+        state, out = self.state, self.outputs
+        self._pub_js.publish(self._js.fill(ns, state.q, state.qd, out.T))
+        hand = self._hand
+        set_stamp(hand.header.stamp, ns)
+        hand.point.x = float(out.hand[0])
+        hand.point.z = float(out.hand[1])
+        self._pub_hand.publish(hand)
+        self._pub_ms.publish(self._ms.fill(ns, state.a, None, out.F))
+        set_stamp(self._clock_msg.clock, ns)
+        self._pub_clock.publish(self._clock_msg)
+        now = wall_ns()
+        slot = self.k % _HISTORY
+        self._pub_wall[slot] = now
+        self._pub_tick[slot] = self.k
+        self._wait_since = now
+        self._last_send = now
+        rate = self.p['marker_rate']
+        if rate > 0 and now - self._marker_wall >= 1e9 / rate:
+            self._marker_wall = now
+            self._pub_markers.publish(self._markers.fill(ns, out.joints, self.goal))
+
+    def _gate_open(self) -> bool:
+        """Whether the first step may happen: ``start_subscribers`` matched for a while.
+
+        The writer sees a subscription before the subscriber has matched the writer; stepping
+        at once would lose the first ticks for it. So the gate opens ``_START_GRACE`` after
+        the count was reached, and tick 0 is published once more then.
+        """
+        now = wall_ns()
+        if self._pub_js.get_subscription_count() < self.p['start_subscribers']:
+            self._gate_since = 0
+            return False
+        if not self._gate_since:
+            self._gate_since = now
+        if self.p['start_subscribers'] and now - self._gate_since < _START_GRACE:
+            return False
+        self._started = True
+        self._publish_tick()          # tick 0 once more, for the subscribers just matched
+        return True
+
+    def _step(self, y: np.ndarray) -> bool:
+        """Advance to s_{k+1} by Arm.plant_step with y held, publish tick k+1; False if stopped."""
+        if self.paused or self.diverged or self.finished_sim:
+            return False
+        if not self._started and not self._gate_open():
+            return False
+        state, outputs = self._precomputed(y)
+        if not self.arm.plant_ok(state):
+            self.diverged = True
+            self.get_logger().error(
+                f'plant state diverged stepping from t = {self.t_ns * 1e-9:.3f} s; holding the '
+                'last good state (call reset)')
+            self.publish_diagnostics()
+            return False
+        self.y = y
+        self.state = state
+        self.outputs = outputs
+        if self.k == 0:
+            self._first_step_wall = wall_ns()
+        self.k += 1
+        self.t_ns += self.dt_ns
+        self.ticks_total += 1
+        self._diag_ticks += 1
+        duration = self.p['duration']
+        if duration > 0 and self.t_ns >= round(duration * 1e9):
+            self.finished_sim = True
+        self._publish_tick()
+        if self.finished_sim:
+            self.publish_diagnostics()
+        return True
+
+    def _precomputed(self, y: np.ndarray):
+        """s_{k+1} and its outputs for command y: prepared on arrival (realtime) or now."""
+        pre = self._pre
+        if pre is not None and pre[0] == self.k and pre[1] is y:
+            return pre[2], pre[3]
+        state = self.arm.plant_step(self.state, y, self.dt)
+        return state, self.arm.plant_outputs(state)
+
+    def _prepare(self, y: np.ndarray) -> None:
+        """Realtime: step as soon as the command of tick k is here; the timer only publishes.
+
+        The same arithmetic as stepping at the timer (no newer command can come before it),
+        but the tick goes out at the timer instant, which gives the loop ~1 ms more slack.
+        """
+        state = self.arm.plant_step(self.state, y, self.dt)
+        self._pre = (self.k, y, state, self.arm.plant_outputs(state))
+
+    # --- inputs -----------------------------------------------------------------------------
+    def _on_command(self, msg: JointState) -> None:
+        now = wall_ns()
+        ns = stamp_ns(msg.header.stamp)
+        try:
+            y = self._cmd_reader.read(msg, 'position')
+        except MessageRejected as exc:
+            self._reject(str(exc))
+            return
+        if ns > self.t_ns or ns <= self._cmd_ns:
+            return     # from before a reset, or a duplicate (lockstep resend)
+        k = ns // self.dt_ns
+        slot = k % _HISTORY
+        if self._pub_tick[slot] == k:
+            self.latency.add((now - self._pub_wall[slot]) * 1e-9)
+        self._cmd = np.clip(y, 0.0, 1.0)
+        self._cmd_ns = ns
+        self._cmd_wall = now
+        self.had_commands = True
+        if self.stale:
+            self.stale = False
+            self.get_logger().info('motor commands are back')
+        if self.lockstep:
+            if ns == self.t_ns:
+                if not self._step(self._cmd):
+                    self._pending_ns = ns     # paused, or waiting for subscribers
+            else:
+                self.late_commands += 1
+        elif ns < self.t_ns:
+            # realtime: the plant already stepped past tick ns without this command
+            self.late_commands += 1
+        elif self._started and not (self.paused or self.diverged or self.finished_sim):
+            self._prepare(self._cmd)
+
+    def _reject(self, reason: str) -> None:
+        self.rejected_commands += 1
+        self._last_reject = reason
+        self.get_logger().warning(f'rejected: {reason}', throttle_duration_sec=1.0)
+
+    def _on_goal(self, msg: PointStamped) -> None:
+        try:
+            self.goal = goal_from_msg(msg, self.arm)
+        except MessageRejected:
+            self.rejected_goals += 1     # the posture network reports the reason
+
+    # --- timing -----------------------------------------------------------------------------
+    def _on_timer(self) -> None:
+        """Realtime: one tick on the steady wall timer."""
+        now = wall_ns()
+        if self._last_timer_ns:
+            self.jitter.add(abs(now - self._last_timer_ns - self.period_ns) * 1e-9)
+        self._last_timer_ns = now
+        if self.paused or self.diverged or self.finished_sim:
+            return
+        if not self._started:
+            if not self._gate_open():
+                if now - self._last_send > self.p['resend_period'] * 1e9:
+                    self._publish_tick()     # waiting for subscribers: tick 0 now and then
+                return
+            self._cmd_wall = now
+        if not self.had_commands:
+            y = self._cmd          # zeros: the networks have not started yet
+        elif now - self._cmd_wall > self.p['command_timeout'] * 1e9:
+            self._go_stale()
+            y = self._zero_command()
+        else:
+            y = self._cmd
+            if self.had_commands and self._cmd_ns < self.t_ns:
+                self.missed_commands += 1     # the command computed from tick k is not here
+        self._step(y)
+
+    def _on_lockstep_watchdog(self) -> None:
+        """Lockstep: resend the waiting tick, detect stale commands, step on while stale."""
+        if self.paused or self.diverged or self.finished_sim:
+            return
+        now = wall_ns()
+        if not self._started and self._pending_ns == self.t_ns:
+            if self._step(self._cmd):
+                self._pending_ns = -1
+            return
+        if self.stale:
+            self._step(self._zero_command())
+            return
+        waited = now - self._wait_since
+        if self.had_commands and waited > self.p['lockstep_timeout'] * 1e9:
+            self._go_stale()
+            self._step(self._zero_command())
+        elif now - self._last_send > self.p['resend_period'] * 1e9:
+            self.resends += 1
+            since = self._wait_since
+            self._publish_tick()
+            self._wait_since = since
+
+    def _go_stale(self) -> None:
+        if not self.stale:
+            self.stale = True
+            self.stale_events += 1
+            self.get_logger().warning(
+                f'motor commands stale at t = {self.t_ns * 1e-9:.3f} s: y = 0 until they return')
+            self.publish_diagnostics()
+
+    def _zero_command(self) -> np.ndarray:
+        return np.zeros(len(self.arm.muscle_names))
+
+    # --- services ---------------------------------------------------------------------------
+    def _on_reset(self, request: Trigger.Request, response: Trigger.Response):
+        self.resets += 1
+        self._restart()
+        # timing statistics and late-command counts describe the run since the last reset
+        self.jitter.clear()
+        self.latency.clear()
+        self.late_commands = self.missed_commands = 0
+        self._last_timer_ns = 0
+        self._publish_tick()
+        self.publish_diagnostics()
+        response.success = True
+        response.message = 'arm at rest, simulation time 0'
+        return response
+
+    def _on_pause(self, request: SetBool.Request, response: SetBool.Response):
+        was = self.paused
+        self.paused = bool(request.data)
+        if was and not self.paused:
+            self._cmd_wall = wall_ns()      # a paused loop is not a stale one
+            self._last_timer_ns = 0
+            if self.lockstep and self._pending_ns == self.t_ns:
+                self._pending_ns = -1
+                self._step(self._cmd)
+            else:
+                self._publish_tick()
+        response.success = True
+        response.message = 'paused' if self.paused else 'running'
+        self.publish_diagnostics()
+        return response
+
+    # --- diagnostics ------------------------------------------------------------------------
+    def status(self) -> tuple[bytes, str, dict]:
+        """Level, message and values of the plant's diagnostics."""
+        now = wall_ns()
+        span = max(now - self._diag_wall, 1) * 1e-9
+        sim_span = (self.t_ns - self._diag_sim) * 1e-9
+        values: dict = {
+            'mode': self.p['mode'],
+            'sim_time_s': self.t_ns * 1e-9,
+            'tick': self.k,
+            'rate_hz': self._diag_ticks / span,
+            'real_time_factor': max(sim_span, 0.0) / span,
+        }
+        if self._first_step_wall:
+            # wall time from the first step (after start or reset) to now: for the RTF of a run
+            values['wall_since_first_step_s'] = (now - self._first_step_wall) * 1e-9
+        if not self.lockstep:
+            p50, p99 = self.jitter.percentiles(50, 99)
+            values.update(jitter_p50_ms=p50 * 1e3, jitter_p99_ms=p99 * 1e3,
+                          jitter_max_ms=float(self.jitter.values().max(initial=0.0)) * 1e3)
+        lat50, lat99 = self.latency.percentiles(50, 99)
+        hand = self.outputs.hand
+        values.update(latency_p50_ms=lat50 * 1e3, latency_p99_ms=lat99 * 1e3,
+                      late_commands=self.late_commands, missed_commands=self.missed_commands,
+                      stale=self.stale, stale_events=self.stale_events,
+                      rejected_commands=self.rejected_commands,
+                      rejected_goals=self.rejected_goals, resends=self.resends,
+                      resets=self.resets, paused=self.paused, diverged=self.diverged,
+                      finished=self.finished_sim, hand_x_m=float(hand[0]),
+                      hand_z_m=float(hand[1]))
+        if self.goal is not None:
+            values.update(goal_x_m=float(self.goal[0]), goal_z_m=float(self.goal[1]),
+                          hand_error_m=float(np.hypot(*(hand - self.goal))))
+        if self._last_reject:
+            values['last_rejected'] = self._last_reject
+        if self.diverged:
+            return ERROR, 'state diverged: holding, call reset', values
+        if self.stale:
+            return WARN, 'motor commands stale: y = 0', values
+        if self.finished_sim:
+            return OK, 'finished', values
+        if self.paused:
+            return OK, 'paused', values
+        return OK, 'running', values
+
+    def publish_diagnostics(self, periodic: bool = False) -> None:
+        """Publish the status; the periodic (1 Hz) call restarts the rate window."""
+        level, message, values = self.status()
+        self.diagnostics.publish(self.t_ns, level, message, values)
+        if not periodic:
+            return
+        self._diag_ticks = 0
+        self._diag_wall = wall_ns()
+        self._diag_sim = self.t_ns
+
+
+def main(args: list[str] | None = None) -> int:
+    """Run the plant node."""
+    return run_node(Plant, args)
+
+
+if __name__ == '__main__':
+    sys.exit(main())

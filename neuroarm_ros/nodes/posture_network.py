@@ -1,0 +1,280 @@
+# Copyright 2026 The neuroarm_ros authors
+# SPDX-License-Identifier: Apache-2.0
+"""The posture network node: neural joint angles u (Eq. 10*) and torque command N (Eq. 11).
+
+Tick k (the plant's ``joint_states`` and ``hand`` stamped t_k, matched by stamp):
+
+* T_fb = feedback_torque(T_k, y_k), y_k = the motor command the plant stepped with into
+  tick k: in lockstep the ``motor_command`` stamped t_{k-1} (waited for, up to
+  ``input_timeout``), in realtime the freshest one;
+* publish ``posture_state`` = u_k stamped t_k (the state at that time);
+* u_{k+1} = posture_step(u_k, q_k, hand_k, T_fb, goal, t_k - t_goal_set, w, dt);
+* publish ``torque_command`` effort = N_k = torque_command(u_{k+1}, q_k, w), stamped t_k.
+
+The network starts at u_0 = q_0. A goal (``goal``, PointStamped in frame ``shoulder``) takes
+effect at the first tick processed after it arrived: t_goal_set is that tick's time and
+w = arm.weight(goal, hand at that tick). Goals that are not finite, not reachable, in another
+frame, or that come faster than ``max_goal_rate`` are refused with a warning and counted; the
+last valid goal stays. In lockstep the network waits for its first goal before it computes.
+
+A tick stamped earlier than the last one seen is a reset of the plant: u, the goal's time and
+the buffers start again. A tick received twice (lockstep resend) is answered again with the
+same messages.
+"""
+
+from __future__ import annotations
+
+import sys
+
+from geometry_msgs.msg import PointStamped
+import numpy as np
+from sensor_msgs.msg import JointState
+
+from neuroarm_ros.nodes.common import ArmNode, run_node, STEADY
+from neuroarm_ros.nodes.convert import (
+    goal_from_msg, JointStateReader, JointStateWriter, MessageRejected, point_from_msg)
+from neuroarm_ros.nodes.diagnostics import OK, WARN
+from neuroarm_ros.nodes.params import ParamSpec
+from neuroarm_ros.nodes.qos import GOAL_QOS, SIGNAL_QOS
+from neuroarm_ros.nodes.simtime import stamp_ns, wall_ns
+
+__all__ = ['PostureNetwork', 'main']
+
+#: Ticks kept waiting for a matching partner message.
+_KEEP = 64
+
+
+class PostureNetwork(ArmNode):
+    """Integrates u from joint states, hand, goal and motor command; outputs N."""
+
+    NAME = 'posture_network'
+    PARAMS = (
+        ParamSpec('max_goal_rate', 'double',
+                  '[Hz] goals arriving faster than this (wall time) are refused',
+                  low=0.01, high=1000.0),
+        ParamSpec('input_timeout', 'double',
+                  '[s] lockstep: wall time to wait for the motor command of the previous '
+                  'tick before computing with the freshest one', low=0.001, high=600.0),
+    )
+
+    def __init__(self, arm=None, **kwargs):
+        """Set up topics; the network state starts at the first tick."""
+        super().__init__(arm, **kwargs)
+        arm = self.arm
+        self._js_reader = JointStateReader(arm.joint_names, 'joint_states')
+        self._cmd_reader = JointStateReader(arm.muscle_names, 'motor_command')
+        self._state_out = JointStateWriter(arm.joint_names)
+        self._torque_out = JointStateWriter(arm.joint_names)
+        self._pub_state = self.create_publisher(JointState, 'posture_state', SIGNAL_QOS)
+        self._pub_torque = self.create_publisher(JointState, 'torque_command', SIGNAL_QOS)
+        self.create_subscription(JointState, 'joint_states', self._on_joint_states, SIGNAL_QOS)
+        self.create_subscription(PointStamped, 'hand', self._on_hand, SIGNAL_QOS)
+        self.create_subscription(JointState, 'motor_command', self._on_command, SIGNAL_QOS)
+        self.create_subscription(PointStamped, 'goal', self._on_goal, GOAL_QOS)
+        self.create_timer(0.01, self._on_timer, clock=STEADY)
+        self.goal: np.ndarray | None = None
+        self._next_goal: np.ndarray | None = None
+        self._goal_wall = 0
+        self.accepted_goals = 0
+        self.rejected = {'joint_states': 0, 'hand': 0, 'motor_command': 0, 'goal': 0}
+        self._last_reject = ''
+        self.processed = 0
+        self.skipped = 0
+        self.waited_out = 0
+        self.resets = 0
+        self._diag_processed = 0
+        self._diag_rejected = 0
+        self._diag_wall = wall_ns()
+        self._restart()
+        self._latest_js = -1
+
+    def _restart(self) -> None:
+        """Forget the network state and buffers (start-up, plant reset)."""
+        self.u: np.ndarray | None = None
+        self.w = self.arm.network.w_up
+        self.t_goal_ns: int | None = None
+        if self.goal is not None and self._next_goal is None:
+            self._next_goal = self.goal      # the goal applies anew from the rest posture
+        self._js: dict[int, tuple[np.ndarray, np.ndarray, int]] = {}
+        self._hands: dict[int, np.ndarray] = {}
+        self._ys: dict[int, np.ndarray] = {}
+        self._y = np.zeros(len(self.arm.muscle_names))
+        self._done_ns = -1
+        self.t_ns = 0
+
+    # --- inputs -----------------------------------------------------------------------------
+    def _reject(self, topic: str, reason: str) -> None:
+        self.rejected[topic] += 1
+        self._last_reject = reason
+        self.get_logger().warning(f'rejected: {reason}', throttle_duration_sec=1.0)
+
+    def _on_joint_states(self, msg: JointState) -> None:
+        ns = stamp_ns(msg.header.stamp)
+        try:
+            q = self._js_reader.read(msg, 'position')
+            torque = self._js_reader.read(msg, 'effort')
+        except MessageRejected as exc:
+            self._reject('joint_states', str(exc))
+            return
+        if ns < self._latest_js:
+            self.resets += 1
+            self._restart()
+        if ns == self._done_ns:
+            self._resend()
+            return
+        self._latest_js = ns
+        self._js[ns] = (q, torque, wall_ns())
+        self._try(ns)
+
+    def _on_hand(self, msg: PointStamped) -> None:
+        ns = stamp_ns(msg.header.stamp)
+        try:
+            hand = point_from_msg(msg, 'hand')
+        except MessageRejected as exc:
+            self._reject('hand', str(exc))
+            return
+        if ns > self._latest_js + 2 * self.dt_ns or ns <= self._done_ns:
+            return      # from before a reset, or already used
+        self._hands[ns] = hand
+        self._try(ns)
+
+    def _on_command(self, msg: JointState) -> None:
+        ns = stamp_ns(msg.header.stamp)
+        try:
+            y = self._cmd_reader.read(msg, 'position')
+        except MessageRejected as exc:
+            self._reject('motor_command', str(exc))
+            return
+        if ns > self._latest_js:
+            return      # from before a reset
+        self._y = y
+        self._ys[ns] = y
+        waiting = ns + self.dt_ns
+        if waiting in self._js:
+            self._try(waiting)
+
+    def _on_goal(self, msg: PointStamped) -> None:
+        now = wall_ns()
+        if now - self._goal_wall < 1e9 / self.p['max_goal_rate']:
+            self._reject('goal', f'goal refused: more than {self.p["max_goal_rate"]:g} goals/s')
+            return
+        try:
+            goal = goal_from_msg(msg, self.arm)
+        except MessageRejected as exc:
+            self._reject('goal', str(exc))
+            return
+        self._goal_wall = now
+        self.accepted_goals += 1
+        current = self._next_goal if self._next_goal is not None else self.goal
+        if current is not None and np.array_equal(goal, current):
+            return
+        self._next_goal = goal
+        if self.lockstep and self._js:
+            self._try(max(self._js))
+
+    # --- one tick ---------------------------------------------------------------------------
+    def _try(self, ns: int, timed_out: bool = False) -> None:
+        """Compute tick ``ns`` if its inputs are complete."""
+        if ns <= self._done_ns or ns not in self._js or ns not in self._hands:
+            return
+        y = self._y
+        if self.lockstep:
+            if self.goal is None and self._next_goal is None:
+                return       # lockstep starts with the first goal
+            if self._done_ns == ns - self.dt_ns:
+                prev = self._ys.get(self._done_ns)
+                if prev is None and not timed_out:
+                    return   # wait for the command the plant stepped with
+                if prev is not None:
+                    y = prev
+                else:
+                    self.waited_out += 1
+        self._compute(ns, y)
+
+    def _compute(self, ns: int, y: np.ndarray) -> None:
+        arm = self.arm
+        q, torque, _ = self._js[ns]
+        hand = self._hands[ns]
+        if self.u is None:
+            self.u = q.copy()
+        if self._next_goal is not None:
+            self.goal = self._next_goal
+            self._next_goal = None
+            self.t_goal_ns = ns
+            self.w = arm.weight(self.goal, hand)
+        t_fb = arm.feedback_torque(torque, y)
+        self._pub_state.publish(self._state_out.fill(ns, self.u))
+        t_goal = 0.0 if self.t_goal_ns is None else (ns - self.t_goal_ns) * 1e-9
+        u1 = arm.posture_step(self.u, q, hand, t_fb, self.goal, t_goal, self.w, self.dt)
+        n = arm.torque_command(u1, q, self.w)
+        self._pub_torque.publish(self._torque_out.fill(ns, None, None, n))
+        self.u = u1
+        if self._done_ns >= 0 and ns - self._done_ns > self.dt_ns:
+            self.skipped += (ns - self._done_ns) // self.dt_ns - 1
+        self._done_ns = ns
+        self.t_ns = ns
+        self.processed += 1
+        self._diag_processed += 1
+        self._prune(ns)
+
+    def _resend(self) -> None:
+        """Answer a repeated tick with the same messages."""
+        self._pub_state.publish(self._state_out.msg)
+        self._pub_torque.publish(self._torque_out.msg)
+
+    def _prune(self, ns: int) -> None:
+        for buf in (self._js, self._hands):
+            for key in [k for k in buf if k <= ns]:
+                del buf[key]
+        for key in [k for k in self._ys if k < ns - _KEEP * self.dt_ns]:
+            del self._ys[key]
+
+    def _on_timer(self) -> None:
+        """Lockstep: give up waiting for a motor command after ``input_timeout``."""
+        if not self._js:
+            return
+        ns = max(self._js)
+        _, _, arrived = self._js[ns]
+        if wall_ns() - arrived > self.p['input_timeout'] * 1e9:
+            self._try(ns, timed_out=True)
+        if len(self._js) > _KEEP:
+            for key in sorted(self._js)[:-_KEEP]:
+                del self._js[key]
+        if len(self._hands) > _KEEP:
+            for key in sorted(self._hands)[:-_KEEP]:
+                del self._hands[key]
+
+    # --- diagnostics ------------------------------------------------------------------------
+    def publish_diagnostics(self, periodic: bool = False) -> None:
+        """Publish rate, counts of rejected inputs, the goal in force."""
+        now = wall_ns()
+        span = max(now - self._diag_wall, 1) * 1e-9
+        values = {'mode': self.p['mode'], 'sim_time_s': self.t_ns * 1e-9,
+                  'rate_hz': self._diag_processed / span, 'ticks': self.processed,
+                  'skipped_ticks': self.skipped, 'waited_out': self.waited_out,
+                  'resets': self.resets}
+        values.update({f'rejected_{k}': v for k, v in self.rejected.items()})
+        values['accepted_goals'] = self.accepted_goals
+        if self.goal is not None:
+            values.update(goal_x_m=float(self.goal[0]), goal_z_m=float(self.goal[1]),
+                          w=float(self.w))
+        if self._last_reject:
+            values['last_rejected'] = self._last_reject
+        level, message = OK, 'running'
+        rejected = sum(self.rejected.values())
+        if rejected > self._diag_rejected:       # WARN while inputs are being refused
+            level, message = WARN, f'rejected inputs: {self._last_reject}'
+        self.diagnostics.publish(self.t_ns, level, message, values)
+        if periodic:
+            self._diag_processed = 0
+            self._diag_wall = now
+            self._diag_rejected = rejected
+
+
+def main(args: list[str] | None = None) -> int:
+    """Run the posture network node."""
+    return run_node(PostureNetwork, args)
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,234 @@
+# Copyright 2026 The neuroarm_ros authors
+# SPDX-License-Identifier: Apache-2.0
+"""Launch-free pytest fixtures for ROS 2 node tests (a pytest plugin module).
+
+Use in a test module or conftest.py::
+
+    pytest_plugins = ['neuroarm_ros.testing']
+
+    def test_echo(ros):
+        node = ros.add(MyNode(context=ros.context))
+        probe = ros.probe(JointState, 'joint_states')
+        ros.start()
+        assert probe.wait(count=3, timeout=5.0)
+
+Fixtures:
+
+* ``ros_domain_id``: a ROS domain id reserved for the test (domain_coordinator); also put in
+  ``ROS_DOMAIN_ID`` for processes the test starts. ``ROS_AUTOMATIC_DISCOVERY_RANGE`` is set
+  to ``LOCALHOST`` unless already set.
+* ``ros_context``: a fresh, initialised :class:`rclpy.context.Context` on that domain.
+* ``ros``: a :class:`RosHarness` on that context: nodes added to it are spun by one
+  SingleThreadedExecutor in a background thread; it makes probes, publishers and service
+  calls. Teardown order: executor.shutdown -> join the thread -> destroy nodes -> shut the
+  context down.
+
+Plain helpers: :func:`wait_for` (poll a predicate until a timeout) and :class:`TopicProbe`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+import itertools
+import os
+import threading
+import time
+from typing import Any
+
+import pytest
+import rclpy
+from rclpy.context import Context
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.qos import QoSProfile
+
+__all__ = ['RosHarness', 'TopicProbe', 'ros', 'ros_context', 'ros_domain_id', 'wait_for']
+
+_names = itertools.count()
+
+
+def wait_for(predicate: Callable[[], Any], timeout: float = 5.0,
+             interval: float = 0.005) -> bool:
+    """Poll ``predicate`` until it is truthy or ``timeout`` s pass; return whether it was."""
+    deadline = time.monotonic() + timeout
+    while True:
+        if predicate():
+            return True
+        if time.monotonic() >= deadline:
+            return bool(predicate())
+        time.sleep(interval)
+
+
+class TopicProbe:
+    """Collects the messages of one topic (thread-safe list of (wall time, message))."""
+
+    def __init__(self, node: Node, msg_type, topic: str, qos: QoSProfile | int = 10):
+        """Subscribe ``node`` to ``topic``."""
+        self.topic = topic
+        self._lock = threading.Lock()
+        self._items: list[tuple[float, Any]] = []
+        self.subscription = node.create_subscription(msg_type, topic, self._on_msg, qos)
+
+    def _on_msg(self, msg) -> None:
+        with self._lock:
+            self._items.append((time.monotonic(), msg))
+
+    @property
+    def messages(self) -> list:
+        """The messages so far, oldest first."""
+        with self._lock:
+            return [m for _, m in self._items]
+
+    @property
+    def times(self) -> list[float]:
+        """The arrival times of the messages so far, time.monotonic() seconds."""
+        with self._lock:
+            return [t for t, _ in self._items]
+
+    @property
+    def last(self):
+        """The newest message, or None."""
+        with self._lock:
+            return self._items[-1][1] if self._items else None
+
+    def __len__(self) -> int:
+        """Number of messages so far."""
+        with self._lock:
+            return len(self._items)
+
+    def clear(self) -> None:
+        """Forget the messages so far."""
+        with self._lock:
+            self._items.clear()
+
+    def wait(self, count: int = 1, timeout: float = 5.0,
+             where: Callable[[Any], bool] | None = None) -> bool:
+        """Wait until ``count`` messages (matching ``where``, if given) have arrived."""
+        if where is None:
+            return wait_for(lambda: len(self) >= count, timeout)
+        return wait_for(lambda: sum(1 for m in self.messages if where(m)) >= count, timeout)
+
+
+class RosHarness:
+    """Nodes on one context, spun by one executor in a background thread."""
+
+    def __init__(self, context: Context, executor: SingleThreadedExecutor | None = None):
+        """Use ``context``; create the executor (SingleThreadedExecutor by default)."""
+        self.context = context
+        self.executor = executor or SingleThreadedExecutor(context=context)
+        self.nodes: list[Node] = []
+        self._thread: threading.Thread | None = None
+        self._helper: Node | None = None
+        self.errors: list[BaseException] = []
+        self._stop = threading.Event()
+
+    @property
+    def helper(self) -> Node:
+        """A node of the harness for probes, publishers and clients."""
+        if self._helper is None:
+            self._helper = self.add(Node(f'test_helper_{next(_names)}', context=self.context))
+        return self._helper
+
+    def add(self, node: Node) -> Node:
+        """Spin ``node`` (from now, or from :meth:`start`); return it."""
+        self.nodes.append(node)
+        self.executor.add_node(node)
+        return node
+
+    def remove(self, node: Node) -> None:
+        """Stop spinning ``node`` and destroy it (a node 'killed' mid-test)."""
+        self.executor.remove_node(node)
+        self.nodes.remove(node)
+        node.destroy_node()
+
+    def probe(self, msg_type, topic: str, qos: QoSProfile | int = 10) -> TopicProbe:
+        """A :class:`TopicProbe` on ``topic``."""
+        return TopicProbe(self.helper, msg_type, topic, qos)
+
+    def publisher(self, msg_type, topic: str, qos: QoSProfile | int = 10):
+        """A publisher on ``topic`` from the helper node."""
+        return self.helper.create_publisher(msg_type, topic, qos)
+
+    def call(self, srv_type, name: str, request, timeout: float = 5.0):
+        """Call service ``name``; return the response (raise TimeoutError)."""
+        client = self.helper.create_client(srv_type, name)
+        try:
+            if not client.wait_for_service(timeout_sec=timeout):
+                raise TimeoutError(f'service {name} not available after {timeout} s')
+            future = client.call_async(request)
+            if not wait_for(future.done, timeout):
+                raise TimeoutError(f'service {name} did not answer within {timeout} s')
+            return future.result()
+        finally:
+            self.helper.destroy_client(client)
+
+    def start(self) -> RosHarness:
+        """Spin the executor in a background thread."""
+        if self._thread is None:
+            self._thread = threading.Thread(target=self._spin, name='ros-harness', daemon=True)
+            self._thread.start()
+        return self
+
+    def _spin(self) -> None:
+        try:
+            while self.context.ok() and not self._stop.is_set():
+                self.executor.spin_once(timeout_sec=0.05)
+        except (ExternalShutdownException, rclpy.executors.ShutdownException):
+            pass
+        except BaseException as exc:   # noqa: B902 - reported to the test by close()
+            self.errors.append(exc)
+
+    def wait_for(self, predicate: Callable[[], Any], timeout: float = 5.0) -> bool:
+        """:func:`wait_for`, failing early if the spin thread died."""
+        return wait_for(lambda: self.errors or predicate(), timeout) and not self.errors
+
+    def close(self) -> None:
+        """executor.shutdown -> join the spin thread -> destroy nodes -> context shutdown."""
+        self._stop.set()
+        try:
+            self.executor.shutdown(timeout_sec=2.0)
+        except Exception:   # noqa: B902 - teardown goes on
+            pass
+        if self._thread is not None:
+            self._thread.join(timeout=5.0)
+        for node in reversed(self.nodes):
+            try:
+                node.destroy_node()
+            except Exception:   # noqa: B902
+                pass
+        self.nodes.clear()
+        self.context.try_shutdown()
+
+
+@pytest.fixture
+def ros_domain_id(monkeypatch):
+    """A ROS domain id of the test's own, also exported as ROS_DOMAIN_ID."""
+    from domain_coordinator import domain_id
+    with domain_id() as value:
+        monkeypatch.setenv('ROS_DOMAIN_ID', str(value))
+        if 'ROS_AUTOMATIC_DISCOVERY_RANGE' not in os.environ:
+            monkeypatch.setenv('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+        yield value
+
+
+@pytest.fixture
+def ros_context(ros_domain_id):
+    """A fresh rclpy Context on the test's domain, shut down after the test."""
+    context = Context()
+    rclpy.init(context=context, domain_id=ros_domain_id)
+    try:
+        yield context
+    finally:
+        context.try_shutdown()
+
+
+@pytest.fixture
+def ros(ros_context):
+    """A :class:`RosHarness` on the test's context; closed in the documented order."""
+    harness = RosHarness(ros_context)
+    try:
+        yield harness
+    finally:
+        harness.close()
+    if harness.errors:
+        raise harness.errors[0]

@@ -1,0 +1,189 @@
+# Copyright 2026 The neuroarm_ros authors
+# SPDX-License-Identifier: Apache-2.0
+"""The posture and motoneuron network nodes: inputs on topics -> outputs on topics; bad goals."""
+
+from __future__ import annotations
+
+import math
+import time
+
+from geometry_msgs.msg import PointStamped
+import numpy as np
+import pytest
+from rclpy.parameter import Parameter
+from sensor_msgs.msg import JointState
+
+from neuroarm_ros.model import load_arm
+from neuroarm_ros.nodes.motoneuron_network import MotoneuronNetwork
+from neuroarm_ros.nodes.posture_network import PostureNetwork
+from neuroarm_ros.nodes.qos import GOAL_QOS, SIGNAL_QOS
+from neuroarm_ros.nodes.simtime import set_stamp, stamp_ns
+
+pytest_plugins = ['neuroarm_ros.testing']
+
+GOAL = np.array([0.45, 0.20])
+
+
+@pytest.fixture(scope='module')
+def arm():
+    return load_arm()
+
+
+def _js(names, ns, position=None, effort=None):
+    msg = JointState()
+    msg.name = list(names)
+    if position is not None:
+        msg.position = [float(v) for v in position]
+    if effort is not None:
+        msg.effort = [float(v) for v in effort]
+    set_stamp(msg.header.stamp, ns)
+    return msg
+
+
+def _point(x, z, ns=0, frame='shoulder'):
+    msg = PointStamped()
+    msg.header.frame_id = frame
+    msg.point.x, msg.point.z = float(x), float(z)
+    set_stamp(msg.header.stamp, ns)
+    return msg
+
+
+class _PostureRig:
+    """A posture network with publishers for its inputs and probes on its outputs."""
+
+    def __init__(self, ros, arm, mode='realtime', **params):
+        overrides = [Parameter('mode', value=mode)]
+        overrides += [Parameter(k, value=v) for k, v in params.items()]
+        self.node = ros.add(PostureNetwork(arm, context=ros.context,
+                                           parameter_overrides=overrides))
+        self.js = ros.publisher(JointState, 'joint_states', SIGNAL_QOS)
+        self.hand = ros.publisher(PointStamped, 'hand', SIGNAL_QOS)
+        self.goal = ros.publisher(PointStamped, 'goal', GOAL_QOS)
+        self.torque = ros.probe(JointState, 'torque_command', SIGNAL_QOS)
+        self.state = ros.probe(JointState, 'posture_state', SIGNAL_QOS)
+        ros.start()
+        assert ros.wait_for(lambda: all(p.get_subscription_count() > 0
+                                        for p in (self.js, self.hand, self.goal)), 5.0)
+        self.arm = arm
+
+    def tick(self, ns, state, names=None):
+        out = self.arm.plant_outputs(state)
+        names = names or self.arm.joint_names
+        order = [self.arm.joint_names.index(n) for n in names]
+        self.js.publish(_js(names, ns, state.q[order], out.T[order]))
+        self.hand.publish(_point(*out.hand, ns=ns))
+
+
+def test_posture_outputs_n_and_u_of_the_tick(ros, arm):
+    rig = _PostureRig(ros, arm)
+    rig.goal.publish(_point(*GOAL))
+    assert ros.wait_for(lambda: rig.node._next_goal is not None, 5.0)
+    rest = arm.rest_state()
+    rig.tick(0, rest)
+    assert rig.torque.wait(1, 5.0) and rig.state.wait(1, 5.0)
+    out = arm.plant_outputs(rest)
+    w = arm.weight(GOAL, out.hand)
+    t_fb = arm.feedback_torque(out.T, np.zeros(8))
+    u1 = arm.posture_step(rest.q, rest.q, out.hand, t_fb, GOAL, 0.0, w, arm.dt)
+    n = arm.torque_command(u1, rest.q, w)
+    msg = rig.torque.messages[0]
+    assert stamp_ns(msg.header.stamp) == 0 and list(msg.name) == list(arm.joint_names)
+    np.testing.assert_allclose(msg.effort, n, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(rig.state.messages[0].position, rest.q, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(rig.node.u, u1, rtol=0, atol=1e-12)
+
+
+def test_posture_matches_reordered_joint_states_by_name(ros, arm):
+    rig = _PostureRig(ros, arm)
+    rest = arm.rest_state()
+    rig.tick(0, rest, names=('wrist', 'shoulder', 'elbow'))
+    assert rig.state.wait(1, 5.0)
+    np.testing.assert_allclose(rig.state.messages[0].position, rest.q, rtol=0, atol=1e-12)
+    assert sum(rig.node.rejected.values()) == 0
+
+
+def test_posture_rejects_wrong_length_joint_states(ros, arm):
+    rig = _PostureRig(ros, arm)
+    rig.js.publish(_js(('shoulder', 'elbow'), 0, [0.1, 0.2], [0.0, 0.0]))
+    assert ros.wait_for(lambda: rig.node.rejected['joint_states'] == 1, 5.0)
+    time.sleep(0.05)
+    assert len(rig.torque) == 0
+
+
+@pytest.mark.parametrize('bad, reason', [
+    (_point(math.nan, 0.2), 'not finite'),
+    (_point(0.4, math.inf), 'not finite'),
+    (_point(1.5, 0.0), 'outside the reachable workspace'),
+    (_point(0.45, 0.2, frame='world'), "frame 'world' unknown"),
+])
+def test_bad_goal_is_rejected_counted_and_the_last_valid_goal_kept(ros, arm, bad, reason):
+    rig = _PostureRig(ros, arm, max_goal_rate=1000.0)
+    rig.goal.publish(_point(*GOAL))
+    assert ros.wait_for(lambda: rig.node._next_goal is not None, 5.0)
+    rig.goal.publish(bad)
+    assert ros.wait_for(lambda: rig.node.rejected['goal'] == 1, 5.0)
+    assert reason in rig.node._last_reject
+    np.testing.assert_array_equal(rig.node._next_goal, GOAL)
+    rig.tick(0, arm.rest_state())
+    assert rig.torque.wait(1, 5.0), 'the node stopped working after a bad goal'
+    np.testing.assert_array_equal(rig.node.goal, GOAL)
+
+
+def test_goal_flood_at_1khz_is_rate_limited_and_the_node_keeps_working(ros, arm):
+    rig = _PostureRig(ros, arm)        # max_goal_rate 10 Hz (config/nodes.yaml)
+    first = np.array([0.45, 0.20])
+    rig.goal.publish(_point(*first))
+    assert ros.wait_for(lambda: rig.node._next_goal is not None, 5.0)
+    for i in range(200):               # 0.2 s at 1 kHz of different, valid goals
+        rig.goal.publish(_point(0.40 + 0.0002 * i, 0.10))
+        time.sleep(0.001)
+    assert ros.wait_for(lambda: rig.node.rejected['goal'] >= 100, 5.0)
+    accepted = rig.node.accepted_goals
+    assert 1 <= accepted <= 4, f'{accepted} goals accepted in 0.2 s at max_goal_rate 10 Hz'
+    rig.tick(0, arm.rest_state())
+    assert rig.torque.wait(1, 5.0)
+    assert 'more than 10 goals/s' in rig.node._last_reject
+
+
+def test_lockstep_posture_waits_for_a_goal_then_for_the_previous_command(ros, arm):
+    rig = _PostureRig(ros, arm, mode='lockstep', input_timeout=10.0)
+    cmd = ros.publisher(JointState, 'motor_command', SIGNAL_QOS)
+    rest = arm.rest_state()
+    rig.tick(0, rest)
+    time.sleep(0.1)
+    assert len(rig.torque) == 0, 'lockstep computed before any goal'
+    rig.goal.publish(_point(*GOAL))
+    assert rig.torque.wait(1, 5.0)
+    rig.tick(5_000_000, rest)          # tick 1 needs the motor command stamped t_0
+    time.sleep(0.1)
+    assert len(rig.torque) == 1
+    assert ros.wait_for(lambda: cmd.get_subscription_count() > 0, 5.0)
+    cmd.publish(_js(arm.muscle_names, 0, np.full(8, 0.2)))
+    assert rig.torque.wait(2, 5.0)
+    assert stamp_ns(rig.torque.messages[1].header.stamp) == 5_000_000
+
+
+def test_motoneuron_outputs_y_of_the_tick_matched_by_name(ros, arm):
+    node = ros.add(MotoneuronNetwork(arm, context=ros.context))
+    js = ros.publisher(JointState, 'joint_states', SIGNAL_QOS)
+    torque = ros.publisher(JointState, 'torque_command', SIGNAL_QOS)
+    cmd = ros.probe(JointState, 'motor_command', SIGNAL_QOS)
+    state = ros.probe(JointState, 'motoneuron_state', SIGNAL_QOS)
+    ros.start()
+    assert ros.wait_for(lambda: js.get_subscription_count() and torque.get_subscription_count(),
+                        5.0)
+    t = np.array([1.0, -2.0, 0.5])
+    n = np.array([4.0, 3.0, -1.0])
+    rest = arm.rest_state()
+    js.publish(_js(arm.joint_names, 0, rest.q, t))
+    names = ('elbow', 'wrist', 'shoulder')
+    torque.publish(_js(names, 0, None, n[[1, 2, 0]]))
+    assert cmd.wait(1, 5.0) and state.wait(1, 5.0)
+    v1 = arm.motoneuron_step(np.zeros(8), n, arm.feedback_torque(t, np.zeros(8)), arm.dt)
+    msg = cmd.messages[0]
+    assert stamp_ns(msg.header.stamp) == 0 and list(msg.name) == list(arm.muscle_names)
+    np.testing.assert_allclose(msg.position, arm.motor_command(v1), rtol=0, atol=1e-12)
+    np.testing.assert_allclose(state.messages[0].position, 0.0)
+    torque.publish(_js(('shoulder', 'elbow'), 5_000_000, None, [1.0, 2.0]))
+    assert ros.wait_for(lambda: node.rejected['torque_command'] == 1, 5.0)
+    assert len(cmd) == 1

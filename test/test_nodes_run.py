@@ -1,0 +1,173 @@
+# Copyright 2026 The neuroarm_ros authors
+# SPDX-License-Identifier: Apache-2.0
+"""``neuroarm run``: the graph as processes; arguments, clean stops, dying children."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+import signal
+import subprocess
+import sys
+import time
+import uuid
+
+import numpy as np
+import pytest
+from rclpy.qos import QoSProfile
+from sensor_msgs.msg import JointState
+
+from neuroarm_ros.model import load_arm
+from neuroarm_ros.model.pipeline import simulate_pipeline
+from neuroarm_ros.nodes.simtime import stamp_ns
+from neuroarm_ros.testing import wait_for
+
+pytest_plugins = ['neuroarm_ros.testing']
+
+ROOT = Path(__file__).resolve().parents[1]
+GOAL = (0.45, 0.20)
+pytestmark = pytest.mark.slow
+
+
+def _env(tag: str) -> dict:
+    env = dict(os.environ)
+    env['NEUROARM_TEST_TAG'] = tag
+    env['PYTHONPATH'] = str(ROOT) + os.pathsep + env.get('PYTHONPATH', '')
+    return env
+
+
+def _run(*args: str, tag: str = '') -> subprocess.Popen:
+    return subprocess.Popen(
+        [sys.executable, '-m', 'neuroarm_ros.cli.main', 'run', *args], cwd=ROOT,
+        env=_env(tag or uuid.uuid4().hex), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+        text=True)
+
+
+def _tagged(tag: str) -> dict[int, str]:
+    """Map pid -> command line of the live processes with ``tag`` in their environment."""
+    found = {}
+    for entry in Path('/proc').iterdir():
+        if not entry.name.isdigit():
+            continue
+        try:
+            if f'NEUROARM_TEST_TAG={tag}'.encode() in (entry / 'environ').read_bytes():
+                cmd = (entry / 'cmdline').read_bytes().replace(b'\0', b' ').decode()
+                if (entry / 'stat').read_text().split()[2] != 'Z':
+                    found[int(entry.name)] = cmd
+        except OSError:
+            continue
+    return found
+
+
+@pytest.mark.parametrize('args, message', [
+    (['--goal', '2.0', '2.0'], 'outside the reachable workspace'),
+    (['--duration', '-1'], 'must be > 0'),
+    (['--mode', 'fast'], 'invalid choice'),
+    (['--namespace', '9bad'], 'not a ROS namespace'),
+    (['--goals', '/nonexistent.yaml'], 'no such file'),
+])
+def test_bad_arguments_exit_2_with_an_error_line(ros_domain_id, args, message):
+    proc = _run(*args)
+    out, err = proc.communicate(timeout=60)
+    assert proc.returncode == 2
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and 'error:' in lines[0] and message in lines[0], err
+    assert 'Traceback' not in err
+
+
+def test_lockstep_processes_equal_the_pipeline(ros, arm_model, tmp_path):
+    """Four node processes in lockstep: every tick equals simulate_pipeline to 1e-9."""
+    duration = 2.0
+    js = ros.probe(JointState, 'joint_states', QoSProfile(depth=1000))   # lose nothing
+    ros.start()
+    params = tmp_path / 'params.yaml'      # the plant waits for this test's probe too
+    params.write_text('plant:\n  ros__parameters:\n    start_subscribers: 3\n')
+    started = time.monotonic()
+    proc = _run('--mode', 'lockstep', '--goal', *map(str, GOAL), '--duration', str(duration),
+                '--no-record', '--params', str(params))
+    out, err = proc.communicate(timeout=90)
+    assert proc.returncode == 0, err
+    wall = time.monotonic() - started
+    ref = simulate_pipeline(arm_model, np.array(GOAL), duration)
+    got = {stamp_ns(m.header.stamp): np.array(m.position) for m in js.messages}
+    steps = int(round(duration / arm_model.dt))
+    ticks = [k for k in range(steps + 1) if k * 5_000_000 in got]
+    assert len(ticks) == steps + 1, f'saw {len(ticks)} of {steps + 1} ticks'
+    assert ticks[-1] == steps, 'the run stopped before --duration'
+    q = np.array([got[k * 5_000_000] for k in ticks])
+    np.testing.assert_allclose(q, ref.q[ticks], rtol=0, atol=1e-9)
+    # against the fully coupled reference: the effect of the one-tick-per-hop loop delay
+    from neuroarm_ros.model.reference import simulate
+    coupled = simulate(arm_model, np.array(GOAL), duration)
+    gap = np.hypot(*(arm_model.skeleton.hand(q) - coupled.hand).T)
+    assert gap[-1] < 0.005 and np.sqrt(np.mean(gap ** 2)) < 0.01
+    print(f'graph vs reference: final {gap[-1] * 1e3:.3f} mm, '
+          f'path RMS {np.sqrt(np.mean(gap ** 2)) * 1e3:.2f} mm')
+    print(f'lockstep {duration} s in {wall:.1f} s wall (incl. start-up)')
+
+
+@pytest.fixture(scope='module')
+def arm_model():
+    return load_arm()
+
+
+def test_sigterm_stops_every_child_within_2_s(ros_domain_id):
+    tag = uuid.uuid4().hex
+    proc = _run('--no-record', tag=tag)
+    assert wait_for(lambda: len(_tagged(tag)) >= 6, timeout=30.0), _tagged(tag)
+    time.sleep(2.0)                          # running: nodes up and ticking
+    assert proc.poll() is None
+    children = _tagged(tag)
+    proc.send_signal(signal.SIGTERM)
+    started = time.monotonic()
+    proc.communicate(timeout=10)
+    assert time.monotonic() - started < 2.0 + 0.5
+    assert proc.returncode == 128 + signal.SIGTERM
+    assert wait_for(lambda: not _tagged(tag), timeout=1.0), f'orphans: {_tagged(tag)}'
+    assert any('neuroarm_ros.nodes.plant' in cmd for cmd in children.values())
+
+
+def test_a_dying_child_is_reported_and_the_run_exits_1(ros_domain_id):
+    tag = uuid.uuid4().hex
+    proc = _run('--no-record', tag=tag)
+    assert wait_for(lambda: any('motoneuron_network' in c for c in _tagged(tag).values()),
+                    timeout=30.0)
+    time.sleep(1.5)
+    victim = next(pid for pid, c in _tagged(tag).items() if 'motoneuron_network' in c)
+    os.kill(victim, signal.SIGKILL)
+    out, err = proc.communicate(timeout=10)
+    assert proc.returncode == 1
+    assert 'motoneuron_network exited with status -9' in out + err
+    assert wait_for(lambda: not _tagged(tag), timeout=2.0), f'orphans: {_tagged(tag)}'
+
+
+def test_in_process_lockstep_run_in_a_namespace(ros, tmp_path):
+    inside = ros.probe(JointState, '/arm2/joint_states', QoSProfile(depth=1000))
+    outside = ros.probe(JointState, '/joint_states', QoSProfile(depth=1000))
+    ros.start()
+    params = tmp_path / 'params.yaml'      # the plant waits for the probe in /arm2
+    params.write_text('plant:\n  ros__parameters:\n    start_subscribers: 3\n')
+    proc = _run('--in-process', '--mode', 'lockstep', '--goal', *map(str, GOAL),
+                '--duration', '0.5', '--no-record', '--namespace', 'arm2', '--params',
+                str(params))
+    out, err = proc.communicate(timeout=60)
+    assert proc.returncode == 0, err
+    ok = inside.wait(101, timeout=5.0)
+    seen = sorted({stamp_ns(m.header.stamp) for m in inside.messages})
+    assert ok, f'first ticks seen: {seen[:5]}'
+    assert max(stamp_ns(m.header.stamp) for m in inside.messages) == 500_000_000
+    assert len(outside) == 0
+
+
+def test_realtime_processes_reach_the_goal(ros_domain_id, arm_model):
+    """The default realtime graph as processes reaches a goal the model can reach."""
+    goal = np.array(GOAL)
+    ref = simulate_pipeline(arm_model, goal, 4.0)
+    error = np.hypot(*(ref.hand - goal).T)
+    if not np.any(error[-60:] < 0.01):
+        pytest.skip(f'the model itself does not reach {GOAL} in 4 s '
+                    f'(pipeline error {error[-1] * 1e3:.0f} mm)')
+    proc = _run('--goal', *map(str, GOAL), '--no-record', '--log-level', 'info')
+    out, err = proc.communicate(timeout=60)
+    assert proc.returncode == 0, err
+    assert 'reach 1/1 (0.450, 0.200) m: reached' in out, out
