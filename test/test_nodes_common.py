@@ -23,7 +23,6 @@ from neuroarm_ros.nodes.plant import Plant
 from neuroarm_ros.nodes.posture_network import PostureNetwork
 from neuroarm_ros.nodes.simtime import dt_ns, set_stamp, stamp_ns, to_time
 
-pytest_plugins = ['neuroarm_ros.testing']
 
 NAMES = ('shoulder', 'elbow', 'wrist')
 NODE_CLASSES = (Plant, PostureNetwork, MotoneuronNetwork, GoalPublisher)

@@ -15,7 +15,6 @@ from neuroarm_ros.nodes.goal_publisher import GoalPublisher
 from neuroarm_ros.nodes.qos import GOAL_QOS, SIGNAL_QOS
 from neuroarm_ros.nodes.simtime import set_stamp
 
-pytest_plugins = ['neuroarm_ros.testing']
 
 DT = 5_000_000
 

@@ -25,7 +25,6 @@ from neuroarm_ros.nodes.qos import SIGNAL_QOS
 from neuroarm_ros.nodes.simtime import stamp_ns
 from neuroarm_ros.testing import RosHarness
 
-pytest_plugins = ['neuroarm_ros.testing']
 
 GOAL = (0.45, 0.20)
 DURATION = 0.5     # s of simulation for the lockstep comparisons

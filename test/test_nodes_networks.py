@@ -19,7 +19,6 @@ from neuroarm_ros.nodes.posture_network import PostureNetwork
 from neuroarm_ros.nodes.qos import GOAL_QOS, SIGNAL_QOS
 from neuroarm_ros.nodes.simtime import set_stamp, stamp_ns
 
-pytest_plugins = ['neuroarm_ros.testing']
 
 GOAL = np.array([0.45, 0.20])
 

@@ -23,7 +23,6 @@ from neuroarm_ros.nodes.plant import Plant
 from neuroarm_ros.nodes.qos import CLOCK_QOS, SIGNAL_QOS
 from neuroarm_ros.nodes.simtime import set_stamp, stamp_ns
 
-pytest_plugins = ['neuroarm_ros.testing']
 
 DT = 5_000_000
 

@@ -22,7 +22,6 @@ from neuroarm_ros.model.pipeline import simulate_pipeline
 from neuroarm_ros.nodes.simtime import stamp_ns
 from neuroarm_ros.testing import wait_for
 
-pytest_plugins = ['neuroarm_ros.testing']
 
 ROOT = Path(__file__).resolve().parents[1]
 GOAL = (0.45, 0.20)

@@ -3,8 +3,10 @@
 """Quality-of-service profiles of the neuroarm topics, one place for all nodes.
 
 * Signals of the loop (joint_states, hand, muscle_states, posture_state, torque_command,
-  motor_command, motoneuron_state): reliable, volatile, keep last 10. Reliable because
-  lockstep waits for every command; a depth of 10 covers 50 ms of 200 Hz bursts.
+  motor_command, motoneuron_state): reliable, volatile, keep last 100. Reliable because
+  lockstep waits for every command; a reliable writer drops what its history cannot hold
+  before a reader acknowledges it, and 100 samples (0.5 s at 200 Hz, 50 ms of a lockstep
+  burst) keep a recorder loss-free through scheduling stalls on a loaded machine.
 * ``goal``: reliable, transient local, depth 1, so a late subscriber gets the current goal.
 * ``clock``: best effort, keep last 1, as rclpy's TimeSource and rclcpp's ClockQoS expect.
 * ``arm_markers`` and ``diagnostics``: reliable, keep last 1 / 10.
@@ -17,7 +19,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 __all__ = ['CLOCK_QOS', 'DIAGNOSTICS_QOS', 'GOAL_QOS', 'MARKER_QOS', 'SIGNAL_QOS']
 
 #: The loop's signals: every tick matters (lockstep waits for each command).
-SIGNAL_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
+SIGNAL_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
                         reliability=ReliabilityPolicy.RELIABLE,
                         durability=DurabilityPolicy.VOLATILE)
 
