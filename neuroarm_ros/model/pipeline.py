@@ -3,7 +3,7 @@
 """The one-tick-per-hop pipeline: what the node graph computes in lockstep, in one process.
 
 Each part advances by one RK4 step per tick with the other parts' signals held at
-the values of the latest message it has (docs/dev/MODEL_API.md, docs/MODEL.md
+the values of the latest message it has (docs/MODEL.md
 "Loop delay"). Tick k, time t_k = k dt:
 
 1. posture:    u_{k+1} = posture_step(u_k, q_k, hand_k, T_fb, goal, t_k - t_set, w),
