@@ -121,7 +121,7 @@ def test_bad_goal_is_rejected_counted_and_the_last_valid_goal_kept(ros, arm, bad
     assert ros.wait_for(lambda: rig.node._next_goal is not None, 5.0)
     rig.goal.publish(bad)
     assert ros.wait_for(lambda: rig.node.rejected['goal'] == 1, 5.0)
-    assert reason in rig.node._last_reject
+    assert reason in rig.node.inputs.last_reject
     np.testing.assert_array_equal(rig.node._next_goal, GOAL)
     rig.tick(0, arm.rest_state())
     assert rig.torque.wait(1, 5.0), 'the node stopped working after a bad goal'
@@ -141,7 +141,7 @@ def test_goal_flood_at_1khz_is_rate_limited_and_the_node_keeps_working(ros, arm)
     assert 1 <= accepted <= 4, f'{accepted} goals accepted in 0.2 s at max_goal_rate 10 Hz'
     rig.tick(0, arm.rest_state())
     assert rig.torque.wait(1, 5.0)
-    assert 'more than 10 goals/s' in rig.node._last_reject
+    assert 'more than 10 goals/s' in rig.node.inputs.last_reject
 
 
 def test_lockstep_posture_waits_for_a_goal_then_for_the_previous_command(ros, arm):

@@ -7,7 +7,8 @@ from __future__ import annotations
 import argparse
 import math
 
-__all__ = ['finite_float', 'nonnegative_float', 'positive_float', 'positive_int']
+__all__ = ['finite_float', 'nonnegative_float', 'nonnegative_int', 'positive_float',
+           'positive_int']
 
 
 def finite_float(text: str) -> float:
@@ -37,12 +38,24 @@ def nonnegative_float(text: str) -> float:
     return value
 
 
-def positive_int(text: str) -> int:
-    """A whole number > 0."""
+def _whole(text: str) -> int:
     try:
-        value = int(text)
+        return int(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f'{text!r} is not a whole number') from None
+
+
+def positive_int(text: str) -> int:
+    """A whole number > 0."""
+    value = _whole(text)
     if value <= 0:
         raise argparse.ArgumentTypeError(f'{text!r} must be > 0')
+    return value
+
+
+def nonnegative_int(text: str) -> int:
+    """A whole number >= 0."""
+    value = _whole(text)
+    if value < 0:
+        raise argparse.ArgumentTypeError(f'{text!r} must be >= 0')
     return value

@@ -17,11 +17,12 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import os
 import signal
 import sys
 import time
+
+from neuroarm_ros.cli.args import finite_float, nonnegative_int, positive_float, positive_int
 
 __all__ = ['HELP', 'add_arguments', 'run']
 
@@ -41,45 +42,6 @@ class _Terminated(Exception):
 
 
 # --- argparse types -------------------------------------------------------------------------
-
-def _positive_float(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f'not a number: {text!r}') from None
-    if not math.isfinite(value) or value <= 0.0:
-        raise argparse.ArgumentTypeError(f'must be a positive number, got {text!r}')
-    return value
-
-
-def _finite_float(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f'not a number: {text!r}') from None
-    if not math.isfinite(value):
-        raise argparse.ArgumentTypeError(f'must be finite, got {text!r}')
-    return value
-
-
-def _positive_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f'not an integer: {text!r}') from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f'must be >= 1, got {text!r}')
-    return value
-
-
-def _non_negative_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f'not an integer: {text!r}') from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f'must be >= 0, got {text!r}')
-    return value
 
 
 def _domain_id(text: str) -> int:
@@ -131,7 +93,7 @@ def _add_common(parser: argparse.ArgumentParser, default) -> None:
                        '(topics: list only topics under NS)')
     group.add_argument('--domain', type=_domain_id, default=default(None), metavar='ID',
                        help='ROS domain id (default: $ROS_DOMAIN_ID or 0)')
-    group.add_argument('--timeout', type=_positive_float, default=default(None), metavar='S',
+    group.add_argument('--timeout', type=positive_float, default=default(None), metavar='S',
                        help='give up after S seconds: a one-line error and exit status 1 '
                        'if what was asked for did not happen')
 
@@ -140,7 +102,7 @@ def _add_qos(parser: argparse.ArgumentParser) -> None:
     group = parser.add_argument_group('QoS (default: matched to the publishers)')
     group.add_argument('--qos-reliability', choices=('reliable', 'best_effort'))
     group.add_argument('--qos-durability', choices=('volatile', 'transient_local'))
-    group.add_argument('--qos-depth', type=_positive_int, default=10, metavar='N')
+    group.add_argument('--qos-depth', type=positive_int, default=10, metavar='N')
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -161,7 +123,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     p.add_argument('-a', '--all', action='store_true', dest='include_hidden',
                    help='include hidden topics')
     p.add_argument('--json', action='store_true', help='print one JSON object')
-    p.add_argument('--spin-time', type=_positive_float, metavar='S',
+    p.add_argument('--spin-time', type=positive_float, metavar='S',
                    help=f'wait S seconds for discovery (default {TOPICS_WAIT_S:g}: '
                    'participants that miss our first announcement answer within 3 s)')
     _add_common(p, suppress)
@@ -173,10 +135,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     p.add_argument('msg_type', nargs='?', type=_message_type, metavar='TYPE',
                    help='message type (pkg/msg/Type); default: from the graph')
     p.add_argument('--once', action='store_true', help='print one message and exit')
-    p.add_argument('--count', type=_positive_int, metavar='N',
+    p.add_argument('--count', type=positive_int, metavar='N',
                    help='print N messages and exit')
     p.add_argument('--field', metavar='PATH', help='print only this field, e.g. point.x')
-    p.add_argument('--truncate-length', type=_non_negative_int, default=128, metavar='N',
+    p.add_argument('--truncate-length', type=nonnegative_int, default=128, metavar='N',
                    help='cut sequences and strings after N items (0: never; default 128)')
     p.add_argument('--flow-style', action='store_true', help='print sequences inline')
     _add_qos(p)
@@ -189,9 +151,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     p.add_argument('topic', metavar='TOPIC')
     p.add_argument('msg_type', nargs='?', type=_message_type, metavar='TYPE',
                    help='message type (pkg/msg/Type); default: from the graph')
-    p.add_argument('--window', '-w', type=_positive_int, default=10000, metavar='N',
+    p.add_argument('--window', '-w', type=positive_int, default=10000, metavar='N',
                    help='statistics over the last N periods (default 10000)')
-    p.add_argument('--count', type=_positive_int, metavar='N',
+    p.add_argument('--count', type=positive_int, metavar='N',
                    help='exit after N messages, printing the final statistics')
     _add_qos(p)
     _add_common(p, suppress)
@@ -200,8 +162,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                        description='Publish one goal point on the goal topic with the '
                        'QoS the arm expects (reliable, transient local, depth 1), wait '
                        'until a subscriber has it, and exit.')
-    p.add_argument('x', type=_finite_float, metavar='X', help='forward, metres')
-    p.add_argument('z', type=_finite_float, metavar='Z', help='up, metres')
+    p.add_argument('x', type=finite_float, metavar='X', help='forward, metres')
+    p.add_argument('z', type=finite_float, metavar='Z', help='up, metres')
     p.add_argument('--frame', type=_frame_id, default='shoulder',
                    help='frame id of the point (default shoulder)')
     p.add_argument('--topic', default='goal', help='topic name (default goal, relative)')

@@ -21,7 +21,6 @@ from __future__ import annotations
 import argparse
 import collections
 import importlib.util
-import math
 import os
 from pathlib import Path
 import signal
@@ -31,7 +30,7 @@ import threading
 import time
 from typing import NamedTuple, TextIO
 
-from neuroarm_ros.cli.args import positive_float
+from neuroarm_ros.cli.args import finite_float, positive_float
 
 __all__ = ['HELP', 'NODES', 'RunPlan', 'add_arguments', 'node_arguments', 'plan_from_args',
            'run']
@@ -99,16 +98,6 @@ def _existing_file(text: str) -> str:
     return str(Path(text).resolve())
 
 
-def _coordinate(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f'{text!r} is not a number') from None
-    if not math.isfinite(value):
-        raise argparse.ArgumentTypeError(f'{text!r} is not finite')
-    return value
-
-
 def _one_line_error(parser: argparse.ArgumentParser):
     """``parser.error`` printing one line (no usage block) and exiting with status 2."""
     def error(message: str):
@@ -125,7 +114,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--mode', choices=('realtime', 'lockstep'), default='realtime',
                         help='timing mode (default: realtime, 200 Hz)')
     goals = parser.add_mutually_exclusive_group()
-    goals.add_argument('--goal', nargs=2, type=_coordinate, metavar=('X', 'Z'),
+    goals.add_argument('--goal', nargs=2, type=finite_float, metavar=('X', 'Z'),
                        help='one goal, metres in frame shoulder (x forward, z up)')
     goals.add_argument('--goals', type=_existing_file, metavar='FILE',
                        help='goal sequence YAML (default: config/goals.yaml)')

@@ -17,9 +17,9 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 import numpy as np
 
 from neuroarm_ros.nodes.qos import DIAGNOSTICS_QOS
-from neuroarm_ros.nodes.simtime import set_stamp
+from neuroarm_ros.nodes.simtime import set_stamp, wall_ns
 
-__all__ = ['Diagnostics', 'ERROR', 'OK', 'RingStats', 'WARN', 'parse_status']
+__all__ = ['Diagnostics', 'ERROR', 'InputCounters', 'OK', 'RingStats', 'WARN', 'parse_status']
 
 OK = DiagnosticStatus.OK
 WARN = DiagnosticStatus.WARN
@@ -58,6 +58,57 @@ class RingStats:
         if values.size == 0:
             return [float('nan')] * len(qs)
         return [float(v) for v in np.percentile(values, qs)]
+
+
+class InputCounters:
+    """Ticks processed and inputs refused by a network node, for its diagnostics.
+
+    ``rejected`` maps each input topic to how many of its messages were refused;
+    ``last_reject`` is the latest reason. The rate is counted over the wall-time window
+    since the last periodic status.
+    """
+
+    def __init__(self, topics: tuple[str, ...]):
+        """Start counting for the given input topics."""
+        self.rejected = dict.fromkeys(topics, 0)
+        self.last_reject = ''
+        self.processed = 0
+        self._window_processed = 0
+        self._window_rejected = 0
+        self._window_wall = wall_ns()
+
+    def tick(self) -> None:
+        """Count one processed tick."""
+        self.processed += 1
+        self._window_processed += 1
+
+    def reject(self, topic: str, reason: str) -> None:
+        """Count one refused message of ``topic``."""
+        self.rejected[topic] += 1
+        self.last_reject = reason
+
+    def status(self, periodic: bool) -> tuple[bytes, str, dict[str, Any]]:
+        """Level, message and the counting values; WARN while inputs are being refused.
+
+        Args:
+            periodic: the once-a-second status, which closes the counting window.
+        """
+        now = wall_ns()
+        span = max(now - self._window_wall, 1) * 1e-9
+        values: dict[str, Any] = {'rate_hz': self._window_processed / span,
+                                  'ticks': self.processed}
+        values.update({f'rejected_{k}': v for k, v in self.rejected.items()})
+        if self.last_reject:
+            values['last_rejected'] = self.last_reject
+        level, message = OK, 'running'
+        rejected = sum(self.rejected.values())
+        if rejected > self._window_rejected:
+            level, message = WARN, f'rejected inputs: {self.last_reject}'
+        if periodic:
+            self._window_processed = 0
+            self._window_wall = now
+            self._window_rejected = rejected
+        return level, message, values
 
 
 def _fmt(value: Any) -> str:

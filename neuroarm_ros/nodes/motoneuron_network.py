@@ -24,9 +24,9 @@ from sensor_msgs.msg import JointState
 
 from neuroarm_ros.nodes.common import ArmNode, run_node
 from neuroarm_ros.nodes.convert import JointStateReader, JointStateWriter, MessageRejected
-from neuroarm_ros.nodes.diagnostics import OK, WARN
+from neuroarm_ros.nodes.diagnostics import InputCounters
 from neuroarm_ros.nodes.qos import SIGNAL_QOS
-from neuroarm_ros.nodes.simtime import stamp_ns, wall_ns
+from neuroarm_ros.nodes.simtime import stamp_ns
 
 __all__ = ['MotoneuronNetwork', 'main']
 
@@ -52,13 +52,9 @@ class MotoneuronNetwork(ArmNode):
         self._pub_state = self.create_publisher(JointState, 'motoneuron_state', SIGNAL_QOS)
         self.create_subscription(JointState, 'joint_states', self._on_joint_states, SIGNAL_QOS)
         self.create_subscription(JointState, 'torque_command', self._on_torque, SIGNAL_QOS)
-        self.rejected = {'joint_states': 0, 'torque_command': 0}
-        self._last_reject = ''
-        self.processed = 0
+        self.inputs = InputCounters(('joint_states', 'torque_command'))
+        self.rejected = self.inputs.rejected
         self.resets = 0
-        self._diag_processed = 0
-        self._diag_rejected = 0
-        self._diag_wall = wall_ns()
         self._latest_js = -1
         self._restart()
 
@@ -73,8 +69,7 @@ class MotoneuronNetwork(ArmNode):
         self.t_ns = 0
 
     def _reject(self, topic: str, reason: str) -> None:
-        self.rejected[topic] += 1
-        self._last_reject = reason
+        self.inputs.reject(topic, reason)
         self.get_logger().warning(f'rejected: {reason}', throttle_duration_sec=1.0)
 
     def _on_joint_states(self, msg: JointState) -> None:
@@ -123,8 +118,7 @@ class MotoneuronNetwork(ArmNode):
         self.v, self.y = v1, y1
         self._done_ns = ns
         self.t_ns = ns
-        self.processed += 1
-        self._diag_processed += 1
+        self.inputs.tick()
         for buf in (self._torques, self._commands):
             for key in [k for k in buf if k <= ns]:
                 del buf[key]
@@ -134,23 +128,10 @@ class MotoneuronNetwork(ArmNode):
 
     def publish_diagnostics(self, periodic: bool = False) -> None:
         """Publish rate and counts of rejected inputs."""
-        now = wall_ns()
-        span = max(now - self._diag_wall, 1) * 1e-9
-        values = {'mode': self.p['mode'], 'sim_time_s': self.t_ns * 1e-9,
-                  'rate_hz': self._diag_processed / span, 'ticks': self.processed,
-                  'resets': self.resets}
-        values.update({f'rejected_{k}': v for k, v in self.rejected.items()})
-        if self._last_reject:
-            values['last_rejected'] = self._last_reject
-        level, message = OK, 'running'
-        rejected = sum(self.rejected.values())
-        if rejected > self._diag_rejected:       # WARN while inputs are being refused
-            level, message = WARN, f'rejected inputs: {self._last_reject}'
-        self.diagnostics.publish(self.t_ns, level, message, values)
-        if periodic:
-            self._diag_processed = 0
-            self._diag_wall = now
-            self._diag_rejected = rejected
+        level, message, values = self.inputs.status(periodic)
+        self.diagnostics.publish(self.t_ns, level, message, {
+            'mode': self.p['mode'], 'sim_time_s': self.t_ns * 1e-9, 'resets': self.resets,
+            **values})
 
 
 def main(args: list[str] | None = None) -> int:

@@ -33,7 +33,7 @@ from sensor_msgs.msg import JointState
 from neuroarm_ros.nodes.common import ArmNode, run_node, STEADY
 from neuroarm_ros.nodes.convert import (
     goal_from_msg, JointStateReader, JointStateWriter, MessageRejected, point_from_msg)
-from neuroarm_ros.nodes.diagnostics import OK, WARN
+from neuroarm_ros.nodes.diagnostics import InputCounters
 from neuroarm_ros.nodes.params import ParamSpec
 from neuroarm_ros.nodes.qos import GOAL_QOS, SIGNAL_QOS
 from neuroarm_ros.nodes.simtime import stamp_ns, wall_ns
@@ -76,15 +76,11 @@ class PostureNetwork(ArmNode):
         self._next_goal: np.ndarray | None = None
         self._goal_wall = 0
         self.accepted_goals = 0
-        self.rejected = {'joint_states': 0, 'hand': 0, 'motor_command': 0, 'goal': 0}
-        self._last_reject = ''
-        self.processed = 0
+        self.inputs = InputCounters(('joint_states', 'hand', 'motor_command', 'goal'))
+        self.rejected = self.inputs.rejected
         self.skipped = 0
         self.waited_out = 0
         self.resets = 0
-        self._diag_processed = 0
-        self._diag_rejected = 0
-        self._diag_wall = wall_ns()
         self._restart()
         self._latest_js = -1
 
@@ -104,8 +100,7 @@ class PostureNetwork(ArmNode):
 
     # --- inputs -----------------------------------------------------------------------------
     def _reject(self, topic: str, reason: str) -> None:
-        self.rejected[topic] += 1
-        self._last_reject = reason
+        self.inputs.reject(topic, reason)
         self.get_logger().warning(f'rejected: {reason}', throttle_duration_sec=1.0)
 
     def _on_joint_states(self, msg: JointState) -> None:
@@ -213,8 +208,7 @@ class PostureNetwork(ArmNode):
             self.skipped += (ns - self._done_ns) // self.dt_ns - 1
         self._done_ns = ns
         self.t_ns = ns
-        self.processed += 1
-        self._diag_processed += 1
+        self.inputs.tick()
         self._prune(ns)
 
     def _resend(self) -> None:
@@ -247,28 +241,14 @@ class PostureNetwork(ArmNode):
     # --- diagnostics ------------------------------------------------------------------------
     def publish_diagnostics(self, periodic: bool = False) -> None:
         """Publish rate, counts of rejected inputs, the goal in force."""
-        now = wall_ns()
-        span = max(now - self._diag_wall, 1) * 1e-9
-        values = {'mode': self.p['mode'], 'sim_time_s': self.t_ns * 1e-9,
-                  'rate_hz': self._diag_processed / span, 'ticks': self.processed,
-                  'skipped_ticks': self.skipped, 'waited_out': self.waited_out,
-                  'resets': self.resets}
-        values.update({f'rejected_{k}': v for k, v in self.rejected.items()})
-        values['accepted_goals'] = self.accepted_goals
+        level, message, values = self.inputs.status(periodic)
+        values.update({'mode': self.p['mode'], 'sim_time_s': self.t_ns * 1e-9,
+                       'skipped_ticks': self.skipped, 'waited_out': self.waited_out,
+                       'resets': self.resets, 'accepted_goals': self.accepted_goals})
         if self.goal is not None:
             values.update(goal_x_m=float(self.goal[0]), goal_z_m=float(self.goal[1]),
                           w=float(self.w))
-        if self._last_reject:
-            values['last_rejected'] = self._last_reject
-        level, message = OK, 'running'
-        rejected = sum(self.rejected.values())
-        if rejected > self._diag_rejected:       # WARN while inputs are being refused
-            level, message = WARN, f'rejected inputs: {self._last_reject}'
         self.diagnostics.publish(self.t_ns, level, message, values)
-        if periodic:
-            self._diag_processed = 0
-            self._diag_wall = now
-            self._diag_rejected = rejected
 
 
 def main(args: list[str] | None = None) -> int:
