@@ -78,12 +78,16 @@ def test_settled_hand_moves_on_then_timeout_ends_the_sequence(ros, rig):
 
 def test_plant_reset_restarts_the_sequence(ros, rig):
     node, goals, hand = rig
+    # Each goal must have reached the probe before the next is published: the goal topic
+    # keeps only the newest goal (depth 1), so goals published back to back can merge.
+    assert goals.wait(1, 5.0)
     ns = 0
     for _ in range(30):
         hand.publish(_hand(0.45, 0.20, ns))
         ns += DT
         time.sleep(0.001)
     assert ros.wait_for(lambda: node.index == 1, 5.0)
+    assert goals.wait(2, 5.0)
     hand.publish(_hand(0.20, -0.70, 0))     # time jumped back: the plant was reset
     assert ros.wait_for(lambda: node.index == 0, 5.0)
     assert goals.wait(3, 5.0)

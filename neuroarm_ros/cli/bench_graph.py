@@ -21,6 +21,7 @@ import json
 import os
 from pathlib import Path
 import sys
+import tempfile
 import threading
 import time
 
@@ -47,6 +48,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         default=os.environ.get('NEUROARM_EXECUTOR', 'events'),
                         help='executor of the node processes (default: events, rclpy '
                              'EventsExecutor; single: SingleThreadedExecutor)')
+    parser.add_argument('--record', action='store_true',
+                        help='run the bag recorder too (into a temporary bag), to measure '
+                             'what recording costs the loop')
     parser.add_argument('--skip-realtime', action='store_true', help=argparse.SUPPRESS)
 
 
@@ -61,19 +65,21 @@ def _cpu_seconds(pid: int) -> float:
 class _Graph:
     """The node processes plus a local node following the plant's diagnostics."""
 
-    def __init__(self, mode: str, executor: str, duration: float | None, log):
+    def __init__(self, mode: str, executor: str, duration: float | None, log,
+                 bag: str | None = None):
         from rclpy.node import Node
 
         from neuroarm_ros.cli import run as runmod
         from neuroarm_ros.nodes.common import make_executor
         self._runmod = runmod
-        plan = runmod.RunPlan(mode, '/', None, None, None, duration, False, False, None,
-                              'error')
+        plan = runmod.RunPlan(mode, '/', None, None, None, duration, False, bag is not None,
+                              bag, 'error')
         env = runmod._child_env()
         env['NEUROARM_EXECUTOR'] = executor
         self.children = []
         self.reporter = runmod.Reporter(open(os.devnull, 'w'))
-        for name in runmod.NODES:
+        names = ((runmod.RECORDER,) if bag is not None else ()) + runmod.NODES
+        for name in names:
             argv = [sys.executable, '-m', f'neuroarm_ros.nodes.{name}',
                     *runmod.node_arguments(plan, name), '--log-level', 'error']
             if name == 'goal_publisher':
@@ -138,8 +144,8 @@ class _Graph:
         self.context.try_shutdown()
 
 
-def _realtime(seconds: float, executor: str, log) -> dict:
-    graph = _Graph('realtime', executor, None, log)
+def _realtime(seconds: float, executor: str, log, bag: str | None = None) -> dict:
+    graph = _Graph('realtime', executor, None, log, bag)
     try:
         graph.spin(30.0, until=lambda: int(graph.plant.get('tick', '0')) > 200)
         if not graph.plant:
@@ -174,8 +180,8 @@ def _realtime(seconds: float, executor: str, log) -> dict:
         graph.close()
 
 
-def _lockstep_processes(duration: float, executor: str, log) -> float:
-    graph = _Graph('lockstep', executor, duration, log)
+def _lockstep_processes(duration: float, executor: str, log, bag: str | None = None) -> float:
+    graph = _Graph('lockstep', executor, duration, log, bag)
     try:
         graph.spin(duration * 20 + 30.0, until=lambda: graph.finished_wall > 0)
         if not graph.finished_wall:
@@ -252,20 +258,26 @@ def run(args: argparse.Namespace) -> int:
             print(text, file=sys.stderr, flush=True)
 
     result: dict = {'executor': args.executor, 'seconds': args.seconds,
-                    'lockstep_duration': args.lockstep_duration,
+                    'lockstep_duration': args.lockstep_duration, 'record': args.record,
                     'cpus': os.cpu_count(), 'load_average': os.getloadavg()[0]}
+    scratch = tempfile.TemporaryDirectory(prefix='neuroarm-bench-') if args.record else None
+    bags = (os.path.join(scratch.name, 'realtime'), os.path.join(scratch.name, 'lockstep')) \
+        if scratch else (None, None)
     try:
         if not args.skip_realtime:
-            result.update(_realtime(args.seconds, args.executor, log))
+            result.update(_realtime(args.seconds, args.executor, log, bags[0]))
         log('lockstep: multi-process ...')
         result['lockstep_rtf'] = _lockstep_processes(args.lockstep_duration, args.executor,
-                                                     log)
+                                                     log, bags[1])
         log('lockstep: in-process ...')
         result['lockstep_rtf_in_process'] = _lockstep_in_process(args.lockstep_duration,
                                                                  args.executor)
     except RuntimeError as exc:
         print(f'neuroarm bench graph: {exc}', file=sys.stderr)
         return 1
+    finally:
+        if scratch is not None:
+            scratch.cleanup()
     result['meets_targets'] = _meets(result)
     if args.json:
         print(json.dumps(result, sort_keys=True))
