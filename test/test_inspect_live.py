@@ -198,15 +198,19 @@ def test_echo_prints_values_with_matched_qos(graph):
 
 
 def test_hz_reports_the_published_rate(graph):
-    """Hz measures the 50 Hz publisher within 40-60 Hz."""
-    (result,) = _run_all(graph.domain, ['hz', f'{NS}/joint_states', '--count', '40',
-                                        '--timeout', '25'])
+    """Hz measures the 50 Hz publisher within 40-60 Hz.
+
+    150 messages (3 s): a timer that falls behind on a loaded machine catches up in a burst,
+    which a short window would count as a higher rate.
+    """
+    (result,) = _run_all(graph.domain, ['hz', f'{NS}/joint_states', '--count', '150',
+                                        '--timeout', '40'])
     lines = _ok(result).stdout.splitlines()
     rates = [float(line.split(':')[1]) for line in lines if line.startswith('average rate:')]
     assert rates, result.stdout
     assert 40.0 <= rates[-1] <= 60.0
     last = lines[-1].split()
-    assert last[0] == 'min:' and last[-2] == 'window:' and last[-1] == '39'
+    assert last[0] == 'min:' and last[-2] == 'window:' and last[-1] == '149'
     assert 'std dev:' in lines[-1] and 'jitter:' in lines[-1]
 
 
