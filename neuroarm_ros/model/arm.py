@@ -215,9 +215,10 @@ class Arm:
                      dt: float | None = None) -> np.ndarray:
         """One RK4 step of Eq. 10* over ``dt`` with q, hand, feedback and goal held."""
         dt = self.dt if dt is None else dt
+        q_torque = self.skeleton.gravity_torque(q) - self.passive.alpha(q)   # q is held
 
         def f(t: float, x: np.ndarray) -> np.ndarray:
-            return self.posture.rate(x, q, hand, t_fb, goal, t, w)
+            return self.posture.rate(x, q, hand, t_fb, goal, t, w, q_torque)
         return rk4_step(f, t_goal, np.asarray(u, dtype=float), dt)
 
     def motoneuron_step(self, v, n, t_fb, dt: float | None = None) -> np.ndarray:

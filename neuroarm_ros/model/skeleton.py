@@ -23,26 +23,10 @@ import numpy as np
 
 from neuroarm_ros.model.config import SegmentConfig
 
-__all__ = ['Skeleton', 'solve3']
+__all__ = ['Skeleton']
 
 #: q @ _CUMULATIVE = cumulative sums (absolute link angles), faster than cumsum on 3 entries.
 _CUMULATIVE = np.triu(np.ones((3, 3)))
-
-
-def solve3(m: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Solve ``m x = b`` for batches of 3x3 systems by Cramer's rule (fast for tiny systems)."""
-    a00, a01, a02 = m[..., 0, 0], m[..., 0, 1], m[..., 0, 2]
-    a10, a11, a12 = m[..., 1, 0], m[..., 1, 1], m[..., 1, 2]
-    a20, a21, a22 = m[..., 2, 0], m[..., 2, 1], m[..., 2, 2]
-    c00 = a11 * a22 - a12 * a21
-    c01 = a12 * a20 - a10 * a22
-    c02 = a10 * a21 - a11 * a20
-    det = a00 * c00 + a01 * c01 + a02 * c02
-    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
-    x0 = (b0 * c00 + b1 * (a02 * a21 - a01 * a22) + b2 * (a01 * a12 - a02 * a11)) / det
-    x1 = (b0 * c01 + b1 * (a00 * a22 - a02 * a20) + b2 * (a02 * a10 - a00 * a12)) / det
-    x2 = (b0 * c02 + b1 * (a01 * a20 - a00 * a21) + b2 * (a00 * a11 - a01 * a10)) / det
-    return np.stack((x0, x1, x2), axis=-1)
 
 
 class Skeleton:

@@ -68,8 +68,9 @@ class InputCounters:
     since the last periodic status.
     """
 
-    def __init__(self, topics: tuple[str, ...]):
-        """Start counting for the given input topics."""
+    def __init__(self, topics: tuple[str, ...], logger=None):
+        """Start counting for the given input topics; refusals are logged on ``logger``."""
+        self._logger = logger
         self.rejected = dict.fromkeys(topics, 0)
         self.last_reject = ''
         self.processed = 0
@@ -83,9 +84,11 @@ class InputCounters:
         self._window_processed += 1
 
     def reject(self, topic: str, reason: str) -> None:
-        """Count one refused message of ``topic``."""
+        """Count one refused message of ``topic`` and log why (at most once a second)."""
         self.rejected[topic] += 1
         self.last_reject = reason
+        if self._logger is not None:
+            self._logger.warning(f'rejected: {reason}', throttle_duration_sec=1.0)
 
     def status(self, periodic: bool) -> tuple[bytes, str, dict[str, Any]]:
         """Level, message and the counting values; WARN while inputs are being refused.

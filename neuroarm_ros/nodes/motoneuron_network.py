@@ -52,7 +52,7 @@ class MotoneuronNetwork(ArmNode):
         self._pub_state = self.create_publisher(JointState, 'motoneuron_state', SIGNAL_QOS)
         self.create_subscription(JointState, 'joint_states', self._on_joint_states, SIGNAL_QOS)
         self.create_subscription(JointState, 'torque_command', self._on_torque, SIGNAL_QOS)
-        self.inputs = InputCounters(('joint_states', 'torque_command'))
+        self.inputs = InputCounters(('joint_states', 'torque_command'), self.get_logger())
         self.rejected = self.inputs.rejected
         self.resets = 0
         self._latest_js = -1
@@ -68,16 +68,12 @@ class MotoneuronNetwork(ArmNode):
         self._done_ns = -1
         self.t_ns = 0
 
-    def _reject(self, topic: str, reason: str) -> None:
-        self.inputs.reject(topic, reason)
-        self.get_logger().warning(f'rejected: {reason}', throttle_duration_sec=1.0)
-
     def _on_joint_states(self, msg: JointState) -> None:
         ns = stamp_ns(msg.header.stamp)
         try:
             torque = self._js_reader.read(msg, 'effort')
         except MessageRejected as exc:
-            self._reject('joint_states', str(exc))
+            self.inputs.reject('joint_states', str(exc))
             return
         if ns < self._latest_js:
             self.resets += 1
@@ -93,7 +89,7 @@ class MotoneuronNetwork(ArmNode):
         try:
             n = self._n_reader.read(msg, 'effort')
         except MessageRejected as exc:
-            self._reject('torque_command', str(exc))
+            self.inputs.reject('torque_command', str(exc))
             return
         if ns > self._latest_js + 2 * self.dt_ns:
             return     # from before a reset

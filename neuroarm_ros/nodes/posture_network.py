@@ -76,7 +76,8 @@ class PostureNetwork(ArmNode):
         self._next_goal: np.ndarray | None = None
         self._goal_wall = 0
         self.accepted_goals = 0
-        self.inputs = InputCounters(('joint_states', 'hand', 'motor_command', 'goal'))
+        self.inputs = InputCounters(('joint_states', 'hand', 'motor_command', 'goal'),
+                                    self.get_logger())
         self.rejected = self.inputs.rejected
         self.skipped = 0
         self.waited_out = 0
@@ -99,17 +100,13 @@ class PostureNetwork(ArmNode):
         self.t_ns = 0
 
     # --- inputs -----------------------------------------------------------------------------
-    def _reject(self, topic: str, reason: str) -> None:
-        self.inputs.reject(topic, reason)
-        self.get_logger().warning(f'rejected: {reason}', throttle_duration_sec=1.0)
-
     def _on_joint_states(self, msg: JointState) -> None:
         ns = stamp_ns(msg.header.stamp)
         try:
             q = self._js_reader.read(msg, 'position')
             torque = self._js_reader.read(msg, 'effort')
         except MessageRejected as exc:
-            self._reject('joint_states', str(exc))
+            self.inputs.reject('joint_states', str(exc))
             return
         if ns < self._latest_js:
             self.resets += 1
@@ -126,7 +123,7 @@ class PostureNetwork(ArmNode):
         try:
             hand = point_from_msg(msg, 'hand')
         except MessageRejected as exc:
-            self._reject('hand', str(exc))
+            self.inputs.reject('hand', str(exc))
             return
         if ns > self._latest_js + 2 * self.dt_ns or ns <= self._done_ns:
             return      # from before a reset, or already used
@@ -138,7 +135,7 @@ class PostureNetwork(ArmNode):
         try:
             y = self._cmd_reader.read(msg, 'position')
         except MessageRejected as exc:
-            self._reject('motor_command', str(exc))
+            self.inputs.reject('motor_command', str(exc))
             return
         if ns > self._latest_js:
             return      # from before a reset
@@ -151,12 +148,13 @@ class PostureNetwork(ArmNode):
     def _on_goal(self, msg: PointStamped) -> None:
         now = wall_ns()
         if now - self._goal_wall < 1e9 / self.p['max_goal_rate']:
-            self._reject('goal', f'goal refused: more than {self.p["max_goal_rate"]:g} goals/s')
+            self.inputs.reject('goal', 'goal refused: more than '
+                               f'{self.p["max_goal_rate"]:g} goals/s')
             return
         try:
             goal = goal_from_msg(msg, self.arm)
         except MessageRejected as exc:
-            self._reject('goal', str(exc))
+            self.inputs.reject('goal', str(exc))
             return
         self._goal_wall = now
         self.accepted_goals += 1
