@@ -39,7 +39,7 @@ setup(
         ('share/' + package_name + '/launch', _files('launch/*.py')),
     ],
     python_requires='>=3.12',
-    install_requires=['setuptools', 'numpy', 'PyYAML', 'rosbags', 'matplotlib'],
+    install_requires=['setuptools', 'numpy', 'numba', 'PyYAML', 'rosbags', 'matplotlib'],
     zip_safe=True,
     maintainer='The neuroarm_ros authors',
     maintainer_email='maintainers@neuroarm-ros.invalid',

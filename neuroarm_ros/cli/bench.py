@@ -9,7 +9,6 @@
 from __future__ import annotations
 
 import argparse
-from concurrent.futures import ProcessPoolExecutor
 import json
 import os
 import time
@@ -34,8 +33,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                      help='simulated time of each reach, s (default 3)')
     ref.add_argument('--batch', type=positive_int, default=1000, metavar='N',
                      help='reaches in the batch (default 1000)')
-    ref.add_argument('--workers', type=positive_int, default=1, metavar='N',
-                     help='processes sharing the batch (default 1)')
+    ref.add_argument('--solver', choices=('compiled', 'numpy'), default=None,
+                     help='integrator (default: compiled where numba is installed)')
+    ref.add_argument('--threads', type=positive_int, default=None, metavar='N',
+                     help='threads of the compiled batch (default: every core)')
     ref.add_argument('--repeat', type=positive_int, default=3, metavar='N',
                      help='single-reach repetitions; the best is reported (default 3)')
     ref.add_argument('--json', action='store_true', help='print one JSON object')
@@ -58,42 +59,56 @@ def random_goals(arm, n: int, seed: int = 0) -> np.ndarray:
     return np.array(goals[:n])
 
 
-def _batch(goals: np.ndarray, duration: float) -> int:
-    from neuroarm_ros.model import load_arm
-    from neuroarm_ros.model.reference import simulate_batch
-    traj = simulate_batch(load_arm(), goals, duration, stride=int(round(duration / 0.005)))
-    return int(np.isfinite(traj.hand[-1]).all(axis=-1).sum())
+def bench_reference(duration: float, batch: int, repeat: int, solver: str | None = None,
+                    threads: int | None = None) -> dict:
+    """Measure the reference solver; return the figures as a dict.
 
-
-def bench_reference(duration: float, batch: int, workers: int, repeat: int) -> dict:
-    """Measure the reference solver; return the figures as a dict."""
-    from neuroarm_ros.model import load_arm
-    from neuroarm_ros.model.reference import simulate
+    The compiled solver is compiled (or loaded from numba's cache) by a warm-up reach
+    before timing; ``compile_s`` reports how long that took.
+    """
+    from neuroarm_ros.model import compiled, load_arm
+    from neuroarm_ros.model.reference import resolve_solver
+    solver = resolve_solver(solver or 'auto')
     arm = load_arm()
+    goals = random_goals(arm, batch)
+    previous = compiled.threads()
+    if solver == 'compiled' and threads is not None:
+        compiled.set_threads(threads)
+    try:
+        return _measure(arm, goals, duration, repeat, solver)
+    finally:
+        compiled.set_threads(previous)
+
+
+def _measure(arm, goals: np.ndarray, duration: float, repeat: int, solver: str) -> dict:
+    from neuroarm_ros.model import compiled
+    from neuroarm_ros.model.reference import simulate, simulate_batch
+    batch = len(goals)
+    t0 = time.perf_counter()
+    simulate(arm, (0.55, 0.0), arm.dt, solver=solver)
+    simulate_batch(arm, goals[:compiled.PARALLEL_MIN_BATCH], arm.dt, solver=solver)
+    warm = time.perf_counter() - t0
     single = []
     for _ in range(repeat):
         t0 = time.perf_counter()
-        simulate(arm, (0.55, 0.0), duration)
+        simulate(arm, (0.55, 0.0), duration, solver=solver)
         single.append(time.perf_counter() - t0)
-    goals = random_goals(arm, batch)
-    chunks = np.array_split(goals, workers)
     t0 = time.perf_counter()
-    if workers == 1:
-        finite = _batch(goals, duration)
-    else:
-        with ProcessPoolExecutor(workers) as pool:
-            finite = sum(pool.map(_batch, chunks, [duration] * workers))
+    traj = simulate_batch(arm, goals, duration, stride=int(round(duration / arm.dt)),
+                          solver=solver)
     batch_wall = time.perf_counter() - t0
     best = min(single)
     return {
+        'solver': solver,
         'duration_s': duration,
         'single_wall_s': best,
         'single_rtf': duration / best,
         'batch': batch,
-        'batch_workers': workers,
+        'batch_threads': compiled.threads() if solver == 'compiled' else 1,
         'batch_wall_s': batch_wall,
         'batch_rtf': batch * duration / batch_wall,
-        'batch_finite': finite,
+        'batch_finite': int(np.isfinite(traj.hand[-1]).all(axis=-1).sum()),
+        'compile_s': warm,
         'cpu_count': os.cpu_count(),
     }
 
@@ -106,14 +121,16 @@ def run(args: argparse.Namespace) -> int:
             return 1
         from neuroarm_ros.cli import bench_graph
         return bench_graph.run(args)
-    result = bench_reference(args.duration, args.batch, args.workers, args.repeat)
+    result = bench_reference(args.duration, args.batch, args.repeat, args.solver,
+                             args.threads)
     if args.json:
         print(json.dumps(result))
         return 0
-    print(f'single reach: {result["duration_s"]:g} s simulated in '
+    print(f'solver: {result["solver"]} (warm-up {result["compile_s"]:.1f} s)\n'
+          f'single reach: {result["duration_s"]:g} s simulated in '
           f'{result["single_wall_s"] * 1e3:.1f} ms -> {result["single_rtf"]:.1f}x real time\n'
           f'batch: {result["batch"]} reaches x {result["duration_s"]:g} s in '
-          f'{result["batch_wall_s"]:.2f} s on {result["batch_workers"]} process(es) -> '
+          f'{result["batch_wall_s"]:.2f} s on {result["batch_threads"]} thread(s) -> '
           f'{result["batch_rtf"]:.0f}x real time in aggregate '
           f'({result["batch_finite"]} finite)')
     return 0

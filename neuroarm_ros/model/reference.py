@@ -5,7 +5,9 @@
 State layout of the packed vector: q (3), qd (3), a (8), u (3), v (8). Every signal
 is computed from the same instant's state (no loop delay), as in the paper.
 :func:`simulate` runs one reach, :func:`simulate_batch` many at once, vectorised
-over the batch.
+over the batch. Both run the compiled path (:mod:`neuroarm_ros.model.compiled`, the same
+equations, held to this module's :func:`coupled_rate` by the tests) when numba is installed
+and ``solver='auto'`` or ``'compiled'``; ``solver='numpy'`` integrates :func:`coupled_rate`.
 """
 
 from __future__ import annotations
@@ -14,11 +16,16 @@ from typing import NamedTuple
 
 import numpy as np
 
+from neuroarm_ros.model import compiled
 from neuroarm_ros.model.arm import Arm, PlantState
+from neuroarm_ros.model.errors import ModelError
 from neuroarm_ros.model.integrate import rk4_step
 
-__all__ = ['Trajectory', 'coupled_rate', 'final_state', 'held_state', 'initial_state',
-           'scenario_start', 'simulate', 'simulate_batch']
+__all__ = ['SOLVERS', 'Trajectory', 'coupled_rate', 'final_state', 'held_state',
+           'initial_state', 'resolve_solver', 'scenario_start', 'simulate', 'simulate_batch']
+
+#: The integrators of the coupled system: 'auto' is 'compiled' where numba is installed.
+SOLVERS = ('auto', 'compiled', 'numpy')
 
 Q, QD, A, U, V = slice(0, 3), slice(3, 6), slice(6, 14), slice(14, 17), slice(17, 25)
 
@@ -54,7 +61,46 @@ def coupled_rate(arm: Arm, x: np.ndarray, goal: np.ndarray, t: float, w) -> np.n
     return np.concatenate((qd, qdd, arm.muscles.activation_rate(a, y), udot, vdot), axis=-1)
 
 
-def held_state(arm: Arm, q: np.ndarray, duration: float = 4.0) -> np.ndarray:
+def resolve_solver(solver: str) -> str:
+    """Return 'compiled' or 'numpy' for a solver name of :data:`SOLVERS`."""
+    if solver not in SOLVERS:
+        raise ModelError(f'unknown solver {solver!r}; accepted: {", ".join(SOLVERS)}')
+    if solver == 'auto':
+        return 'compiled' if compiled.AVAILABLE else 'numpy'
+    if solver == 'compiled' and not compiled.AVAILABLE:
+        raise ModelError('the compiled solver needs numba, which is not installed '
+                         "(pip install numba, or use solver 'numpy')")
+    return solver
+
+
+def _integrate(arm: Arm, x: np.ndarray, goal: np.ndarray, w, steps: int, stride: int,
+               solver: str, clamp: np.ndarray | None = None) -> np.ndarray:
+    """RK4 steps of the coupled system; the states every stride-th step, (n, ..., 25)."""
+    if resolve_solver(solver) == 'compiled':
+        batch = x.shape[:-1]
+        rec = compiled.integrate(arm, x.reshape(-1, 25),
+                                 np.broadcast_to(goal, batch + (2,)).reshape(-1, 2),
+                                 np.broadcast_to(w, batch).reshape(-1), steps, stride, clamp)
+        return rec.reshape(rec.shape[:1] + x.shape)
+    dt = arm.dt
+    rec = np.empty((steps // stride + 1,) + x.shape)
+    rec[0] = x
+
+    def f(tt: float, xx: np.ndarray) -> np.ndarray:
+        r = coupled_rate(arm, xx, goal, tt, w)
+        return r if clamp is None else r * clamp
+
+    t = 0.0
+    for k in range(1, steps + 1):
+        x = rk4_step(f, t, x, dt)
+        t = k * dt
+        if k % stride == 0:
+            rec[k // stride] = x
+    return rec
+
+
+def held_state(arm: Arm, q: np.ndarray, duration: float = 4.0,
+               solver: str = 'auto') -> np.ndarray:
     """The packed state of the arm holding posture ``q``: the networks settled on it.
 
     The whole model runs with the goal at the hand, x0 = x(q), and the plant clamped at q
@@ -69,16 +115,12 @@ def held_state(arm: Arm, q: np.ndarray, duration: float = 4.0) -> np.ndarray:
     clamp = np.ones(25)
     clamp[Q] = 0.0
     clamp[QD] = 0.0
-
-    def f(t: float, s: np.ndarray) -> np.ndarray:
-        return coupled_rate(arm, s, goal, t, w) * clamp
-
-    for k in range(int(round(duration / arm.dt))):
-        x = rk4_step(f, k * arm.dt, x, arm.dt)
-    return x
+    steps = int(round(duration / arm.dt))
+    return _integrate(arm, x, goal, w, steps, max(steps, 1), solver, clamp)[-1]
 
 
-def initial_state(arm: Arm, start: PlantState | np.ndarray | None = None) -> np.ndarray:
+def initial_state(arm: Arm, start: PlantState | np.ndarray | None = None,
+                  solver: str = 'auto') -> np.ndarray:
     """Packed initial state from ``start``.
 
     Args:
@@ -86,6 +128,7 @@ def initial_state(arm: Arm, start: PlantState | np.ndarray | None = None) -> np.
         start: None (the rest state), joint angles (3,) (a held posture, :func:`held_state`),
             a packed 25-state vector (e.g. :func:`final_state` of an earlier reach), or a
             PlantState (the networks then start at u = q, v = 0).
+        solver: for :func:`held_state`.
     """
     if start is None:
         s = arm.rest_state()
@@ -96,7 +139,7 @@ def initial_state(arm: Arm, start: PlantState | np.ndarray | None = None) -> np.
     start = np.asarray(start, dtype=float)
     if start.shape[-1] == 25:
         return start.copy()
-    return held_state(arm, start)
+    return held_state(arm, start, solver=solver)
 
 
 def final_state(traj: Trajectory) -> np.ndarray:
@@ -116,31 +159,18 @@ def scenario_start(arm: Arm, scenario, scenarios: dict):
 
 
 def _run(arm: Arm, x: np.ndarray, goal: np.ndarray, duration: float, stride: int,
-         w=None) -> Trajectory:
-    dt = arm.dt
-    steps = int(round(duration / dt))
-    if w is None:
-        w = arm.weight(goal, arm.skeleton.hand(x[..., Q]))
-    n_rec = steps // stride + 1
-    rec = np.empty((n_rec,) + x.shape)
-    rec[0] = x
-    t = 0.0
-
-    def f(tt: float, xx: np.ndarray) -> np.ndarray:
-        return coupled_rate(arm, xx, goal, tt, w)
-
-    for k in range(1, steps + 1):
-        x = rk4_step(f, t, x, dt)
-        t = k * dt
-        if k % stride == 0:
-            rec[k // stride] = x
-    times = np.arange(n_rec) * dt * stride
+         solver: str) -> Trajectory:
+    steps = int(round(duration / arm.dt))
+    w = arm.weight(goal, arm.skeleton.hand(x[..., Q]))
+    rec = _integrate(arm, x, goal, w, steps, stride, solver)
+    times = np.arange(rec.shape[0]) * arm.dt * stride
     q, qd, a, v = rec[..., Q], rec[..., QD], rec[..., A], rec[..., V]
     return Trajectory(times, q, qd, a, rec[..., U], v, arm.motor_command(v),
                       arm.skeleton.hand(q), arm.muscles.forces(a, q, qd), np.asarray(goal))
 
 
-def simulate(arm: Arm, goal, duration: float, start=None, stride: int = 1) -> Trajectory:
+def simulate(arm: Arm, goal, duration: float, start=None, stride: int = 1,
+             solver: str = 'auto') -> Trajectory:
     """Integrate one reach to ``goal`` (2,) m for ``duration`` s from ``start``.
 
     Args:
@@ -150,15 +180,16 @@ def simulate(arm: Arm, goal, duration: float, start=None, stride: int = 1) -> Tr
         start: None (the arm at rest), joint angles (3,) to start from held still, or a
             PlantState.
         stride: record every stride-th step.
+        solver: one of :data:`SOLVERS`.
     """
     goal = np.asarray(goal, dtype=float)
-    return _run(arm, initial_state(arm, start), goal, duration, stride)
+    return _run(arm, initial_state(arm, start, solver), goal, duration, stride, solver)
 
 
 def simulate_batch(arm: Arm, goals: np.ndarray, duration: float, start=None,
-                   stride: int = 1) -> Trajectory:
+                   stride: int = 1, solver: str = 'auto') -> Trajectory:
     """Integrate many reaches at once; goals (B, 2). Arrays come back as (n, B, ...)."""
     goals = np.asarray(goals, dtype=float)
-    x0 = initial_state(arm, start)
+    x0 = initial_state(arm, start, solver)
     x = np.broadcast_to(x0, goals.shape[:-1] + x0.shape[-1:]).copy()
-    return _run(arm, x, goals, duration, stride)
+    return _run(arm, x, goals, duration, stride, solver)

@@ -1,0 +1,126 @@
+# Copyright 2026 The neuroarm_ros authors
+# SPDX-License-Identifier: Apache-2.0
+"""The compiled solver computes what the numpy model computes: per evaluation and per reach."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from neuroarm_ros.model import Arm, compiled, load_arm, ModelError
+from neuroarm_ros.model import reference
+from neuroarm_ros.model.reference import (
+    coupled_rate, held_state, resolve_solver, simulate, simulate_batch)
+
+__all__: list[str] = []
+
+ARM = load_arm()
+#: Variants whose constants reach the kernel by other paths: the commanded-torque feedback,
+#: positions in dm, a different body (Table 1's k1, k4 and c scaled).
+VARIANTS = {
+    'shipped': ARM,
+    'commanded': Arm(ARM.body, dataclasses.replace(ARM.network, feedback='commanded')),
+    'decimetres': Arm(ARM.body, dataclasses.replace(ARM.network, position_unit=0.1)),
+    'stiffer joints': Arm(dataclasses.replace(ARM.body, joints=tuple(
+        dataclasses.replace(j, k=tuple(np.asarray(j.k) * [1.3, 1, 1, 1.3, 1, 1]), c=1.5 * j.c)
+        for j in ARM.body.joints)), ARM.network),
+}
+
+
+def _random_states(arm: Arm, n: int, seed: int) -> list[tuple]:
+    rng = np.random.default_rng(seed)
+    rest = reference.initial_state(arm, solver='numpy')
+    out = []
+    for _ in range(n):
+        x = rest + rng.normal(0.0, 0.4, 25)
+        x[3:6] = rng.normal(0.0, 3.0, 3)              # joint velocities, rad/s
+        x[6:14] = rng.uniform(0.0, 1.0, 8)            # activations
+        x[17:25] = rng.normal(0.2, 0.6, 8)            # motoneuron states, some silent
+        goal = rng.uniform([0.2, -0.3], [0.65, 0.4])
+        out.append((x, goal, rng.uniform(0.0, 3.0), rng.choice([6.3, 4.0])))
+    return out
+
+
+@pytest.mark.parametrize('name', VARIANTS)
+def test_rate_equals_coupled_rate(name):
+    arm = VARIANTS[name]
+    params = compiled.kernel_parameters(arm)
+    out = np.empty(25)
+    for x, goal, t, w in _random_states(arm, 200, seed=len(name)):
+        expected = coupled_rate(arm, x, goal, t, w)
+        compiled.rate(x, goal, w, float(arm.posture.delta(t)), float(arm.posture.kappa(t)),
+                      *params, out)
+        scale = np.abs(expected) + 1e-9 * np.abs(expected).max()
+        assert np.max(np.abs(out - expected) / scale) < 1e-11, (x, goal, t, w)
+
+
+def test_stage_coefficients_are_the_posture_networks_time_functions():
+    c = compiled.stage_coefficients(ARM, 600)
+    k = 123
+    t = k * ARM.dt
+    for stage, tt in enumerate((t, t + 0.5 * ARM.dt, t + ARM.dt)):
+        assert c[k, stage, 0] == ARM.posture.delta(tt)
+        assert c[k, stage, 1] == ARM.posture.kappa(tt)
+
+
+def _states(traj: reference.Trajectory) -> np.ndarray:
+    return np.concatenate((traj.q, traj.qd, traj.a, traj.u, traj.v), axis=-1)
+
+
+@pytest.mark.parametrize('name', ['shipped', 'commanded'])
+def test_reach_equals_numpy_solver(name):
+    arm = VARIANTS[name]
+    fast = simulate(arm, (0.55, 0.0), 3.0, solver='compiled')
+    slow = simulate(arm, (0.55, 0.0), 3.0, solver='numpy')
+    assert fast.q.shape == slow.q.shape == (601, 3)
+    assert np.max(np.abs(_states(fast) - _states(slow))) < 1e-9
+    assert np.array_equal(fast.t, slow.t)
+
+
+def test_batch_equals_numpy_solver_and_serial_runs():
+    goals = np.array([[0.55, 0.0], [0.45, 0.25], [0.40, -0.3], [0.5, 0.1], [0.35, 0.3],
+                      [0.6, -0.1], [0.3, -0.2], [0.5, 0.35], [0.62, 0.05]])
+    assert len(goals) >= compiled.PARALLEL_MIN_BATCH                 # the threaded path
+    fast = simulate_batch(ARM, goals, 1.5, stride=10, solver='compiled')
+    slow = simulate_batch(ARM, goals, 1.5, stride=10, solver='numpy')
+    assert fast.q.shape == slow.q.shape == (31, len(goals), 3)
+    assert np.max(np.abs(_states(fast) - _states(slow))) < 1e-9
+    for i in (0, 4, 8):                                              # one reach at a time
+        one = simulate(ARM, goals[i], 1.5, stride=10, solver='compiled')
+        assert np.array_equal(_states(one), _states(fast)[:, i])
+
+
+def test_held_state_equals_numpy_solver():
+    q = np.array([0.6, 1.4, 0.2])
+    fast = held_state(ARM, q, solver='compiled')
+    slow = held_state(ARM, q, solver='numpy')
+    assert np.array_equal(fast[:6], np.concatenate((q, np.zeros(3))))  # the plant is clamped
+    assert np.max(np.abs(fast - slow)) < 1e-9
+
+
+def test_chained_start_equals_numpy_solver():
+    first = simulate(ARM, (0.55, 0.0), 1.0, solver='numpy')
+    start = reference.final_state(first)
+    fast = simulate(ARM, (0.4, -0.3), 1.0, start=start, solver='compiled')
+    slow = simulate(ARM, (0.4, -0.3), 1.0, start=start, solver='numpy')
+    assert np.max(np.abs(_states(fast) - _states(slow))) < 1e-9
+
+
+def test_diverging_reach_gives_nan_like_numpy_not_an_error():
+    x = reference.initial_state(ARM, solver='numpy')
+    x[3] = np.nan
+    rec = compiled.integrate(ARM, x[None], np.array([[0.5, 0.0]]), np.array([6.3]), 5)
+    assert rec.shape == (6, 1, 25) and np.isnan(rec[-1]).any()
+
+
+def test_solver_names(monkeypatch):
+    assert resolve_solver('numpy') == 'numpy'
+    assert resolve_solver('auto') == 'compiled'          # numba is a dependency
+    with pytest.raises(ModelError, match="unknown solver 'fast'; accepted: auto, compiled"):
+        resolve_solver('fast')
+    monkeypatch.setattr(compiled, 'AVAILABLE', False)
+    assert resolve_solver('auto') == 'numpy'
+    with pytest.raises(ModelError, match='needs numba'):
+        resolve_solver('compiled')
