@@ -89,3 +89,13 @@ def test_help_on_every_verb():
     proc = subprocess.run([sys.executable, '-m', 'neuroarm_ros.cli.main', 'reference', '--help'],
                           capture_output=True, text=True, timeout=60)
     assert proc.returncode == 0 and '--scenario' in proc.stdout
+
+
+def test_solvers_agree(capsys):
+    got = {}
+    for solver in ('compiled', 'numpy'):
+        assert main(['reference', '--goal', '0.45', '0.25', '--duration', '1.5', '--json',
+                     '--solver', solver]) == 0
+        got[solver] = json.loads(capsys.readouterr().out)
+    for key, value in got['numpy'].items():
+        assert got['compiled'][key] == pytest.approx(value, rel=1e-9, abs=1e-12), key

@@ -15,7 +15,7 @@ from neuroarm_ros.cli.args import finite_float, positive_float
 from neuroarm_ros.model import load_arm, ModelError
 from neuroarm_ros.model.config import load_scenarios
 from neuroarm_ros.model.metrics import reach_metrics
-from neuroarm_ros.model.reference import scenario_start, simulate, Trajectory
+from neuroarm_ros.model.reference import scenario_start, simulate, SOLVERS, Trajectory
 
 __all__ = ['HELP', 'add_arguments', 'csv_header', 'run', 'write_csv']
 
@@ -38,6 +38,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="simulated time, s (default: the scenario's, else 3)")
     parser.add_argument('--out', metavar='FILE.csv', help='write the trajectory as CSV')
     parser.add_argument('--json', action='store_true', help='print the metrics as JSON')
+    parser.add_argument('--solver', choices=SOLVERS, default='auto',
+                        help="integrator: compiled (numba) or numpy; default auto (compiled "
+                             'where numba is installed)')
     parser.add_argument('--body', metavar='FILE', help='body config (default config/body.yaml)')
     parser.add_argument('--network', metavar='FILE',
                         help='network config (default config/network.yaml)')
@@ -79,7 +82,7 @@ def _jobs(args, arm) -> list[tuple[str, np.ndarray, np.ndarray | None, float]]:
         if args.goal is not None and len(chosen) > 1:
             raise ModelError('--goal cannot be combined with --scenario all')
         return [(s.name, np.array(args.goal) if args.goal else s.goal,
-                 scenario_start(arm, s, scenarios), args.duration or s.duration)
+                 scenario_start(arm, s, scenarios, args.solver), args.duration or s.duration)
                 for s in chosen]
     if args.goal is None:
         raise ModelError('give --goal X Z or --scenario NAME')
@@ -109,7 +112,7 @@ def run(args: argparse.Namespace) -> int:
         return _fail('--out needs a single reach (not --scenario all)')
     results = {}
     for name, goal, start, duration in jobs:
-        traj = simulate(arm, goal, duration, start=start)
+        traj = simulate(arm, goal, duration, start=start, solver=args.solver)
         if not np.all(np.isfinite(traj.q)):
             print(f'neuroarm reference: {name}: the integration diverged', file=sys.stderr)
             return 1

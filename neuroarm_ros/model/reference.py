@@ -148,12 +148,12 @@ def final_state(traj: Trajectory) -> np.ndarray:
                           axis=-1)
 
 
-def scenario_start(arm: Arm, scenario, scenarios: dict):
+def scenario_start(arm: Arm, scenario, scenarios: dict, solver: str = 'auto'):
     """The ``start`` argument for :func:`simulate` of a scenario, running chained ones."""
     if isinstance(scenario.start, str):
         before = scenarios[scenario.start]
         traj = simulate(arm, before.goal, before.duration,
-                        start=scenario_start(arm, before, scenarios))
+                        start=scenario_start(arm, before, scenarios, solver), solver=solver)
         return final_state(traj)
     return scenario.start
 
