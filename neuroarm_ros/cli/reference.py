@@ -39,7 +39,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--out', metavar='FILE.csv', help='write the trajectory as CSV')
     parser.add_argument('--json', action='store_true', help='print the metrics as JSON')
     parser.add_argument('--solver', choices=SOLVERS, default='auto',
-                        help="integrator: compiled (numba) or numpy; default auto (compiled "
+                        help='integrator: compiled (numba) or numpy; default auto (compiled '
                              'where numba is installed)')
     parser.add_argument('--body', metavar='FILE', help='body config (default config/body.yaml)')
     parser.add_argument('--network', metavar='FILE',
