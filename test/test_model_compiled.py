@@ -50,7 +50,7 @@ def test_rate_equals_coupled_rate(name):
     out = np.empty(25)
     for x, goal, t, w in _random_states(arm, 200, seed=len(name)):
         expected = coupled_rate(arm, x, goal, t, w)
-        compiled.rate(x, goal, w, float(arm.posture.delta(t)), float(arm.posture.kappa(t)),
+        compiled.rate(x, goal, w, np.zeros(3), float(arm.posture.delta(t)), float(arm.posture.kappa(t)),
                       *params, out)
         scale = np.abs(expected) + 1e-9 * np.abs(expected).max()
         assert np.max(np.abs(out - expected) / scale) < 1e-11, (x, goal, t, w)

@@ -56,11 +56,12 @@ def kernel_parameters(arm) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarr
     return body, joints, muscles, network
 
 
-def _rate(x, goal, w, delta, kappa, body, joints, muscles, network, out):
+def _rate(x, goal, w, origin, delta, kappa, body, joints, muscles, network, out):
     """Write d/dt of the packed state x (25,) into out (25,): Eq. 1, 6, 10*, 13.
 
-    Same terms, same order as reference.coupled_rate; delta and kappa are the values of
-    delta(t) and kappa(t) at this instant.
+    Same terms, same order as reference.coupled_rate; origin (3,) is (g - alpha)(u0) of the
+    posture held when the goal was set (docs/MODEL.md "The delta term"); delta and kappa
+    are the values of delta(t) and kappa(t) at this instant.
     """
     q0, q1, q2 = x[0], x[1], x[2]
     qd0, qd1, qd2 = x[3], x[4], x[5]
@@ -186,9 +187,9 @@ def _rate(x, goal, w, delta, kappa, body, joints, muscles, network, out):
     ua2 = (joints[0, 2] * math.exp(-joints[1, 2] * (u2 - joints[2, 2]))
            - joints[3, 2] * math.exp(-joints[4, 2] * (joints[5, 2] - u2)))
     ku = kappa * network[_N_UNIT2]
-    gr0 = gr0 + delta * (ug0 - ua0) + ku * (jx0 * rx + jz0 * rz)
-    gr1 = gr1 + delta * (ug1 - ua1) + ku * (jx1 * rx + jz1 * rz)
-    gr2 = gr2 + delta * (ug2 - ua2) + ku * (jx2 * rx + jz2 * rz)
+    gr0 = gr0 + delta * (ug0 - ua0 - origin[0]) + ku * (jx0 * rx + jz0 * rz)
+    gr1 = gr1 + delta * (ug1 - ua1 - origin[1]) + ku * (jx1 * rx + jz1 * rz)
+    gr2 = gr2 + delta * (ug2 - ua2 - origin[2]) + ku * (jx2 * rx + jz2 * rz)
     mu = network[_N_MU]
     out[14] = -mu * gr0
     out[15] = -mu * gr1
@@ -202,11 +203,12 @@ def _rate(x, goal, w, delta, kappa, body, joints, muscles, network, out):
         out[17 + i] = -mup * (two_xi * x[17 + i] - kp * drive)
 
 
-def _integrate(x0, goals, w, coeff, clamp, dt, steps, stride, body, joints, muscles,
+def _integrate(x0, goals, w, origin, coeff, clamp, dt, steps, stride, body, joints, muscles,
                network, rec):
     """RK4 (integrate.rk4_step, Sec. 3) of every reach in the batch; records into rec.
 
-    x0 (B, 25) are the packed initial states, goals (B, 2) m, w (B,) N m/rad; coeff
+    x0 (B, 25) are the packed initial states, goals (B, 2) m, w (B,) N m/rad, origin (B, 3)
+    N m the posture network's (g - alpha)(u0); coeff
     (steps, 3, 2) holds delta and kappa at each step's stage times t, t + dt/2, t + dt;
     clamp (25,) multiplies every derivative (0 holds a state still, as held_state does);
     rec (steps // stride + 1, B, 25) receives x0 and every stride-th state. The other
@@ -224,24 +226,25 @@ def _integrate(x0, goals, w, coeff, clamp, dt, steps, stride, body, joints, musc
         k4 = np.empty(25)
         goal = goals[b]
         wb = w[b]
+        ob = origin[b]
         rec[0, b] = x
         for k in range(steps):
-            rate(x, goal, wb, coeff[k, 0, 0], coeff[k, 0, 1], body, joints, muscles, network,
+            rate(x, goal, wb, ob, coeff[k, 0, 0], coeff[k, 0, 1], body, joints, muscles, network,
                  k1)
             for j in range(25):
                 k1[j] *= clamp[j]
                 xs[j] = x[j] + half * k1[j]
-            rate(xs, goal, wb, coeff[k, 1, 0], coeff[k, 1, 1], body, joints, muscles, network,
+            rate(xs, goal, wb, ob, coeff[k, 1, 0], coeff[k, 1, 1], body, joints, muscles, network,
                  k2)
             for j in range(25):
                 k2[j] *= clamp[j]
                 xs[j] = x[j] + half * k2[j]
-            rate(xs, goal, wb, coeff[k, 1, 0], coeff[k, 1, 1], body, joints, muscles, network,
+            rate(xs, goal, wb, ob, coeff[k, 1, 0], coeff[k, 1, 1], body, joints, muscles, network,
                  k3)
             for j in range(25):
                 k3[j] *= clamp[j]
                 xs[j] = x[j] + dt * k3[j]
-            rate(xs, goal, wb, coeff[k, 2, 0], coeff[k, 2, 1], body, joints, muscles, network,
+            rate(xs, goal, wb, ob, coeff[k, 2, 0], coeff[k, 2, 1], body, joints, muscles, network,
                  k4)
             for j in range(25):
                 k4[j] *= clamp[j]
@@ -284,7 +287,8 @@ def stage_coefficients(arm, steps: int) -> np.ndarray:
 
 
 def integrate(arm, x0: np.ndarray, goals: np.ndarray, w: np.ndarray, steps: int,
-              stride: int = 1, clamp: np.ndarray | None = None) -> np.ndarray:
+              stride: int = 1, clamp: np.ndarray | None = None,
+              origin: np.ndarray | None = None) -> np.ndarray:
     """Run ``steps`` RK4 steps of every reach; the recorded states (steps//stride + 1, B, 25).
 
     Args:
@@ -295,6 +299,7 @@ def integrate(arm, x0: np.ndarray, goals: np.ndarray, w: np.ndarray, steps: int,
         steps: RK4 steps of arm.dt.
         stride: record every stride-th step.
         clamp: (25,) factor on the derivatives (default all ones).
+        origin: (B, 3) N m, (g - alpha)(u0) of the posture network (default zeros).
     """
     if not AVAILABLE:  # pragma: no cover
         raise RuntimeError('the compiled solver needs numba (pip install numba)')
@@ -302,8 +307,10 @@ def integrate(arm, x0: np.ndarray, goals: np.ndarray, w: np.ndarray, steps: int,
     goals = np.ascontiguousarray(np.broadcast_to(goals, x0.shape[:1] + (2,)), dtype=float)
     w = np.ascontiguousarray(np.broadcast_to(w, x0.shape[:1]), dtype=float)
     clamp = np.ones(25) if clamp is None else np.ascontiguousarray(clamp, dtype=float)
+    origin = np.zeros(x0.shape[:1] + (3,)) if origin is None else np.ascontiguousarray(
+        np.broadcast_to(origin, x0.shape[:1] + (3,)), dtype=float)
     rec = np.empty((steps // stride + 1,) + x0.shape)
     run = _parallel if x0.shape[0] >= PARALLEL_MIN_BATCH else _serial
-    run(x0, goals, w, stage_coefficients(arm, steps), clamp, float(arm.dt), int(steps),
+    run(x0, goals, w, origin, stage_coefficients(arm, steps), clamp, float(arm.dt), int(steps),
         int(stride), *kernel_parameters(arm), rec)
     return rec
