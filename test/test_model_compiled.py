@@ -46,12 +46,9 @@ def _random_states(arm: Arm, n: int, seed: int) -> list[tuple]:
 @pytest.mark.parametrize('name', VARIANTS)
 def test_rate_equals_coupled_rate(name):
     arm = VARIANTS[name]
-    params = compiled.kernel_parameters(arm)
-    out = np.empty(25)
     for x, goal, t, w in _random_states(arm, 200, seed=len(name)):
         expected = coupled_rate(arm, x, goal, t, w)
-        compiled.rate(x, goal, w, np.zeros(3), float(arm.posture.delta(t)), float(arm.posture.kappa(t)),
-                      *params, out)
+        out = compiled.rates(arm, x[None], goal, t, w)[0]
         scale = np.abs(expected) + 1e-9 * np.abs(expected).max()
         assert np.max(np.abs(out - expected) / scale) < 1e-11, (x, goal, t, w)
 
@@ -82,7 +79,6 @@ def test_reach_equals_numpy_solver(name):
 def test_batch_equals_numpy_solver_and_serial_runs():
     goals = np.array([[0.55, 0.0], [0.45, 0.25], [0.40, -0.3], [0.5, 0.1], [0.35, 0.3],
                       [0.6, -0.1], [0.3, -0.2], [0.5, 0.35], [0.62, 0.05]])
-    assert len(goals) >= compiled.PARALLEL_MIN_BATCH                 # the threaded path
     fast = simulate_batch(ARM, goals, 1.5, stride=10, solver='compiled')
     slow = simulate_batch(ARM, goals, 1.5, stride=10, solver='numpy')
     assert fast.q.shape == slow.q.shape == (31, len(goals), 3)
@@ -124,3 +120,29 @@ def test_solver_names(monkeypatch):
     assert resolve_solver('auto') == 'numpy'
     with pytest.raises(ModelError, match='needs numba'):
         resolve_solver('compiled')
+
+
+def _ulps(got: np.ndarray, want: np.ndarray) -> np.ndarray:
+    return np.abs(got - want) / np.spacing(np.maximum(np.abs(want), np.finfo(float).tiny))
+
+
+def test_vexp_within_one_ulp_of_libm_and_edge_cases():
+    x = np.concatenate((np.random.default_rng(3).uniform(-700.0, 700.0, 3000),
+                        np.random.default_rng(4).uniform(-5.0, 5.0, 3000), [0.0, -0.0]))
+    got = np.array([compiled.vexp(v) for v in x])
+    assert _ulps(got, np.exp(x)).max() <= 1.0
+    assert compiled.vexp(0.0) == 1.0
+    assert compiled.vexp(710.0) == np.inf and compiled.vexp(np.inf) == np.inf
+    assert compiled.vexp(-710.0) == 0.0 and compiled.vexp(-np.inf) == 0.0
+    assert np.isnan(compiled.vexp(np.nan))
+
+
+def test_vsincos_within_one_ulp_of_libm():
+    x = np.concatenate((np.random.default_rng(5).uniform(-10.0, 10.0, 3000),
+                        np.random.default_rng(6).uniform(-100.0, 100.0, 1000), [0.0]))
+    got = np.array([compiled.vsincos(v) for v in x])
+    # Near a zero of sin or cos an ulp of the result is tiny: compare against ulps of 1.
+    assert np.abs(got[:, 0] - np.sin(x)).max() <= np.spacing(1.0)
+    assert np.abs(got[:, 1] - np.cos(x)).max() <= np.spacing(1.0)
+    assert compiled.vsincos(0.0) == (0.0, 1.0)
+    assert all(np.isnan(compiled.vsincos(np.nan)))

@@ -86,7 +86,7 @@ def _measure(arm, goals: np.ndarray, duration: float, repeat: int, solver: str) 
     batch = len(goals)
     t0 = time.perf_counter()
     simulate(arm, (0.55, 0.0), arm.dt, solver=solver)
-    simulate_batch(arm, goals[:compiled.PARALLEL_MIN_BATCH], arm.dt, solver=solver)
+    simulate_batch(arm, goals[:compiled.LANES], arm.dt, solver=solver)
     warm = time.perf_counter() - t0
     single = []
     for _ in range(repeat):

@@ -212,14 +212,22 @@ class Arm:
         return self.posture.torque_command(u, q, w)
 
     def posture_step(self, u, q, hand, t_fb, goal, t_goal: float, w,
-                     dt: float | None = None) -> np.ndarray:
-        """One RK4 step of Eq. 10* over ``dt`` with q, hand, feedback and goal held."""
+                     dt: float | None = None, origin: np.ndarray | None = None) -> np.ndarray:
+        """One RK4 step of Eq. 10* over ``dt`` with q, hand, feedback and goal held.
+
+        ``origin``: the delta origin (g - alpha)(u0), u0 = u when the goal was set
+        (:meth:`posture_origin`); None: 0 (Eq. 10* as printed, the same from rest).
+        """
         dt = self.dt if dt is None else dt
         q_torque = self.skeleton.gravity_torque(q) - self.passive.alpha(q)   # q is held
 
         def f(t: float, x: np.ndarray) -> np.ndarray:
-            return self.posture.rate(x, q, hand, t_fb, goal, t, w, q_torque)
+            return self.posture.rate(x, q, hand, t_fb, goal, t, w, q_torque, origin)
         return rk4_step(f, t_goal, np.asarray(u, dtype=float), dt)
+
+    def posture_origin(self, u0: np.ndarray) -> np.ndarray:
+        """The posture network's delta origin (g - alpha)(u0) for a goal set at u = u0, N m."""
+        return self.posture.origin(u0)
 
     def motoneuron_step(self, v, n, t_fb, dt: float | None = None) -> np.ndarray:
         """One RK4 step of Eq. 13 over ``dt`` with N and the feedback held."""

@@ -3,19 +3,26 @@
 """The reference solver's compiled path: the coupled rate and its RK4 loop, by numba.
 
 :func:`neuroarm_ros.model.reference.coupled_rate` (numpy, built from the model's parts) is
-the specification; this module computes the same 25 derivatives (Eq. 1-6, 10*, 11, 13, 14)
-with scalar arithmetic for one reach at a time and runs the whole RK4 loop (Sec. 3) inside
-compiled code, the reaches of a batch in parallel. Per evaluation numpy spends ~120 us in
-call overhead on 3- and 8-element arrays; compiled, one evaluation takes well under 1 us.
-The time functions delta(t) and kappa(t) are not restated here: they are tabulated by
-:class:`~neuroarm_ros.model.posture.PostureNetwork` at the RK4 stage times and passed in.
-``test/test_model_compiled.py`` holds this module to the numpy model, term by term and over
-whole reaches. Without numba installed, :data:`AVAILABLE` is False and the solver uses numpy.
+the specification; this module computes the same 25 derivatives (Eq. 1-6, 10*, 11, 13, 14),
+same terms in the same order, and runs the whole RK4 loop (Sec. 3) in compiled code. Reaches
+are integrated in blocks of :data:`LANES`, stored lane-innermost, so that every phase of the
+rate is a loop over lanes that LLVM turns into AVX instructions; blocks run in parallel on
+numba's threads. numpy spends ~120 us of call overhead per evaluation on 3- and 8-element
+arrays; here one evaluation costs ~150 ns per reach on one core.
+
+The libm exp, sin and cos calls would stop the vectoriser, so :func:`vexp` and
+:func:`vsincos` are written out (Cody-Waite reduction and polynomials, within 1 ulp of
+libm, measured); the time functions delta(t) and kappa(t) are not restated here: they are
+tabulated by :class:`~neuroarm_ros.model.posture.PostureNetwork` at the RK4 stage times and
+passed in. ``test/test_model_compiled.py`` holds this module to the numpy model, per
+evaluation and over whole reaches. Without numba, :data:`AVAILABLE` is False and the
+solver uses numpy.
 """
 
 from __future__ import annotations
 
 import math
+import time
 
 import numpy as np
 
@@ -24,11 +31,14 @@ try:  # numba is a dependency (setup.py); the model stays usable without it.
 except ImportError:  # pragma: no cover - exercised only where numba is missing
     numba = None
 
-__all__ = ['AVAILABLE', 'PARALLEL_MIN_BATCH', 'integrate', 'kernel_parameters', 'rate',
-           'set_threads', 'stage_coefficients', 'threads']
+__all__ = ['AVAILABLE', 'LANES', 'integrate', 'kernel_parameters', 'rates', 'set_threads',
+           'stage_coefficients', 'threads', 'vexp', 'vsincos', 'warm_up']
 
 #: Whether the compiled path can be used.
 AVAILABLE = numba is not None
+#: Reaches per block: the vector width the loops over lanes are compiled for (32 measured
+#: fastest of 16, 32 and 64 on AVX-512).
+LANES = 32
 
 # Layout of the packed parameter arrays (see kernel_parameters).
 _B_P00, _B_P01, _B_P02, _B_P11, _B_P12, _B_P22 = range(6)
@@ -36,6 +46,13 @@ _B_IB0, _B_IB1, _B_IB2, _B_GK0, _B_GK1, _B_GK2, _B_L0, _B_L1, _B_L2, _B_VMAX, _B
     range(6, 17))
 _M_G, _M_GF, _M_FMAX, _M_LEN0, _M_OPT = 0, 3, 6, 7, 8
 (_N_MU, _N_LAM, _N_UNIT2, _N_MUP, _N_XI, _N_KP, _N_MEASURED) = range(7)
+
+
+def _jit(**options):
+    """numba.njit with cache, or the plain function where numba is missing."""
+    if not AVAILABLE:  # pragma: no cover
+        return lambda f: f
+    return numba.njit(cache=True, **options)
 
 
 def kernel_parameters(arm) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -56,212 +73,83 @@ def kernel_parameters(arm) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarr
     return body, joints, muscles, network
 
 
-def _rate(x, goal, w, origin, delta, kappa, body, joints, muscles, network, out):
-    """Write d/dt of the packed state x (25,) into out (25,): Eq. 1, 6, 10*, 13.
+# --- exp, sin and cos without calls or branches, so that loops over lanes vectorise ------
+POW2 = 2.0 ** np.arange(-1022, 1024)
+_LOG2E = 1.4426950408889634
+_LN2_HI = 6.93147180369123816490e-01     # low bits zero: k * _LN2_HI exact for |k| < 2^11
+_LN2_LO = 1.90821492927058770002e-10
+_SHIFT = 6755399441055744.0              # 1.5 * 2^52: (t + S) - S rounds t to nearest
+_E2 = 1.0 / 2.0
+_E3 = 1.0 / 6.0
+_E4 = 1.0 / 24.0
+_E5 = 1.0 / 120.0
+_E6 = 1.0 / 720.0
+_E7 = 1.0 / 5040.0
+_E8 = 1.0 / 40320.0
+_E9 = 1.0 / 362880.0
+_E10 = 1.0 / 3628800.0
+_E11 = 1.0 / 39916800.0
+_E12 = 1.0 / 479001600.0
+_E13 = 1.0 / 6227020800.0
 
-    Same terms, same order as reference.coupled_rate; origin (3,) is (g - alpha)(u0) of the
-    posture held when the goal was set (docs/MODEL.md "The delta term"); delta and kappa
-    are the values of delta(t) and kappa(t) at this instant.
+
+@_jit(inline='always', error_model='numpy')
+def vexp(x):
+    """exp(x): Cody-Waite by ln 2, Taylor to r^13, 2^k from a table. Branch-free."""
+    k = (x * _LOG2E + _SHIFT) - _SHIFT
+    k = min(max(k, -1022.0), 1023.0)
+    r = (x - k * _LN2_HI) - k * _LN2_LO
+    p = 1.0 + r * (1.0 + r * (_E2 + r * (_E3 + r * (_E4 + r * (_E5 + r * (_E6 + r * (
+        _E7 + r * (_E8 + r * (_E9 + r * (_E10 + r * (_E11 + r * (_E12 + r * _E13))))))))))))
+    v = p * POW2[int(k) + 1022]            # k is clamped: NaN compares false, gives -1022
+    v = v if x > -708.39 else 0.0           # flush what would be subnormal to 0
+    v = v if x < 709.78 else math.inf
+    return v if x == x else x               # NaN stays NaN
+
+
+_TWO_OVER_PI = 0.63661977236758134308
+_PIO2_1 = 1.57079632673412561417e+00     # first 33 bits of pi/2
+_PIO2_2 = 6.07710050630396597660e-11     # next 33 bits
+_PIO2_2T = 2.02226624879595063154e-21    # pi/2 - (_PIO2_1 + _PIO2_2)
+_S1 = -1.66666666666666324348e-01
+_S2 = 8.33333333332248946124e-03
+_S3 = -1.98412698298579493134e-04
+_S4 = 2.75573137070700676789e-06
+_S5 = -2.50507602534068634195e-08
+_S6 = 1.58969099521155010221e-10
+_C1 = 4.16666666666666019037e-02
+_C2 = -1.38888888888741095749e-03
+_C3 = 2.48015872894767294178e-05
+_C4 = -2.75573143513906633035e-07
+_C5 = 2.08757232129817482790e-09
+_C6 = -1.13596475577881948265e-11
+
+
+@_jit(inline='always', error_model='numpy')
+def vsincos(x):
+    """(sin x, cos x): reduction by pi/2 (3-part constant), fdlibm kernels on |r| <= pi/4.
+
+    Accurate for |x| up to ~1e5 (k * _PIO2_1 exact while k < 2^20). Branch-free.
     """
-    q0, q1, q2 = x[0], x[1], x[2]
-    qd0, qd1, qd2 = x[3], x[4], x[5]
-    u0, u1, u2 = x[14], x[15], x[16]
-    vmax = body[_B_VMAX]
-    # Muscles: y (Eq. 14), F (Eq. 5), T = -G^T F (Eq. 4), -G^T Fbar y, da/dt (Eq. 6).
-    t0 = t1 = t2 = 0.0
-    c0 = c1 = c2 = 0.0
-    for i in range(8):
-        g_0 = muscles[i, _M_G]
-        g_1 = muscles[i, _M_G + 1]
-        g_2 = muscles[i, _M_G + 2]
-        vi = x[17 + i]
-        y = 2.0 / (1.0 + math.exp(-3.0 * vi)) - 1.0 if vi > 0.0 else 0.0
-        xi = (muscles[i, _M_LEN0] + (q0 * g_0 + q1 * g_1 + q2 * g_2)) / muscles[i, _M_OPT]
-        eta = (qd0 * g_0 + qd1 * g_1 + qd2 * g_2) / vmax
-        k = max(0.32 + 0.71 * math.exp(-1.11 * (xi - 1.0)) * math.sin(3.72 * (xi - 0.66)),
-                0.0)
-        f = muscles[i, _M_FMAX] * k * (2.0 / (1.0 + math.exp(-6.0 * eta))) * x[6 + i]  # 1+tanh
-        t0 -= f * g_0
-        t1 -= f * g_1
-        t2 -= f * g_2
-        c0 -= y * muscles[i, _M_GF]
-        c1 -= y * muscles[i, _M_GF + 1]
-        c2 -= y * muscles[i, _M_GF + 2]
-        out[6 + i] = (y - x[6 + i]) / body[_B_TAU]
-    if network[_N_MEASURED] == 1.0:      # the torque the networks see (MODEL.md Feedback)
-        fb0, fb1, fb2 = t0, t1, t2
-    else:
-        fb0, fb1, fb2 = c0, c1, c2
-    # Gravity g(q), passive alpha(q), beta(qd) (Eq. 1-3).
-    # sin and cos of the absolute link angles phi and of q1, q1 + q2 by the addition rules.
-    cq0, sq0 = math.cos(q0), math.sin(q0)
-    c1_, s1 = math.cos(q1), math.sin(q1)
-    cq2, s2 = math.cos(q2), math.sin(q2)
-    sp1 = sq0 * c1_ + cq0 * s1
-    cp1 = cq0 * c1_ - sq0 * s1
-    sp2 = sp1 * cq2 + cp1 * s2
-    cp2 = cp1 * cq2 - sp1 * s2
-    s12 = s1 * cq2 + c1_ * s2
-    c12 = c1_ * cq2 - s1 * s2
-    gg2 = body[_B_GK2] * sp2
-    gg1 = gg2 + body[_B_GK1] * sp1
-    gg0 = gg1 + body[_B_GK0] * sq0
-    al0 = (joints[0, 0] * math.exp(-joints[1, 0] * (q0 - joints[2, 0]))
-           - joints[3, 0] * math.exp(-joints[4, 0] * (joints[5, 0] - q0)))
-    al1 = (joints[0, 1] * math.exp(-joints[1, 1] * (q1 - joints[2, 1]))
-           - joints[3, 1] * math.exp(-joints[4, 1] * (joints[5, 1] - q1)))
-    al2 = (joints[0, 2] * math.exp(-joints[1, 2] * (q2 - joints[2, 2]))
-           - joints[3, 2] * math.exp(-joints[4, 2] * (joints[5, 2] - q2)))
-    # Skeleton (Eq. 1): M qdd = T + alpha - beta - h - g, M and h in closed form.
-    pm00, pm01, pm02 = body[_B_P00], body[_B_P01], body[_B_P02]
-    pm11, pm12, pm22 = body[_B_P11], body[_B_P12], body[_B_P22]
-    w0 = qd0
-    w1 = w0 + qd1
-    w2 = w1 + qd2
-    w0, w1, w2 = w0 * w0, w1 * w1, w2 * w2
-    r0 = pm01 * s1 * w1 + pm02 * s12 * w2
-    r1 = pm12 * s2 * w2 - pm01 * s1 * w0
-    r2 = -pm02 * s12 * w0 - pm12 * s2 * w1
-    h2 = -r2
-    h1 = h2 - r1
-    h0 = h1 - r0
-    b0 = t0 + al0 - joints[6, 0] * qd0 - h0 - gg0
-    b1 = t1 + al1 - joints[6, 1] * qd1 - h1 - gg1
-    b2 = t2 + al2 - joints[6, 2] * qd2 - h2 - gg2
-    ib2 = body[_B_IB2]
-    e01 = pm01 * c1_
-    e12 = pm12 * cq2
-    e02 = pm02 * c12
-    m22 = pm22 + ib2
-    m12 = e12 + (pm22 + ib2)
-    m11 = 2.0 * e12 + (pm11 + pm22 + body[_B_IB1])
-    m02 = e02 + m12
-    m01 = e01 + e02 + m11
-    m00 = 2.0 * (e01 + e02 + e12) + (pm00 + pm11 + pm22 + body[_B_IB0])
-    d00 = m11 * m22 - m12 * m12
-    d01 = m12 * m02 - m01 * m22
-    d02 = m01 * m12 - m11 * m02
-    d11 = m00 * m22 - m02 * m02
-    d12 = m02 * m01 - m00 * m12
-    d22 = m00 * m11 - m01 * m01
-    inv_det = 1.0 / (m00 * d00 + m01 * d01 + m02 * d02)
-    out[0], out[1], out[2] = qd0, qd1, qd2
-    out[3] = (d00 * b0 + d01 * b1 + d02 * b2) * inv_det
-    out[4] = (d01 * b0 + d11 * b1 + d12 * b2) * inv_det
-    out[5] = (d02 * b0 + d12 * b1 + d22 * b2) * inv_det
-    # Posture network (Eq. 10*, 11).
-    qt0, qt1, qt2 = gg0 - al0, gg1 - al1, gg2 - al2
-    n0 = w * (u0 - q0) + qt0
-    n1 = w * (u1 - q1) + qt1
-    n2 = w * (u2 - q2) + qt2
-    lam_w = -network[_N_LAM] * w
-    gr0 = lam_w * (fb0 - n0)
-    gr1 = lam_w * (fb1 - n1)
-    gr2 = lam_w * (fb2 - n2)
-    ll0, ll1, ll2 = body[_B_L0], body[_B_L1], body[_B_L2]
-    hx = ll0 * sq0 + ll1 * sp1 + ll2 * sp2
-    hz = -(ll0 * cq0 + ll1 * cp1 + ll2 * cp2)
-    cf0, sf0 = math.cos(u0), math.sin(u0)
-    cu1, su1 = math.cos(u1), math.sin(u1)
-    cu2, su2 = math.cos(u2), math.sin(u2)
-    sf1 = sf0 * cu1 + cf0 * su1
-    cf1 = cf0 * cu1 - sf0 * su1
-    sf2 = sf1 * cu2 + cf1 * su2
-    cf2 = cf1 * cu2 - sf1 * su2
-    jx2 = ll2 * cf2
-    jx1 = ll1 * cf1 + jx2
-    jx0 = ll0 * cf0 + jx1
-    jz2 = ll2 * sf2
-    jz1 = ll1 * sf1 + jz2
-    jz0 = ll0 * sf0 + jz1
-    e0, e1, e2 = u0 - q0, u1 - q1, u2 - q2
-    rx = (jx0 * e0 + jx1 * e1 + jx2 * e2) - (goal[0] - hx)
-    rz = (jz0 * e0 + jz1 * e1 + jz2 * e2) - (goal[1] - hz)
-    ug2 = body[_B_GK2] * sf2
-    ug1 = ug2 + body[_B_GK1] * sf1
-    ug0 = ug1 + body[_B_GK0] * sf0
-    ua0 = (joints[0, 0] * math.exp(-joints[1, 0] * (u0 - joints[2, 0]))
-           - joints[3, 0] * math.exp(-joints[4, 0] * (joints[5, 0] - u0)))
-    ua1 = (joints[0, 1] * math.exp(-joints[1, 1] * (u1 - joints[2, 1]))
-           - joints[3, 1] * math.exp(-joints[4, 1] * (joints[5, 1] - u1)))
-    ua2 = (joints[0, 2] * math.exp(-joints[1, 2] * (u2 - joints[2, 2]))
-           - joints[3, 2] * math.exp(-joints[4, 2] * (joints[5, 2] - u2)))
-    ku = kappa * network[_N_UNIT2]
-    gr0 = gr0 + delta * (ug0 - ua0 - origin[0]) + ku * (jx0 * rx + jz0 * rz)
-    gr1 = gr1 + delta * (ug1 - ua1 - origin[1]) + ku * (jx1 * rx + jz1 * rz)
-    gr2 = gr2 + delta * (ug2 - ua2 - origin[2]) + ku * (jx2 * rx + jz2 * rz)
-    mu = network[_N_MU]
-    out[14] = -mu * gr0
-    out[15] = -mu * gr1
-    out[16] = -mu * gr2
-    # Motoneuron network (Eq. 13): dv/dt = -mu' (2 xi v - kappa' (G^T Fbar)^T (T_fb - N)).
-    er0, er1, er2 = fb0 - n0, fb1 - n1, fb2 - n2
-    mup, two_xi, kp = network[_N_MUP], 2.0 * network[_N_XI], network[_N_KP]
-    for i in range(8):
-        drive = (er0 * muscles[i, _M_GF] + er1 * muscles[i, _M_GF + 1]
-                 + er2 * muscles[i, _M_GF + 2])
-        out[17 + i] = -mup * (two_xi * x[17 + i] - kp * drive)
-
-
-def _integrate(x0, goals, w, origin, coeff, clamp, dt, steps, stride, body, joints, muscles,
-               network, rec):
-    """RK4 (integrate.rk4_step, Sec. 3) of every reach in the batch; records into rec.
-
-    x0 (B, 25) are the packed initial states, goals (B, 2) m, w (B,) N m/rad, origin (B, 3)
-    N m the posture network's (g - alpha)(u0); coeff
-    (steps, 3, 2) holds delta and kappa at each step's stage times t, t + dt/2, t + dt;
-    clamp (25,) multiplies every derivative (0 holds a state still, as held_state does);
-    rec (steps // stride + 1, B, 25) receives x0 and every stride-th state. The other
-    arguments are those of :func:`kernel_parameters`.
-    """
-    n = x0.shape[0]
-    half = 0.5 * dt
-    sixth = dt / 6.0
-    for b in numba.prange(n):
-        x = x0[b].copy()
-        xs = np.empty(25)
-        k1 = np.empty(25)
-        k2 = np.empty(25)
-        k3 = np.empty(25)
-        k4 = np.empty(25)
-        goal = goals[b]
-        wb = w[b]
-        ob = origin[b]
-        rec[0, b] = x
-        for k in range(steps):
-            rate(x, goal, wb, ob, coeff[k, 0, 0], coeff[k, 0, 1], body, joints, muscles, network,
-                 k1)
-            for j in range(25):
-                k1[j] *= clamp[j]
-                xs[j] = x[j] + half * k1[j]
-            rate(xs, goal, wb, ob, coeff[k, 1, 0], coeff[k, 1, 1], body, joints, muscles, network,
-                 k2)
-            for j in range(25):
-                k2[j] *= clamp[j]
-                xs[j] = x[j] + half * k2[j]
-            rate(xs, goal, wb, ob, coeff[k, 1, 0], coeff[k, 1, 1], body, joints, muscles, network,
-                 k3)
-            for j in range(25):
-                k3[j] *= clamp[j]
-                xs[j] = x[j] + dt * k3[j]
-            rate(xs, goal, wb, ob, coeff[k, 2, 0], coeff[k, 2, 1], body, joints, muscles, network,
-                 k4)
-            for j in range(25):
-                k4[j] *= clamp[j]
-                x[j] = x[j] + sixth * (((k1[j] + 2.0 * k2[j]) + 2.0 * k3[j]) + k4[j])
-            if (k + 1) % stride == 0:
-                rec[(k + 1) // stride, b] = x
-
-
-#: Batches smaller than this run on one thread (starting the thread pool costs more).
-PARALLEL_MIN_BATCH = 8
-
-if AVAILABLE:
-    rate = numba.njit(cache=True, error_model='numpy')(_rate)
-    _serial = numba.njit(cache=True, error_model='numpy')(_integrate)
-    _parallel = numba.njit(cache=True, error_model='numpy', parallel=True)(_integrate)
-else:  # pragma: no cover
-    rate = _rate
+    k = (x * _TWO_OVER_PI + _SHIFT) - _SHIFT
+    r = ((x - k * _PIO2_1) - k * _PIO2_2) - k * _PIO2_2T
+    z = r * r
+    # sin (k_sin.c)
+    v = z * r
+    s = r + v * (_S1 + z * (_S2 + z * (_S3 + z * (_S4 + z * (_S5 + z * _S6)))))
+    # cos (k_cos.c, FreeBSD form)
+    w = z * z
+    rr = z * (_C1 + z * (_C2 + z * _C3)) + w * w * (_C4 + z * (_C5 + z * _C6))
+    hz = 0.5 * z
+    w = 1.0 - hz
+    c = w + (((1.0 - w) - hz) + z * rr)
+    n = int(k) & 3
+    odd = (n & 1) != 0
+    so = c if odd else s
+    co = s if odd else c
+    so = -so if (n & 2) != 0 else so
+    co = -co if ((n + 1) & 2) != 0 else co
+    return so, co
 
 
 def threads() -> int:
@@ -286,6 +174,262 @@ def stage_coefficients(arm, steps: int) -> np.ndarray:
     return np.stack((arm.posture.delta(times), arm.posture.kappa(times)), axis=-1)
 
 
+# --- the rate of LANES reaches at once ---------------------------------------------------
+# Rows of a block buffer, each LANES long: the state x (25), d/dt (25), scratch (6: the muscle
+# torque T and -G^T Fbar y, then T_fb - N), goal (2), w, origin (3). One flat buffer with
+# compile-time row offsets lets LLVM prove the rows disjoint; separate arrays would need
+# run-time alias checks, and with that many arrays the vectoriser gives up.
+_OUT, _SCR, _GOAL, _W, _ORIG = 25, 50, 56, 58, 59
+_ROWS = 62
+
+
+def _rate_block(buf, delta, kappa, body, joints, muscles, network):
+    """Write d/dt of the block's LANES states into their rows: Eq. 1, 6, 10*, 13.
+
+    Same terms in the same order as reference.coupled_rate; delta and kappa are delta(t)
+    and kappa(t) at this instant, origin is (g - alpha)(u0) of the posture held when the
+    goal was set (docs/MODEL.md).
+    """
+    vmax = body[_B_VMAX]
+    tau = body[_B_TAU]
+    for r in range(6):
+        for lane in range(LANES):
+            buf[(_SCR + r) * LANES + lane] = 0.0
+    # Muscles: y (Eq. 14), F (Eq. 5), T = -G^T F (Eq. 4), -G^T Fbar y, da/dt (Eq. 6).
+    for i in range(8):
+        g_0, g_1, g_2 = muscles[i, _M_G], muscles[i, _M_G + 1], muscles[i, _M_G + 2]
+        gf0, gf1, gf2 = muscles[i, _M_GF], muscles[i, _M_GF + 1], muscles[i, _M_GF + 2]
+        fmax, len0, opt = muscles[i, _M_FMAX], muscles[i, _M_LEN0], muscles[i, _M_OPT]
+        for lane in range(LANES):
+            q0, q1, q2 = buf[lane], buf[LANES + lane], buf[2 * LANES + lane]
+            qd0, qd1, qd2 = buf[3 * LANES + lane], buf[4 * LANES + lane], buf[5 * LANES + lane]
+            vi = buf[(17 + i) * LANES + lane]
+            ai = buf[(6 + i) * LANES + lane]
+            y = 2.0 / (1.0 + vexp(-3.0 * vi)) - 1.0
+            y = y if vi > 0.0 else 0.0
+            xi = (len0 + (q0 * g_0 + q1 * g_1 + q2 * g_2)) / opt
+            eta = (qd0 * g_0 + qd1 * g_1 + qd2 * g_2) / vmax
+            sn, _ = vsincos(3.72 * (xi - 0.66))
+            k = max(0.32 + 0.71 * vexp(-1.11 * (xi - 1.0)) * sn, 0.0)
+            f = fmax * k * (2.0 / (1.0 + vexp(-6.0 * eta))) * ai        # 1 + tanh(3 eta)
+            buf[_SCR * LANES + lane] -= f * g_0
+            buf[(_SCR + 1) * LANES + lane] -= f * g_1
+            buf[(_SCR + 2) * LANES + lane] -= f * g_2
+            buf[(_SCR + 3) * LANES + lane] -= y * gf0
+            buf[(_SCR + 4) * LANES + lane] -= y * gf1
+            buf[(_SCR + 5) * LANES + lane] -= y * gf2
+            buf[(_OUT + 6 + i) * LANES + lane] = (y - ai) / tau
+    measured = network[_N_MEASURED] == 1.0      # the torque the networks see (MODEL.md)
+    pm00, pm01, pm02 = body[_B_P00], body[_B_P01], body[_B_P02]
+    pm11, pm12, pm22 = body[_B_P11], body[_B_P12], body[_B_P22]
+    ib0, ib1, ib2 = body[_B_IB0], body[_B_IB1], body[_B_IB2]
+    gk0, gk1, gk2 = body[_B_GK0], body[_B_GK1], body[_B_GK2]
+    ll0, ll1, ll2 = body[_B_L0], body[_B_L1], body[_B_L2]
+    k10, k11, k12 = joints[0, 0], joints[0, 1], joints[0, 2]
+    k20, k21, k22 = joints[1, 0], joints[1, 1], joints[1, 2]
+    k30, k31, k32 = joints[2, 0], joints[2, 1], joints[2, 2]
+    k40, k41, k42 = joints[3, 0], joints[3, 1], joints[3, 2]
+    k50, k51, k52 = joints[4, 0], joints[4, 1], joints[4, 2]
+    k60, k61, k62 = joints[5, 0], joints[5, 1], joints[5, 2]
+    c0, c1, c2 = joints[6, 0], joints[6, 1], joints[6, 2]
+    lam = network[_N_LAM]
+    ku = kappa * network[_N_UNIT2]
+    mu = network[_N_MU]
+    for lane in range(LANES):
+        q0, q1, q2 = buf[lane], buf[LANES + lane], buf[2 * LANES + lane]
+        qd0, qd1, qd2 = buf[3 * LANES + lane], buf[4 * LANES + lane], buf[5 * LANES + lane]
+        u0, u1, u2 = buf[14 * LANES + lane], buf[15 * LANES + lane], buf[16 * LANES + lane]
+        t0 = buf[_SCR * LANES + lane]
+        t1 = buf[(_SCR + 1) * LANES + lane]
+        t2 = buf[(_SCR + 2) * LANES + lane]
+        fb0 = t0 if measured else buf[(_SCR + 3) * LANES + lane]
+        fb1 = t1 if measured else buf[(_SCR + 4) * LANES + lane]
+        fb2 = t2 if measured else buf[(_SCR + 5) * LANES + lane]
+        w = buf[_W * LANES + lane]
+        # sin and cos of the link angles phi and of q1, q1 + q2 by the addition rules.
+        sq0, cq0 = vsincos(q0)
+        s1, cq1 = vsincos(q1)
+        s2, cq2 = vsincos(q2)
+        sp1 = sq0 * cq1 + cq0 * s1
+        cp1 = cq0 * cq1 - sq0 * s1
+        sp2 = sp1 * cq2 + cp1 * s2
+        cp2 = cp1 * cq2 - sp1 * s2
+        s12 = s1 * cq2 + cq1 * s2
+        c12 = cq1 * cq2 - s1 * s2
+        # Gravity g(q), passive alpha(q) (Eq. 1-2).
+        gg2 = gk2 * sp2
+        gg1 = gg2 + gk1 * sp1
+        gg0 = gg1 + gk0 * sq0
+        al0 = k10 * vexp(-k20 * (q0 - k30)) - k40 * vexp(-k50 * (k60 - q0))
+        al1 = k11 * vexp(-k21 * (q1 - k31)) - k41 * vexp(-k51 * (k61 - q1))
+        al2 = k12 * vexp(-k22 * (q2 - k32)) - k42 * vexp(-k52 * (k62 - q2))
+        # Skeleton (Eq. 1): M qdd = T + alpha - beta - h - g, M and h in closed form.
+        w0 = qd0
+        w1 = w0 + qd1
+        w2 = w1 + qd2
+        w0, w1, w2 = w0 * w0, w1 * w1, w2 * w2
+        r0 = pm01 * s1 * w1 + pm02 * s12 * w2
+        r1 = pm12 * s2 * w2 - pm01 * s1 * w0
+        r2 = -pm02 * s12 * w0 - pm12 * s2 * w1
+        h2 = -r2
+        h1 = h2 - r1
+        h0 = h1 - r0
+        b0 = t0 + al0 - c0 * qd0 - h0 - gg0
+        b1 = t1 + al1 - c1 * qd1 - h1 - gg1
+        b2 = t2 + al2 - c2 * qd2 - h2 - gg2
+        e01 = pm01 * cq1
+        e12 = pm12 * cq2
+        e02 = pm02 * c12
+        m22 = pm22 + ib2
+        m12 = e12 + (pm22 + ib2)
+        m11 = 2.0 * e12 + (pm11 + pm22 + ib1)
+        m02 = e02 + m12
+        m01 = e01 + e02 + m11
+        m00 = 2.0 * (e01 + e02 + e12) + (pm00 + pm11 + pm22 + ib0)
+        d00 = m11 * m22 - m12 * m12
+        d01 = m12 * m02 - m01 * m22
+        d02 = m01 * m12 - m11 * m02
+        d11 = m00 * m22 - m02 * m02
+        d12 = m02 * m01 - m00 * m12
+        d22 = m00 * m11 - m01 * m01
+        inv_det = 1.0 / (m00 * d00 + m01 * d01 + m02 * d02)
+        buf[_OUT * LANES + lane] = qd0
+        buf[(_OUT + 1) * LANES + lane] = qd1
+        buf[(_OUT + 2) * LANES + lane] = qd2
+        buf[(_OUT + 3) * LANES + lane] = (d00 * b0 + d01 * b1 + d02 * b2) * inv_det
+        buf[(_OUT + 4) * LANES + lane] = (d01 * b0 + d11 * b1 + d12 * b2) * inv_det
+        buf[(_OUT + 5) * LANES + lane] = (d02 * b0 + d12 * b1 + d22 * b2) * inv_det
+        # Posture network (Eq. 10*, 11).
+        n0 = w * (u0 - q0) + (gg0 - al0)
+        n1 = w * (u1 - q1) + (gg1 - al1)
+        n2 = w * (u2 - q2) + (gg2 - al2)
+        lam_w = -lam * w
+        gr0 = lam_w * (fb0 - n0)
+        gr1 = lam_w * (fb1 - n1)
+        gr2 = lam_w * (fb2 - n2)
+        hx = ll0 * sq0 + ll1 * sp1 + ll2 * sp2
+        hz = -(ll0 * cq0 + ll1 * cp1 + ll2 * cp2)
+        sf0, cf0 = vsincos(u0)
+        su1, cu1 = vsincos(u1)
+        su2, cu2 = vsincos(u2)
+        sf1 = sf0 * cu1 + cf0 * su1
+        cf1 = cf0 * cu1 - sf0 * su1
+        sf2 = sf1 * cu2 + cf1 * su2
+        cf2 = cf1 * cu2 - sf1 * su2
+        jx2 = ll2 * cf2
+        jx1 = ll1 * cf1 + jx2
+        jx0 = ll0 * cf0 + jx1
+        jz2 = ll2 * sf2
+        jz1 = ll1 * sf1 + jz2
+        jz0 = ll0 * sf0 + jz1
+        e0, e1, e2 = u0 - q0, u1 - q1, u2 - q2
+        rx = (jx0 * e0 + jx1 * e1 + jx2 * e2) - (buf[_GOAL * LANES + lane] - hx)
+        rz = (jz0 * e0 + jz1 * e1 + jz2 * e2) - (buf[(_GOAL + 1) * LANES + lane] - hz)
+        ug2 = gk2 * sf2
+        ug1 = ug2 + gk1 * sf1
+        ug0 = ug1 + gk0 * sf0
+        ua0 = k10 * vexp(-k20 * (u0 - k30)) - k40 * vexp(-k50 * (k60 - u0))
+        ua1 = k11 * vexp(-k21 * (u1 - k31)) - k41 * vexp(-k51 * (k61 - u1))
+        ua2 = k12 * vexp(-k22 * (u2 - k32)) - k42 * vexp(-k52 * (k62 - u2))
+        o0 = buf[_ORIG * LANES + lane]
+        o1 = buf[(_ORIG + 1) * LANES + lane]
+        o2 = buf[(_ORIG + 2) * LANES + lane]
+        gr0 = gr0 + delta * (ug0 - ua0 - o0) + ku * (jx0 * rx + jz0 * rz)
+        gr1 = gr1 + delta * (ug1 - ua1 - o1) + ku * (jx1 * rx + jz1 * rz)
+        gr2 = gr2 + delta * (ug2 - ua2 - o2) + ku * (jx2 * rx + jz2 * rz)
+        buf[(_OUT + 14) * LANES + lane] = -mu * gr0
+        buf[(_OUT + 15) * LANES + lane] = -mu * gr1
+        buf[(_OUT + 16) * LANES + lane] = -mu * gr2
+        buf[_SCR * LANES + lane] = fb0 - n0          # for the motoneurons
+        buf[(_SCR + 1) * LANES + lane] = fb1 - n1
+        buf[(_SCR + 2) * LANES + lane] = fb2 - n2
+    # Motoneuron network (Eq. 13): dv/dt = -mu' (2 xi v - kappa' (G^T Fbar)^T (T_fb - N)).
+    mup, two_xi, kp = network[_N_MUP], 2.0 * network[_N_XI], network[_N_KP]
+    for i in range(8):
+        gf0, gf1, gf2 = muscles[i, _M_GF], muscles[i, _M_GF + 1], muscles[i, _M_GF + 2]
+        for lane in range(LANES):
+            drive = (buf[_SCR * LANES + lane] * gf0 + buf[(_SCR + 1) * LANES + lane] * gf1
+                     + buf[(_SCR + 2) * LANES + lane] * gf2)
+            buf[(_OUT + 17 + i) * LANES + lane] = -mup * (
+                two_xi * buf[(17 + i) * LANES + lane] - kp * drive)
+
+
+def _integrate_blocks(x0, goals, w, origin, coeff, clamp, dt, steps, stride, body, joints,
+                      muscles, network, rec):
+    """RK4 (integrate.rk4_step, Sec. 3) of every reach, a block of LANES at a time.
+
+    x0 (B, 25) are the packed initial states with B a multiple of LANES, goals (B, 2) m,
+    w (B,) N m/rad, origin (B, 3) N m; coeff (steps, 3, 2) holds delta and kappa at each
+    step's stage times t, t + dt/2, t + dt; clamp (25,) multiplies every derivative (0 holds
+    a state still, as held_state does); rec (steps // stride + 1, B, 25) receives x0 and
+    every stride-th state. The other arguments are those of :func:`kernel_parameters`.
+    """
+    half = 0.5 * dt
+    sixth = dt / 6.0
+    for block in numba.prange(x0.shape[0] // LANES):
+        first = block * LANES
+        buf = np.empty(_ROWS * LANES)
+        x = np.empty(25 * LANES)
+        k1 = np.empty(25 * LANES)
+        k2 = np.empty(25 * LANES)
+        k3 = np.empty(25 * LANES)
+        for lane in range(LANES):
+            for j in range(25):
+                x[j * LANES + lane] = x0[first + lane, j]
+                buf[j * LANES + lane] = x0[first + lane, j]
+                rec[0, first + lane, j] = x0[first + lane, j]
+            buf[_GOAL * LANES + lane] = goals[first + lane, 0]
+            buf[(_GOAL + 1) * LANES + lane] = goals[first + lane, 1]
+            buf[_W * LANES + lane] = w[first + lane]
+            for j in range(3):
+                buf[(_ORIG + j) * LANES + lane] = origin[first + lane, j]
+        for k in range(steps):
+            rate_block(buf, coeff[k, 0, 0], coeff[k, 0, 1], body, joints, muscles, network)
+            for j in range(25):
+                for lane in range(LANES):
+                    i = j * LANES + lane
+                    d = buf[(_OUT + j) * LANES + lane] * clamp[j]
+                    k1[i] = d
+                    buf[i] = x[i] + half * d
+            rate_block(buf, coeff[k, 1, 0], coeff[k, 1, 1], body, joints, muscles, network)
+            for j in range(25):
+                for lane in range(LANES):
+                    i = j * LANES + lane
+                    d = buf[(_OUT + j) * LANES + lane] * clamp[j]
+                    k2[i] = d
+                    buf[i] = x[i] + half * d
+            rate_block(buf, coeff[k, 1, 0], coeff[k, 1, 1], body, joints, muscles, network)
+            for j in range(25):
+                for lane in range(LANES):
+                    i = j * LANES + lane
+                    d = buf[(_OUT + j) * LANES + lane] * clamp[j]
+                    k3[i] = d
+                    buf[i] = x[i] + dt * d
+            rate_block(buf, coeff[k, 2, 0], coeff[k, 2, 1], body, joints, muscles, network)
+            for j in range(25):
+                for lane in range(LANES):
+                    i = j * LANES + lane
+                    d = buf[(_OUT + j) * LANES + lane] * clamp[j]
+                    x[i] = x[i] + sixth * (((k1[i] + 2.0 * k2[i]) + 2.0 * k3[i]) + d)
+                    buf[i] = x[i]
+            if (k + 1) % stride == 0:
+                r = (k + 1) // stride
+                for lane in range(LANES):
+                    for j in range(25):
+                        rec[r, first + lane, j] = x[j * LANES + lane]
+
+
+rate_block = _jit(error_model='numpy')(_rate_block)
+_integrate = _jit(error_model='numpy', parallel=True)(_integrate_blocks)
+
+
+def _padded(a: np.ndarray, n: int) -> np.ndarray:
+    """``a`` (n, ...) as a contiguous float array, its last row repeated to a whole block."""
+    a = np.ascontiguousarray(a, dtype=float)
+    pad = (-n) % LANES
+    return np.concatenate((a, np.repeat(a[-1:], pad, 0))) if pad else a
+
+
 def integrate(arm, x0: np.ndarray, goals: np.ndarray, w: np.ndarray, steps: int,
               stride: int = 1, clamp: np.ndarray | None = None,
               origin: np.ndarray | None = None) -> np.ndarray:
@@ -303,14 +447,50 @@ def integrate(arm, x0: np.ndarray, goals: np.ndarray, w: np.ndarray, steps: int,
     """
     if not AVAILABLE:  # pragma: no cover
         raise RuntimeError('the compiled solver needs numba (pip install numba)')
-    x0 = np.ascontiguousarray(x0, dtype=float)
-    goals = np.ascontiguousarray(np.broadcast_to(goals, x0.shape[:1] + (2,)), dtype=float)
-    w = np.ascontiguousarray(np.broadcast_to(w, x0.shape[:1]), dtype=float)
+    n = x0.shape[0]
+    x0 = _padded(x0, n)
+    goals = _padded(np.broadcast_to(goals, (n, 2)), n)
+    w = _padded(np.broadcast_to(w, (n,)), n)
+    origin = _padded(np.zeros((n, 3)) if origin is None else np.broadcast_to(origin, (n, 3)),
+                     n)
     clamp = np.ones(25) if clamp is None else np.ascontiguousarray(clamp, dtype=float)
-    origin = np.zeros(x0.shape[:1] + (3,)) if origin is None else np.ascontiguousarray(
-        np.broadcast_to(origin, x0.shape[:1] + (3,)), dtype=float)
     rec = np.empty((steps // stride + 1,) + x0.shape)
-    run = _parallel if x0.shape[0] >= PARALLEL_MIN_BATCH else _serial
-    run(x0, goals, w, origin, stage_coefficients(arm, steps), clamp, float(arm.dt), int(steps),
-        int(stride), *kernel_parameters(arm), rec)
-    return rec
+    chunk = numba.set_parallel_chunksize(1)         # hand blocks to threads one by one
+    try:
+        _integrate(x0, goals, w, origin, stage_coefficients(arm, steps), clamp,
+                   float(arm.dt), int(steps), int(stride), *kernel_parameters(arm), rec)
+    finally:
+        numba.set_parallel_chunksize(chunk)
+    return rec[:, :n]
+
+
+def rates(arm, x: np.ndarray, goal: np.ndarray, t: float, w, origin=None) -> np.ndarray:
+    """d/dt of packed states x (B, 25) by the compiled rate, as reference.coupled_rate."""
+    n = x.shape[0]
+    buf = np.zeros((_ROWS, n + (-n) % LANES))
+    buf[:25, :n] = x.T
+    buf[_GOAL:_GOAL + 2, :n] = np.broadcast_to(goal, (n, 2)).T
+    buf[_W, :n] = np.broadcast_to(w, (n,))
+    if origin is not None:
+        buf[_ORIG:_ORIG + 3, :n] = np.broadcast_to(origin, (n, 3)).T
+    out = np.empty((n, 25))
+    params = kernel_parameters(arm)
+    delta, kappa = float(arm.posture.delta(t)), float(arm.posture.kappa(t))
+    for first in range(0, n, LANES):
+        block = np.ascontiguousarray(buf[:, first:first + LANES]).reshape(-1)
+        rate_block(block, delta, kappa, *params)
+        rows = block.reshape(_ROWS, LANES)[_OUT:_OUT + 25].T
+        out[first:first + LANES] = rows[:n - first]
+    return out
+
+
+def warm_up() -> float:
+    """Compile the kernels (or load them from numba's cache); return the seconds it took."""
+    from neuroarm_ros.model.arm import load_arm
+    t0 = time.perf_counter()
+    arm = load_arm()
+    x = np.zeros((1, 25))
+    x[0, :3] = arm.rest_posture()
+    integrate(arm, x, arm.skeleton.hand(x[0, :3])[None], np.ones(1), 1)
+    rates(arm, x, arm.skeleton.hand(x[0, :3]), 0.0, 1.0)
+    return time.perf_counter() - t0

@@ -14,7 +14,12 @@ __all__ = ['PostureNetwork']
 
 
 class PostureNetwork:
-    """Descends the pseudo-potential I_u of Eq. 9, coupled to I_v through Eq. 10*."""
+    """Descends the pseudo-potential I_u of Eq. 9, coupled to I_v through Eq. 10*.
+
+    The delta term is taken relative to the posture u0 held when the goal is set: its part
+    of I_u is the Bregman divergence of the elastic + gravitational energy from u0
+    (docs/MODEL.md "The delta term"). From rest this is Eq. 9-10* as printed.
+    """
 
     def __init__(self, params: NetworkConfig, skeleton: Skeleton, passive: PassiveJoints):
         """Keep the coefficients and the body models the network's terms are made of."""
@@ -49,10 +54,23 @@ class PostureNetwork:
         jac = self.skeleton.jacobian(u)
         return np.einsum('...dj,...j->...d', jac, u - q) - (goal - hand)
 
+    def origin(self, u0: np.ndarray) -> np.ndarray:
+        """(g - alpha)(u0), N m (..., 3): the delta term's origin for a goal set at posture u0.
+
+        The delta term of Eq. 10* is taken relative to the posture u0 the network holds when
+        the goal is set (docs/MODEL.md "The delta term"). At rest, g - alpha = 0.
+        """
+        return self.skeleton.gravity_torque(u0) - self.passive.alpha(u0)
+
     def rate(self, u: np.ndarray, q: np.ndarray, hand: np.ndarray, t_fb: np.ndarray,
              goal: np.ndarray | None, t: np.ndarray | float, w,
-             q_torque: np.ndarray | None = None) -> np.ndarray:
+             q_torque: np.ndarray | None = None,
+             origin: np.ndarray | None = None) -> np.ndarray:
         """du/dt of Eq. 10*, rad/s.
+
+        The delta term is delta(t) ((g - alpha)(u) - (g - alpha)(u0)), u0 the posture held
+        when the goal was set (docs/MODEL.md "The delta term"); from rest the origin is 0
+        and this is Eq. 10* as printed.
 
         Args:
             u: neural joint angles (..., 3) rad.
@@ -63,6 +81,8 @@ class PostureNetwork:
             t: time since the goal was set, s.
             w: the coefficient of W = w I, N m/rad.
             q_torque: g(q) - alpha(q) if the caller has it already (it does not depend on u).
+            origin: (g - alpha)(u0) (..., 3) N m, :meth:`origin`; None: 0 (the goal set at
+                rest, or Eq. 10* read literally).
         """
         w = np.asarray(w)[..., None]
         if q_torque is None:
@@ -73,23 +93,42 @@ class PostureNetwork:
             t = np.asarray(t)[..., None]
             jac = self.skeleton.jacobian(u)
             r = np.einsum('...dj,...j->...d', jac, u - q) - (goal - hand)
+            elastic = self.skeleton.gravity_torque(u) - self.passive.alpha(u)
+            if origin is not None:
+                elastic = elastic - origin
             grad = (grad
-                    + self.delta(t) * (self.skeleton.gravity_torque(u) - self.passive.alpha(u))
+                    + self.delta(t) * elastic
                     + self.kappa(t) * self._unit2 * np.einsum('...dj,...d->...j', jac, r))
         return -self.p.mu * grad
 
     def rate_eq10(self, u: np.ndarray, q: np.ndarray, hand: np.ndarray, goal: np.ndarray,
-                  delta: float, kappa: float) -> np.ndarray:
-        """du/dt of Eq. 10 alone (no lambda term), with constant delta and kappa."""
+                  delta: float, kappa: float, u0: np.ndarray | None = None) -> np.ndarray:
+        """du/dt of Eq. 10 alone (no lambda term), constant delta and kappa; origin at u0.
+
+        ``u0`` None: the delta term as printed (origin 0, as from rest).
+        """
         jac = self.skeleton.jacobian(u)
         r = np.einsum('...dj,...j->...d', jac, u - q) - (goal - hand)
-        grad = (delta * (self.skeleton.gravity_torque(u) - self.passive.alpha(u))
+        elastic = self.skeleton.gravity_torque(u) - self.passive.alpha(u)
+        if u0 is not None:
+            elastic = elastic - self.origin(u0)
+        grad = (delta * elastic
                 + kappa * self._unit2 * np.einsum('...dj,...d->...j', jac, r))
         return -self.p.mu * grad
 
     def potential(self, u: np.ndarray, q: np.ndarray, hand: np.ndarray, goal: np.ndarray,
-                  delta: float, kappa: float) -> np.ndarray:
-        """I_u of Eq. 9: delta (elastic + gravitational energy of u) + kappa/2 |residual|^2."""
+                  delta: float, kappa: float, u0: np.ndarray | None = None) -> np.ndarray:
+        """I_u of Eq. 9: delta D(u) + kappa/2 |residual|^2.
+
+        D(u) is the elastic + gravitational energy E(u) of u; with ``u0`` (the posture held
+        when the goal was set) it is E's Bregman divergence from u0,
+        E(u) - E(u0) - grad E(u0) . (u - u0), whose gradient is the delta term of
+        :meth:`rate` with origin (g - alpha)(u0) (grad E = g - alpha).
+        """
         r = self.constraint(u, q, hand, goal)
         energy = self.passive.elastic_energy(u) + self.skeleton.potential_energy(u)
+        if u0 is not None:
+            u0 = np.asarray(u0, dtype=float)
+            e0 = self.passive.elastic_energy(u0) + self.skeleton.potential_energy(u0)
+            energy = energy - e0 - np.einsum('...j,...j->...', self.origin(u0), u - u0)
         return delta * energy + 0.5 * kappa * self._unit2 * (r * r).sum(-1)

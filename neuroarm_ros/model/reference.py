@@ -45,8 +45,13 @@ class Trajectory(NamedTuple):
     goal: np.ndarray   #: (..., 2) m
 
 
-def coupled_rate(arm: Arm, x: np.ndarray, goal: np.ndarray, t: float, w) -> np.ndarray:
-    """d/dt of the packed 25-state vector (Eq. 1, 6, 10*, 13)."""
+def coupled_rate(arm: Arm, x: np.ndarray, goal: np.ndarray, t: float, w,
+                 origin: np.ndarray | None = None) -> np.ndarray:
+    """d/dt of the packed 25-state vector (Eq. 1, 6, 10*, 13).
+
+    ``origin`` (..., 3) N m is the posture network's delta origin (g - alpha)(u0), u0 the
+    u of the state the goal was set in (PostureNetwork.origin); None: 0 (from rest).
+    """
     q, qd, a, u, v = x[..., Q], x[..., QD], x[..., A], x[..., U], x[..., V]
     y = arm.motor_command(v)
     torque = arm.muscles.torque(arm.muscles.forces(a, q, qd))
@@ -55,7 +60,7 @@ def coupled_rate(arm: Arm, x: np.ndarray, goal: np.ndarray, t: float, w) -> np.n
     alpha = arm.passive.alpha(q)
     qdd = arm.skeleton.forward_dynamics(q, qd, torque + alpha - arm.passive.beta(qd), grav)
     q_torque = grav - alpha
-    udot = arm.posture.rate(u, q, arm.skeleton.hand(q), t_fb, goal, t, w, q_torque)
+    udot = arm.posture.rate(u, q, arm.skeleton.hand(q), t_fb, goal, t, w, q_torque, origin)
     n = np.asarray(w)[..., None] * (u - q) + q_torque                          # Eq. 11
     vdot = arm.motoneuron.rate(v, n, t_fb)
     return np.concatenate((qd, qdd, arm.muscles.activation_rate(a, y), udot, vdot), axis=-1)
@@ -74,20 +79,27 @@ def resolve_solver(solver: str) -> str:
 
 
 def _integrate(arm: Arm, x: np.ndarray, goal: np.ndarray, w, steps: int, stride: int,
-               solver: str, clamp: np.ndarray | None = None) -> np.ndarray:
-    """RK4 steps of the coupled system; the states every stride-th step, (n, ..., 25)."""
+               solver: str, clamp: np.ndarray | None = None,
+               origin: np.ndarray | None = None) -> np.ndarray:
+    """RK4 steps of the coupled system; the states every stride-th step, (n, ..., 25).
+
+    ``origin``: the posture network's delta origin (..., 3) N m (None: 0).
+    """
     if resolve_solver(solver) == 'compiled':
         batch = x.shape[:-1]
+        if origin is not None:
+            origin = np.broadcast_to(origin, batch + (3,)).reshape(-1, 3)
         rec = compiled.integrate(arm, x.reshape(-1, 25),
                                  np.broadcast_to(goal, batch + (2,)).reshape(-1, 2),
-                                 np.broadcast_to(w, batch).reshape(-1), steps, stride, clamp)
+                                 np.broadcast_to(w, batch).reshape(-1), steps, stride, clamp,
+                                 origin)
         return rec.reshape(rec.shape[:1] + x.shape)
     dt = arm.dt
     rec = np.empty((steps // stride + 1,) + x.shape)
     rec[0] = x
 
     def f(tt: float, xx: np.ndarray) -> np.ndarray:
-        r = coupled_rate(arm, xx, goal, tt, w)
+        r = coupled_rate(arm, xx, goal, tt, w, origin)
         return r if clamp is None else r * clamp
 
     t = 0.0
@@ -105,7 +117,8 @@ def held_state(arm: Arm, q: np.ndarray, duration: float = 4.0,
 
     The whole model runs with the goal at the hand, x0 = x(q), and the plant clamped at q
     (qd = 0) for ``duration`` s, so u, v and a reach what they are after holding that goal
-    (delta(t), kappa(t) at their values ``duration`` s after the goal was set).
+    (delta(t), kappa(t) at their values ``duration`` s after the goal was set). u starts
+    at q, so the delta origin is (g - alpha)(q).
     """
     q = np.asarray(q, dtype=float)
     goal = arm.skeleton.hand(q)
@@ -116,7 +129,8 @@ def held_state(arm: Arm, q: np.ndarray, duration: float = 4.0,
     clamp[Q] = 0.0
     clamp[QD] = 0.0
     steps = int(round(duration / arm.dt))
-    return _integrate(arm, x, goal, w, steps, max(steps, 1), solver, clamp)[-1]
+    return _integrate(arm, x, goal, w, steps, max(steps, 1), solver, clamp,
+                      arm.posture.origin(q))[-1]
 
 
 def initial_state(arm: Arm, start: PlantState | np.ndarray | None = None,
@@ -160,9 +174,11 @@ def scenario_start(arm: Arm, scenario, scenarios: dict, solver: str = 'auto'):
 
 def _run(arm: Arm, x: np.ndarray, goal: np.ndarray, duration: float, stride: int,
          solver: str) -> Trajectory:
+    """Set ``goal`` in state x at t = 0 and integrate: w and the delta origin from x."""
     steps = int(round(duration / arm.dt))
     w = arm.weight(goal, arm.skeleton.hand(x[..., Q]))
-    rec = _integrate(arm, x, goal, w, steps, stride, solver)
+    origin = arm.posture.origin(x[..., U])
+    rec = _integrate(arm, x, goal, w, steps, stride, solver, origin=origin)
     times = np.arange(rec.shape[0]) * arm.dt * stride
     q, qd, a, v = rec[..., Q], rec[..., QD], rec[..., A], rec[..., V]
     return Trajectory(times, q, qd, a, rec[..., U], v, arm.motor_command(v),

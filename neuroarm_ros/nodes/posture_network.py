@@ -8,18 +8,20 @@ Tick k (the plant's ``joint_states`` and ``hand`` stamped t_k, matched by stamp)
   tick k: in lockstep the ``motor_command`` stamped t_{k-1} (waited for, up to
   ``input_timeout``), in realtime the freshest one;
 * publish ``posture_state`` = u_k stamped t_k (the state at that time);
-* u_{k+1} = posture_step(u_k, q_k, hand_k, T_fb, goal, t_k - t_goal_set, w, dt);
+* u_{k+1} = posture_step(u_k, q_k, hand_k, T_fb, goal, t_k - t_goal_set, w, dt, origin);
 * publish ``torque_command`` effort = N_k = torque_command(u_{k+1}, q_k, w), stamped t_k.
 
 The network starts at u_0 = q_0. A goal (``goal``, PointStamped in frame ``shoulder``) takes
 effect at the first tick processed after it arrived: t_goal_set is that tick's time and
-w = arm.weight(goal, hand at that tick). Goals that are not finite, not reachable, in another
-frame, or that come faster than ``max_goal_rate`` are refused with a warning and counted; the
-last valid goal stays. In lockstep the network waits for its first goal before it computes.
+w = arm.weight(goal, hand at that tick) and origin = (g - alpha)(u at that tick), the delta
+term's origin (docs/MODEL.md "The delta term"). Goals that are not finite, not reachable,
+in another frame, or that come faster than ``max_goal_rate`` are refused with a warning and
+counted; the last valid goal stays. In lockstep the network waits for its first goal before
+it computes.
 
-A tick stamped earlier than the last one seen is a reset of the plant: u, the goal's time and
-the buffers start again. A tick received twice (lockstep resend) is answered again with the
-same messages.
+A tick stamped earlier than the last one seen is a reset of the plant: u, the goal's time, its
+origin and the buffers start again (the goal is re-applied, its origin taken anew). A tick
+received twice (lockstep resend) is answered again with the same messages.
 """
 
 from __future__ import annotations
@@ -90,6 +92,7 @@ class PostureNetwork(ArmNode):
         self.u: np.ndarray | None = None
         self.w = self.arm.network.w_up
         self.t_goal_ns: int | None = None
+        self.origin: np.ndarray | None = None     # (g - alpha)(u) when the goal took effect
         if self.goal is not None and self._next_goal is None:
             self._next_goal = self.goal      # the goal applies anew from the rest posture
         self._js: dict[int, tuple[np.ndarray, np.ndarray, int]] = {}
@@ -195,10 +198,12 @@ class PostureNetwork(ArmNode):
             self._next_goal = None
             self.t_goal_ns = ns
             self.w = arm.weight(self.goal, hand)
+            self.origin = arm.posture_origin(self.u)
         t_fb = arm.feedback_torque(torque, y)
         self._pub_state.publish(self._state_out.fill(ns, self.u))
         t_goal = 0.0 if self.t_goal_ns is None else (ns - self.t_goal_ns) * 1e-9
-        u1 = arm.posture_step(self.u, q, hand, t_fb, self.goal, t_goal, self.w, self.dt)
+        u1 = arm.posture_step(self.u, q, hand, t_fb, self.goal, t_goal, self.w, self.dt,
+                              self.origin)
         n = arm.torque_command(u1, q, self.w)
         self._pub_torque.publish(self._torque_out.fill(ns, None, None, n))
         self.u = u1
