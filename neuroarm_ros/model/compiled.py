@@ -354,6 +354,17 @@ def _rate_block(buf, delta, kappa, body, joints, muscles, network):
                 two_xi * buf[(17 + i) * LANES + lane] - kp * drive)
 
 
+@_jit(inline='always', error_model='numpy')
+def _stage(buf, x, slope, clamp, h):
+    """One RK4 stage: slope = the rate in buf (clamped); the next stage's state x + h slope."""
+    for j in range(25):
+        for lane in range(LANES):
+            i = j * LANES + lane
+            d = buf[(_OUT + j) * LANES + lane] * clamp[j]
+            slope[i] = d
+            buf[i] = x[i] + h * d
+
+
 def _integrate_blocks(x0, goals, w, origin, coeff, clamp, dt, steps, stride, body, joints,
                       muscles, network, rec):
     """RK4 (integrate.rk4_step, Sec. 3) of every reach, a block of LANES at a time.
@@ -385,26 +396,11 @@ def _integrate_blocks(x0, goals, w, origin, coeff, clamp, dt, steps, stride, bod
                 buf[(_ORIG + j) * LANES + lane] = origin[first + lane, j]
         for k in range(steps):
             rate_block(buf, coeff[k, 0, 0], coeff[k, 0, 1], body, joints, muscles, network)
-            for j in range(25):
-                for lane in range(LANES):
-                    i = j * LANES + lane
-                    d = buf[(_OUT + j) * LANES + lane] * clamp[j]
-                    k1[i] = d
-                    buf[i] = x[i] + half * d
+            _stage(buf, x, k1, clamp, half)
             rate_block(buf, coeff[k, 1, 0], coeff[k, 1, 1], body, joints, muscles, network)
-            for j in range(25):
-                for lane in range(LANES):
-                    i = j * LANES + lane
-                    d = buf[(_OUT + j) * LANES + lane] * clamp[j]
-                    k2[i] = d
-                    buf[i] = x[i] + half * d
+            _stage(buf, x, k2, clamp, half)
             rate_block(buf, coeff[k, 1, 0], coeff[k, 1, 1], body, joints, muscles, network)
-            for j in range(25):
-                for lane in range(LANES):
-                    i = j * LANES + lane
-                    d = buf[(_OUT + j) * LANES + lane] * clamp[j]
-                    k3[i] = d
-                    buf[i] = x[i] + dt * d
+            _stage(buf, x, k3, clamp, dt)
             rate_block(buf, coeff[k, 2, 0], coeff[k, 2, 1], body, joints, muscles, network)
             for j in range(25):
                 for lane in range(LANES):
