@@ -16,9 +16,11 @@ import pytest
 from neuroarm_ros.cli.bench import random_goals
 from neuroarm_ros.model import load_arm
 from neuroarm_ros.model.config import load_scenarios
+from neuroarm_ros.model.integrate import rk4_step
 from neuroarm_ros.model.metrics import reach_metrics
 from neuroarm_ros.model.pipeline import simulate_pipeline
-from neuroarm_ros.model.reference import scenario_start, simulate, simulate_batch
+from neuroarm_ros.model.reference import (
+    coupled_rate, initial_state, Q, scenario_start, simulate, simulate_batch, U, V)
 
 __all__: list[str] = []
 
@@ -31,7 +33,9 @@ HIGH = ARM.soft_range[:, 1] + 0.1
 
 #: Measured misses (docs/MODEL.md "Known departures"): a second speed lobe of 10-15 % of the
 #: peak after a small overshoot for goals below the shoulder, a slow finish (1.52 s) for one
-#: of the highest goals, and the downward reach's early drop (delta restarts with the goal).
+#: of the highest goals, and the downward reach's two lobes (2.01 s): from the forward posture,
+#: where the elbow's net stiffness d(g - alpha)/du is ~0, the elbow moves first, the shoulder
+#: follows.
 KNOWN_MISSES = {
     'downward': {'peaks', 'movement_time'},
     (0.475, -0.128): {'peaks'},
@@ -123,15 +127,61 @@ def test_rest_is_still_without_a_goal_change():
     assert np.abs(traj.a).max() < 1e-12
 
 
-def test_new_goal_away_from_rest_starts_with_a_drop():
-    # Pinned departure (docs/MODEL.md): delta(t) restarts with every goal, and at t = 0 its
-    # pull of u toward the rest posture is strongest, so a goal set while the arm is held away
-    # from rest - even the point the hand is at - first lets the hand sag, then brings it back.
+@pytest.mark.parametrize('solver', ['numpy', 'compiled', 'pipeline'])
+def test_new_goal_at_a_held_posture_keeps_the_hand_there(solver):
+    # The delta term is taken relative to the posture held when the goal is set (docs/MODEL.md
+    # "The delta term"): a goal at the hand of a posture held away from rest leaves the hand
+    # there. Measured: at most 1.05 cm; with Eq. 10* read literally (origin 0, delta pulling
+    # u toward rest at t = 0) the hand first sagged 58.6 cm.
     q = np.array([0.8, 1.3, 0.2])
-    traj = simulate(ARM, ARM.skeleton.hand(q), DURATION, start=q)
+    if solver == 'pipeline':
+        traj = simulate_pipeline(ARM, ARM.skeleton.hand(q), DURATION, start=q)
+    else:
+        traj = simulate(ARM, ARM.skeleton.hand(q), DURATION, start=q, solver=solver)
     sag = np.linalg.norm(traj.hand - traj.hand[0], axis=-1)
-    assert 0.1 < sag.max() < 0.8
+    assert sag.max() < 0.02
     assert sag[-1] < 0.01
+
+
+def test_reaches_from_rest_do_not_depend_on_the_delta_origin():
+    # At rest g(q) = alpha(q), so the origin is zero to round-off and every reach from rest
+    # is Eq. 10* as printed (the paper's reaches): measured 2e-16 N m, states equal to 1e-15.
+    rest = ARM.rest_posture()
+    origin = ARM.posture.origin(rest)
+    assert np.abs(origin).max() < 1e-12
+    goal = np.asarray(SCENARIOS['forward'].goal)
+    x = initial_state(ARM)
+    w = ARM.weight(goal, ARM.skeleton.hand(x[Q]))
+    for k in range(100):                                    # Eq. 10* as printed: no origin
+        x = rk4_step(lambda t, xx: coupled_rate(ARM, xx, goal, t, w), k * ARM.dt, x, ARM.dt)
+    for solver in ('numpy', 'compiled'):
+        traj = simulate(ARM, goal, 100 * ARM.dt, solver=solver)
+        np.testing.assert_allclose(traj.q[-1], x[Q], rtol=0, atol=1e-12)
+        np.testing.assert_allclose(traj.u[-1], x[U], rtol=0, atol=1e-12)
+
+
+def test_chained_reach_takes_its_delta_origin_from_the_posture_it_starts_in():
+    # The downward reach starts where the forward one ends, away from rest: its origin is
+    # (g - alpha)(u) there, and it removes exactly delta(0) times that pull toward rest.
+    s = SCENARIOS['downward']
+    x = scenario_start(ARM, s, SCENARIOS)
+    origin = ARM.posture.origin(x[U])
+    assert np.abs(origin).max() > 1.0                       # N m, rest: 0
+    w = ARM.weight(s.goal, ARM.skeleton.hand(x[Q]))
+    relative = coupled_rate(ARM, x, s.goal, 0.0, w, origin)
+    literal = coupled_rate(ARM, x, s.goal, 0.0, w)
+    np.testing.assert_array_equal(relative[V], literal[V])
+    np.testing.assert_array_equal(relative[Q], literal[Q])
+    np.testing.assert_allclose(relative[U] - literal[U],
+                               ARM.network.mu * ARM.posture.delta(0.0) * origin, rtol=1e-9)
+    # ... and simulate sets it so.
+    y = x.copy()
+    for k in range(20):
+        y = rk4_step(lambda t, xx: coupled_rate(ARM, xx, s.goal, t, w, origin), k * ARM.dt, y,
+                     ARM.dt)
+    for solver in ('numpy', 'compiled'):
+        traj = simulate(ARM, s.goal, 20 * ARM.dt, start=x, solver=solver)
+        np.testing.assert_allclose(traj.u[-1], y[U], rtol=0, atol=1e-12)
 
 
 @pytest.mark.parametrize('name', ['forward', 'upward'])

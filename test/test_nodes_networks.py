@@ -92,6 +92,32 @@ def test_posture_outputs_n_and_u_of_the_tick(ros, arm):
     np.testing.assert_allclose(rig.node.u, u1, rtol=0, atol=1e-12)
 
 
+def test_posture_delta_origin_is_the_posture_when_the_goal_takes_effect(ros, arm):
+    # docs/MODEL.md "The delta term": away from rest the origin (g - alpha)(u) of the goal's
+    # first tick enters posture_step; a reset re-applies the goal from rest, origin ~0.
+    rig = _PostureRig(ros, arm)
+    rig.goal.publish(_point(*GOAL))
+    assert ros.wait_for(lambda: rig.node._next_goal is not None, 5.0)
+    q = np.array([0.8, 1.3, 0.2])
+    held = arm.rest_state()._replace(q=q)
+    dt_ns = int(round(arm.dt * 1e9))
+    rig.tick(dt_ns, held)
+    assert rig.torque.wait(1, 5.0)
+    out = arm.plant_outputs(held)
+    w = arm.weight(GOAL, out.hand)
+    t_fb = arm.feedback_torque(out.T, np.zeros(8))
+    origin = arm.posture_origin(q)
+    assert np.abs(origin).max() > 1.0
+    np.testing.assert_allclose(rig.node.origin, origin, rtol=0, atol=1e-12)
+    u1 = arm.posture_step(q, q, out.hand, t_fb, GOAL, 0.0, w, arm.dt, origin)
+    literal = arm.posture_step(q, q, out.hand, t_fb, GOAL, 0.0, w, arm.dt)
+    assert np.abs(u1 - literal).max() > 1e-3
+    np.testing.assert_allclose(rig.node.u, u1, rtol=0, atol=1e-12)
+    rig.tick(0, arm.rest_state())                  # earlier stamp: the plant was reset
+    assert ros.wait_for(lambda: rig.node.resets == 1 and rig.node.t_goal_ns == 0, 5.0)
+    assert np.abs(rig.node.origin).max() < 1e-12
+
+
 def test_posture_matches_reordered_joint_states_by_name(ros, arm):
     rig = _PostureRig(ros, arm)
     rest = arm.rest_state()
