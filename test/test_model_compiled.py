@@ -46,11 +46,26 @@ def _random_states(arm: Arm, n: int, seed: int) -> list[tuple]:
 @pytest.mark.parametrize('name', VARIANTS)
 def test_rate_equals_coupled_rate(name):
     arm = VARIANTS[name]
-    for x, goal, t, w in _random_states(arm, 200, seed=len(name)):
-        expected = coupled_rate(arm, x, goal, t, w)
-        out = compiled.rates(arm, x[None], goal, t, w)[0]
+    origins = np.random.default_rng(7).normal(0.0, 5.0, (200, 3))   # (g - alpha)(u0), N m
+    for k, (x, goal, t, w) in enumerate(_random_states(arm, 200, seed=len(name))):
+        origin = origins[k] if k % 2 else None
+        expected = coupled_rate(arm, x, goal, t, w, origin)
+        out = compiled.rates(arm, x[None], goal, t, w, origin)[0]
         scale = np.abs(expected) + 1e-9 * np.abs(expected).max()
-        assert np.max(np.abs(out - expected) / scale) < 1e-11, (x, goal, t, w)
+        assert np.max(np.abs(out - expected) / scale) < 1e-11, (x, goal, t, w, origin)
+
+
+def test_rates_of_a_batch_equal_one_at_a_time():
+    states = _random_states(ARM, 70, seed=11)                      # three blocks, one partial
+    x = np.array([s[0] for s in states])
+    goals = np.array([s[1] for s in states])
+    w = np.array([s[3] for s in states])
+    origin = np.random.default_rng(8).normal(0.0, 5.0, (70, 3))
+    batch = compiled.rates(ARM, x, goals, 0.7, w, origin)
+    assert batch.shape == (70, 25)
+    for k in (0, 31, 32, 69):
+        assert np.array_equal(batch[k], compiled.rates(ARM, x[k:k + 1], goals[k], 0.7, w[k],
+                                                       origin[k])[0])
 
 
 def test_stage_coefficients_are_the_posture_networks_time_functions():
