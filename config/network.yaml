@@ -4,21 +4,21 @@
 # kappa(t) = kappa * (t + 1)^kappa_exponent, t = time since the goal was set, in s.
 
 posture:  # Eq. 9-11, 10*
-  mu: {value: 0.01, unit: rad s^-1 per (N m), source: paper Sec. 3}
-  delta: {value: 2160.0, unit: dimensionless (weights N m of Eq. 10), source: "paper 500; changed: docs/MODEL.md Coefficients (smooth start of u; measured 18 -> 5 of 23 reaches failing)"}
-  delta_exponent: {value: -5.3, unit: dimensionless, source: "paper -2 (500/(t+1)^2); changed: MODEL.md Coefficients (with -2 the delta term holds the hand 1-20 cm off the goal at 3 s)"}
-  kappa: {value: 1320.0, unit: N m per position_unit^2, source: "paper 800; changed: MODEL.md Coefficients (final approach within 1.5 s)"}
-  kappa_exponent: {value: 3.9, unit: dimensionless, source: "paper -2 read as growth (Sec. 3: kappa must overtake delta); MODEL.md Coefficients"}
-  kappa_max: {value: 26400.0, unit: N m per position_unit^2, source: "chosen: reached at t = 1.15 s; mu kappa_max |J|^2 dt <= 1.1 (|J|^2 <= 0.83 m^2), below the RK4 limit 2.79 at 5 ms; MODEL.md Coefficients"}
+  mu: {value: 0.0175, unit: rad s^-1 per (N m), source: "paper 0.01; changed: MODEL.md Coefficients (fit round 3)"}
+  delta: {value: 2280.0, unit: dimensionless (weights N m of Eq. 10), source: "paper 500; changed: MODEL.md Coefficients (smooth start of u)"}
+  delta_exponent: {value: -5.07, unit: dimensionless, source: "paper -2 (500/(t+1)^2); changed: MODEL.md Coefficients (with -2 the delta term holds the hand off the goal at 3 s)"}
+  kappa: {value: 1283.0, unit: N m per position_unit^2, source: "paper 800; changed: MODEL.md Coefficients (final approach within 1.5 s)"}
+  kappa_exponent: {value: 3.956, unit: dimensionless, source: "paper -2 read as growth (Sec. 3: kappa must overtake delta); MODEL.md Coefficients"}
+  kappa_max: {value: 32500.0, unit: N m per position_unit^2, source: "chosen: reached at t = 1.26 s; mu kappa_max |J|^2 dt <= 2.36 (|J|^2 <= 0.83 m^2), below the RK4 limit 2.79 at 5 ms; MODEL.md Coefficients"}
   position_unit: {value: 1.0, unit: m, source: "chosen: the unit of x and J in the kappa term; MODEL.md Units"}
-  w_up: {value: 6.3, unit: N m/rad, source: "paper 10; changed: MODEL.md Coefficients (damping ratio 0.45 -> 0.6, the overshoot's second speed peak)"}
+  w_up: {value: 7.0, unit: N m/rad, source: "paper 10; changed: MODEL.md Coefficients (damping of the u -> q loop, the overshoot's second speed peak)"}
   w_down: {value: 4.0, unit: N m/rad, source: "paper Sec. 3 (downward motion); downward = goal below the hand when set"}
   lambda: {value: 100.0, unit: dimensionless, source: paper Sec. 3}
 
 motoneuron:  # Eq. 12-14
-  mu_prime: {value: 0.028, unit: s^-1 per unit of I_v gradient, source: "paper 0.02; changed: MODEL.md Coefficients (optimisation optimum, 1 reach fewer failing)"}
+  mu_prime: {value: 0.02, unit: s^-1 per unit of I_v gradient, source: paper Sec. 3}
   xi: {value: 25.0, unit: dimensionless, source: "paper Sec. 3 (printed as gamma)"}
-  kappa_prime: {value: 5.0, unit: per (N m)^2, source: paper Sec. 3}
+  kappa_prime: {value: 10.3, unit: per (N m)^2, source: "paper 5; changed: MODEL.md Coefficients (tighter torque tracking by the motoneurons)"}
 
 feedback:
   torque: {value: measured, unit: "measured | commanded", source: "chosen: MODEL.md Feedback"}

@@ -2,9 +2,10 @@
 # SPDX-License-Identifier: Apache-2.0
 """Reproduce the evidence table of docs/MODEL.md: readings of the coefficients vs the criteria.
 
-Run from the repository root: ``.venv/bin/python docs/readings.py [SEED]``. Each row runs the
-two Fig. 3 scenarios and 20 random upper-workspace goals (seed 1 by default) for 4 s with the
-coupled reference solver and counts the reaches that miss a criterion of issue 2.
+Run from the repository root: ``.venv/bin/python docs/readings.py [SEEDS]``. Each row runs
+the two Fig. 3 scenarios and 20 random upper-workspace goals of each seed (SEEDS a
+comma-separated list, default 1,2,3,4: 82 reaches) for 4 s with the coupled reference solver
+and counts the reaches that miss a criterion of issue 2.
 """
 
 from __future__ import annotations
@@ -22,7 +23,10 @@ from neuroarm_ros.model.reference import simulate_batch  # noqa: E402
 import test_model_behaviour as behaviour  # noqa: E402
 
 PAPER = dict(delta=500.0, delta_exponent=-2.0, kappa=800.0, kappa_exponent=-2.0, w_up=10.0,
-             mu_prime=0.02, kappa_max=1e12)
+             mu=0.01, mu_prime=0.02, kappa_prime=5.0, kappa_max=1e12)
+#: The fit of round 2 (docs/science/round2.md), shipped until round 3.
+ROUND2 = dict(delta=2160.0, delta_exponent=-5.3, kappa=1320.0, kappa_exponent=3.9,
+              kappa_max=26400.0, w_up=6.3, mu=0.01, mu_prime=0.028, kappa_prime=5.0)
 ROWS = [
     ('as printed, SI', PAPER),
     ('as printed, positions in dm', dict(PAPER, position_unit=0.1)),
@@ -30,24 +34,30 @@ ROWS = [
     ('as printed, kappa growing (t+1)^2, SI', dict(PAPER, kappa_exponent=2.0,
                                                     kappa_max=26400.0)),
     ('shipped, feedback commanded', dict(feedback='commanded')),
+    ('round 2, feedback commanded', dict(ROUND2, feedback='commanded')),
     ('shipped, kappa_exponent -2', dict(kappa_exponent=-2.0)),
     ('shipped, kappa 800', dict(kappa=800.0)),
     ('shipped, no kappa cap', dict(kappa_max=1e12)),
     ('shipped, delta_exponent -2', dict(delta_exponent=-2.0)),
     ('shipped, delta 500', dict(delta=500.0)),
+    ('shipped, kappa_max 26400', dict(kappa_max=26400.0)),
     ('shipped, w_up 10', dict(w_up=10.0)),
-    ('shipped, mu_prime 0.02', dict(mu_prime=0.02)),
+    ('shipped, w_up 6.3', dict(w_up=6.3)),
+    ('shipped, mu 0.01', dict(mu=0.01)),
+    ('shipped, mu_prime 0.028 (round 2)', dict(mu_prime=0.028)),
+    ('shipped, kappa_prime 5', dict(kappa_prime=5.0)),
     ('shipped, lambda 18', dict(lam=18.0)),
+    ('round 2 (shipped before)', ROUND2),
     ('shipped, position_unit 0.1 m', dict(position_unit=0.1)),
     ('shipped', {}),
 ]
 
 
-def main(seed: int = 1) -> None:
+def main(seeds: tuple[int, ...] = (1, 2, 3, 4)) -> None:
     """Print one Markdown table row a reading."""
     base = behaviour.ARM
-    goals = np.concatenate([np.array([(0.55, 0.0), (0.45, 0.25)]),
-                            behaviour.random_goals(base, 20, seed=seed)])
+    goals = np.concatenate([np.array([(0.55, 0.0), (0.45, 0.25)])]
+                           + [behaviour.random_goals(base, 20, seed=s) for s in seeds])
     print('| reading | reaches failing | by criterion | median final error, cm |')
     print('|---|---|---|---|')
     for name, changes in ROWS:
@@ -72,4 +82,4 @@ def main(seed: int = 1) -> None:
 
 
 if __name__ == '__main__':
-    main(int(sys.argv[1]) if len(sys.argv) > 1 else 1)
+    main(tuple(int(s) for s in sys.argv[1].split(',')) if len(sys.argv) > 1 else (1, 2, 3, 4))

@@ -31,19 +31,15 @@ SETTLED = 3.0
 LOW = ARM.soft_range[:, 0] - 0.1
 HIGH = ARM.soft_range[:, 1] + 0.1
 
-#: Measured misses (docs/MODEL.md "Known departures"): a second speed lobe of 10-15 % of the
-#: peak after a small overshoot for goals below the shoulder, a slow finish (1.52 s) for one
-#: of the highest goals, and the downward reach's two lobes (2.01 s): from the forward posture,
-#: where the elbow's net stiffness d(g - alpha)/du is ~0, the elbow moves first, the shoulder
-#: follows.
+#: Measured misses (docs/MODEL.md "Known departures"): a second speed lobe of 12 % of the
+#: peak after a small overshoot for one goal below the shoulder, a slow finish (1.51 s, peak
+#: at 0.295 of it) for one of the highest goals, and the downward reach's two lobes (2.00 s):
+#: from the forward posture, where the elbow's net stiffness d(g - alpha)/du is ~0, the elbow
+#: moves first, the shoulder follows.
 KNOWN_MISSES = {
     'downward': {'peaks', 'movement_time'},
-    (0.475, -0.128): {'peaks'},
     (0.46, -0.257): {'peaks'},
-    (0.506, -0.142): {'peaks'},
-    (0.554, 0.385): {'movement_time'},
-    (0.546, -0.154): {'peaks'},
-    (0.565, -0.207): {'peaks'},
+    (0.554, 0.385): {'movement_time', 'peak_time_rel'},
 }
 
 
@@ -109,7 +105,7 @@ def test_random_upper_workspace_goals_reach_like_a_human():
         assert np.linalg.norm(traj.hand[-1, b] - goal) < 0.01
     known = {k: v for k, v in KNOWN_MISSES.items() if isinstance(k, tuple)}
     assert missed == known
-    assert len(missed) <= 6
+    assert len(missed) <= 2
 
 
 def test_batch_equals_single_reaches():
@@ -131,8 +127,8 @@ def test_rest_is_still_without_a_goal_change():
 def test_new_goal_at_a_held_posture_keeps_the_hand_there(solver):
     # The delta term is taken relative to the posture held when the goal is set (docs/MODEL.md
     # "The delta term"): a goal at the hand of a posture held away from rest leaves the hand
-    # there. Measured: at most 1.05 cm; with Eq. 10* read literally (origin 0, delta pulling
-    # u toward rest at t = 0) the hand first sagged 58.6 cm.
+    # there. Measured: at most 1.15 cm; with Eq. 10* read literally (origin 0, delta pulling
+    # u toward rest at t = 0) the hand first sagged 61.6 cm.
     q = np.array([0.8, 1.3, 0.2])
     if solver == 'pipeline':
         traj = simulate_pipeline(ARM, ARM.skeleton.hand(q), DURATION, start=q)

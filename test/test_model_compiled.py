@@ -21,7 +21,9 @@ ARM = load_arm()
 #: positions in dm, a different body (Table 1's k1, k4 and c scaled).
 VARIANTS = {
     'shipped': ARM,
-    'commanded': Arm(ARM.body, dataclasses.replace(ARM.network, feedback='commanded')),
+    # mu and kappa' as printed: with the shipped ones the commanded loop diverges at 5 ms.
+    'commanded': Arm(ARM.body, dataclasses.replace(ARM.network, feedback='commanded',
+                                                   mu=0.01, kappa_prime=5.0)),
     'decimetres': Arm(ARM.body, dataclasses.replace(ARM.network, position_unit=0.1)),
     'stiffer joints': Arm(dataclasses.replace(ARM.body, joints=tuple(
         dataclasses.replace(j, k=tuple(np.asarray(j.k) * [1.3, 1, 1, 1.3, 1, 1]), c=1.5 * j.c)
@@ -87,6 +89,7 @@ def test_reach_equals_numpy_solver(name):
     fast = simulate(arm, (0.55, 0.0), 3.0, solver='compiled')
     slow = simulate(arm, (0.55, 0.0), 3.0, solver='numpy')
     assert fast.q.shape == slow.q.shape == (601, 3)
+    assert np.all(np.isfinite(_states(slow)))
     assert np.max(np.abs(_states(fast) - _states(slow))) < 1e-9
     assert np.array_equal(fast.t, slow.t)
 

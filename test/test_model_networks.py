@@ -21,8 +21,10 @@ GOALS = [ARM.skeleton.hand(POSTURE) + 0.08 * np.array([np.cos(a), np.sin(a)])
          for a in (0.0, 2.0, 4.0)]
 
 
-def _trace_iu(goal, delta, kappa, dt=0.005, steps=2000, offset=(0.0, 0.0, 0.0)):
+def _trace_iu(goal, delta, kappa, dt=0.005, steps=None, offset=(0.0, 0.0, 0.0)):
     p = ARM.posture
+    if steps is None:      # the same stretch of Eq. 10's path whatever mu: mu t = 0.1 s
+        steps = int(round(0.1 / (p.p.mu * dt)))
     q = POSTURE
     hand = ARM.skeleton.hand(q)
     u = q + np.array(offset)
