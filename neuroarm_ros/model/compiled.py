@@ -174,6 +174,20 @@ def stage_coefficients(arm, steps: int) -> np.ndarray:
     return np.stack((arm.posture.delta(times), arm.posture.kappa(times)), axis=-1)
 
 
+@_jit(inline='always', error_model='numpy')
+def _link_sincos(a0, a1, a2):
+    """sin, cos of the link angles a0, a0 + a1, a0 + a1 + a2, then of a1 and a2.
+
+    The absolute angles by the addition rules: three sincos instead of six.
+    """
+    s0, c0 = vsincos(a0)
+    s1, c1 = vsincos(a1)
+    s2, c2 = vsincos(a2)
+    sp1 = s0 * c1 + c0 * s1
+    cp1 = c0 * c1 - s0 * s1
+    return s0, c0, sp1, cp1, sp1 * c2 + cp1 * s2, cp1 * c2 - sp1 * s2, s1, c1, s2, c2
+
+
 # --- the rate of LANES reaches at once ---------------------------------------------------
 # Rows of a block buffer, each LANES long: the state x (25), d/dt (25), scratch (6: the muscle
 # torque T and -G^T Fbar y, then T_fb - N), goal (2), w, origin (3). One flat buffer with
@@ -247,13 +261,7 @@ def _rate_block(buf, delta, kappa, body, joints, muscles, network):
         fb2 = t2 if measured else buf[(_SCR + 5) * LANES + lane]
         w = buf[_W * LANES + lane]
         # sin and cos of the link angles phi and of q1, q1 + q2 by the addition rules.
-        sq0, cq0 = vsincos(q0)
-        s1, cq1 = vsincos(q1)
-        s2, cq2 = vsincos(q2)
-        sp1 = sq0 * cq1 + cq0 * s1
-        cp1 = cq0 * cq1 - sq0 * s1
-        sp2 = sp1 * cq2 + cp1 * s2
-        cp2 = cp1 * cq2 - sp1 * s2
+        sq0, cq0, sp1, cp1, sp2, cp2, s1, cq1, s2, cq2 = _link_sincos(q0, q1, q2)
         s12 = s1 * cq2 + cq1 * s2
         c12 = cq1 * cq2 - s1 * s2
         # Gravity g(q), passive alpha(q) (Eq. 1-2).
@@ -309,13 +317,7 @@ def _rate_block(buf, delta, kappa, body, joints, muscles, network):
         gr2 = lam_w * (fb2 - n2)
         hx = ll0 * sq0 + ll1 * sp1 + ll2 * sp2
         hz = -(ll0 * cq0 + ll1 * cp1 + ll2 * cp2)
-        sf0, cf0 = vsincos(u0)
-        su1, cu1 = vsincos(u1)
-        su2, cu2 = vsincos(u2)
-        sf1 = sf0 * cu1 + cf0 * su1
-        cf1 = cf0 * cu1 - sf0 * su1
-        sf2 = sf1 * cu2 + cf1 * su2
-        cf2 = cf1 * cu2 - sf1 * su2
+        sf0, cf0, sf1, cf1, sf2, cf2, _, _, _, _ = _link_sincos(u0, u1, u2)
         jx2 = ll2 * cf2
         jx1 = ll1 * cf1 + jx2
         jx0 = ll0 * cf0 + jx1
