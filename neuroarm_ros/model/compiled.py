@@ -74,7 +74,7 @@ def kernel_parameters(arm) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarr
 
 
 # --- exp, sin and cos without calls or branches, so that loops over lanes vectorise ------
-POW2 = 2.0 ** np.arange(-1022, 1024)
+_POW2 = 2.0 ** np.arange(-1022, 1024)
 _LOG2E = 1.4426950408889634
 _LN2_HI = 6.93147180369123816490e-01     # low bits zero: k * _LN2_HI exact for |k| < 2^11
 _LN2_LO = 1.90821492927058770002e-10
@@ -101,7 +101,7 @@ def vexp(x):
     r = (x - k * _LN2_HI) - k * _LN2_LO
     p = 1.0 + r * (1.0 + r * (_E2 + r * (_E3 + r * (_E4 + r * (_E5 + r * (_E6 + r * (
         _E7 + r * (_E8 + r * (_E9 + r * (_E10 + r * (_E11 + r * (_E12 + r * _E13))))))))))))
-    v = p * POW2[int(k) + 1022]            # k is clamped: NaN compares false, gives -1022
+    v = p * _POW2[int(k) + 1022]            # k is clamped: NaN compares false, gives -1022
     v = v if x > -708.39 else 0.0           # flush what would be subnormal to 0
     v = v if x < 709.78 else math.inf
     return v if x == x else x               # NaN stays NaN
