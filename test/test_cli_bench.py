@@ -41,3 +41,14 @@ def test_bench_reference_bad_arguments_exit_2(capsys, bad):
     assert exc.value.code == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert err[-1].startswith('neuroarm bench reference: error:')
+
+
+def test_compiled_solver_without_numba_is_one_line(capsys, monkeypatch):
+    from neuroarm_ros.model import compiled
+    monkeypatch.setattr(compiled, 'AVAILABLE', False)
+    assert main(['bench', 'reference', '--solver', 'compiled', '--batch', '1']) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and 'needs numba' in err[0]
+    assert main(['reference', '--goal', '0.5', '0.1', '--solver', 'compiled']) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith('neuroarm reference: error:')

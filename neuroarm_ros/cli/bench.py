@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import sys
 import time
 
 import numpy as np
@@ -121,8 +122,13 @@ def run(args: argparse.Namespace) -> int:
             return 1
         from neuroarm_ros.cli import bench_graph
         return bench_graph.run(args)
-    result = bench_reference(args.duration, args.batch, args.repeat, args.solver,
-                             args.threads)
+    from neuroarm_ros.model import ModelError
+    try:
+        result = bench_reference(args.duration, args.batch, args.repeat, args.solver,
+                                 args.threads)
+    except ModelError as exc:
+        print(f'neuroarm bench reference: error: {exc}', file=sys.stderr)
+        return 2
     if args.json:
         print(json.dumps(result))
         return 0

@@ -15,7 +15,8 @@ from neuroarm_ros.cli.args import finite_float, positive_float
 from neuroarm_ros.model import load_arm, ModelError
 from neuroarm_ros.model.config import load_scenarios
 from neuroarm_ros.model.metrics import reach_metrics
-from neuroarm_ros.model.reference import scenario_start, simulate, SOLVERS, Trajectory
+from neuroarm_ros.model.reference import (
+    resolve_solver, scenario_start, simulate, SOLVERS, Trajectory)
 
 __all__ = ['HELP', 'add_arguments', 'csv_header', 'run', 'write_csv']
 
@@ -100,6 +101,7 @@ def _jobs(args, arm) -> list[tuple[str, np.ndarray, np.ndarray | None, float]]:
 def run(args: argparse.Namespace) -> int:
     """Run the verb; exit status 0, or 2 for bad arguments."""
     try:
+        resolve_solver(args.solver)
         arm = load_arm(args.body, args.network)
         jobs = _jobs(args, arm)
         for _, goal, _, duration in jobs:
