@@ -10,16 +10,19 @@ strings, as diagnostic_msgs requires; numbers are formatted with units in the ke
 
 from __future__ import annotations
 
-from collections.abc import Mapping
-from typing import Any
+from collections.abc import Callable, Mapping
+from typing import Any, TypeVar
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 import numpy as np
 
+from neuroarm_ros.nodes.convert import MessageRejected
 from neuroarm_ros.nodes.qos import DIAGNOSTICS_QOS
 from neuroarm_ros.nodes.simtime import set_stamp, wall_ns
 
 __all__ = ['Diagnostics', 'ERROR', 'InputCounters', 'OK', 'RingStats', 'WARN', 'parse_status']
+
+_T = TypeVar('_T')
 
 OK = DiagnosticStatus.OK
 WARN = DiagnosticStatus.WARN
@@ -89,6 +92,14 @@ class InputCounters:
         self.last_reject = reason
         if self._logger is not None:
             self._logger.warning(f'rejected: {reason}', throttle_duration_sec=1.0)
+
+    def read(self, topic: str, convert: Callable[[], _T]) -> _T | None:
+        """Return ``convert()``, or None after counting its MessageRejected against ``topic``."""
+        try:
+            return convert()
+        except MessageRejected as exc:
+            self.reject(topic, str(exc))
+            return None
 
     def status(self, periodic: bool) -> tuple[bytes, str, dict[str, Any]]:
         """Level, message and the counting values; WARN while inputs are being refused.

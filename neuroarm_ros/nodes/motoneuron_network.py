@@ -23,7 +23,7 @@ import numpy as np
 from sensor_msgs.msg import JointState
 
 from neuroarm_ros.nodes.common import ArmNode, run_node
-from neuroarm_ros.nodes.convert import JointStateReader, JointStateWriter, MessageRejected
+from neuroarm_ros.nodes.convert import JointStateReader, JointStateWriter
 from neuroarm_ros.nodes.diagnostics import InputCounters
 from neuroarm_ros.nodes.qos import SIGNAL_QOS
 from neuroarm_ros.nodes.simtime import stamp_ns
@@ -70,10 +70,8 @@ class MotoneuronNetwork(ArmNode):
 
     def _on_joint_states(self, msg: JointState) -> None:
         ns = stamp_ns(msg.header.stamp)
-        try:
-            torque = self._js_reader.read(msg, 'effort')
-        except MessageRejected as exc:
-            self.inputs.reject('joint_states', str(exc))
+        torque = self.inputs.read('joint_states', lambda: self._js_reader.read(msg, 'effort'))
+        if torque is None:
             return
         if ns < self._latest_js:
             self.resets += 1
@@ -86,10 +84,8 @@ class MotoneuronNetwork(ArmNode):
 
     def _on_torque(self, msg: JointState) -> None:
         ns = stamp_ns(msg.header.stamp)
-        try:
-            n = self._n_reader.read(msg, 'effort')
-        except MessageRejected as exc:
-            self.inputs.reject('torque_command', str(exc))
+        n = self.inputs.read('torque_command', lambda: self._n_reader.read(msg, 'effort'))
+        if n is None:
             return
         if ns > self._latest_js + 2 * self.dt_ns:
             return     # from before a reset

@@ -34,7 +34,7 @@ from sensor_msgs.msg import JointState
 
 from neuroarm_ros.nodes.common import ArmNode, run_node, STEADY
 from neuroarm_ros.nodes.convert import (
-    goal_from_msg, JointStateReader, JointStateWriter, MessageRejected, point_from_msg)
+    goal_from_msg, JointStateReader, JointStateWriter, point_from_msg)
 from neuroarm_ros.nodes.diagnostics import InputCounters
 from neuroarm_ros.nodes.params import ParamSpec
 from neuroarm_ros.nodes.qos import GOAL_QOS, SIGNAL_QOS
@@ -105,12 +105,11 @@ class PostureNetwork(ArmNode):
     # --- inputs -----------------------------------------------------------------------------
     def _on_joint_states(self, msg: JointState) -> None:
         ns = stamp_ns(msg.header.stamp)
-        try:
-            q = self._js_reader.read(msg, 'position')
-            torque = self._js_reader.read(msg, 'effort')
-        except MessageRejected as exc:
-            self.inputs.reject('joint_states', str(exc))
+        read = self.inputs.read('joint_states', lambda: (self._js_reader.read(msg, 'position'),
+                                                         self._js_reader.read(msg, 'effort')))
+        if read is None:
             return
+        q, torque = read
         if ns < self._latest_js:
             self.resets += 1
             self._restart()
@@ -123,10 +122,8 @@ class PostureNetwork(ArmNode):
 
     def _on_hand(self, msg: PointStamped) -> None:
         ns = stamp_ns(msg.header.stamp)
-        try:
-            hand = point_from_msg(msg, 'hand')
-        except MessageRejected as exc:
-            self.inputs.reject('hand', str(exc))
+        hand = self.inputs.read('hand', lambda: point_from_msg(msg, 'hand'))
+        if hand is None:
             return
         if ns > self._latest_js + 2 * self.dt_ns or ns <= self._done_ns:
             return      # from before a reset, or already used
@@ -135,10 +132,8 @@ class PostureNetwork(ArmNode):
 
     def _on_command(self, msg: JointState) -> None:
         ns = stamp_ns(msg.header.stamp)
-        try:
-            y = self._cmd_reader.read(msg, 'position')
-        except MessageRejected as exc:
-            self.inputs.reject('motor_command', str(exc))
+        y = self.inputs.read('motor_command', lambda: self._cmd_reader.read(msg, 'position'))
+        if y is None:
             return
         if ns > self._latest_js:
             return      # from before a reset
@@ -154,10 +149,8 @@ class PostureNetwork(ArmNode):
             self.inputs.reject('goal', 'goal refused: more than '
                                f'{self.p["max_goal_rate"]:g} goals/s')
             return
-        try:
-            goal = goal_from_msg(msg, self.arm)
-        except MessageRejected as exc:
-            self.inputs.reject('goal', str(exc))
+        goal = self.inputs.read('goal', lambda: goal_from_msg(msg, self.arm))
+        if goal is None:
             return
         self._goal_wall = now
         self.accepted_goals += 1
