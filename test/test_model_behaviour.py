@@ -20,7 +20,8 @@ from neuroarm_ros.model.integrate import rk4_step
 from neuroarm_ros.model.metrics import reach_metrics
 from neuroarm_ros.model.pipeline import simulate_pipeline
 from neuroarm_ros.model.reference import (
-    coupled_rate, initial_state, Q, scenario_start, simulate, simulate_batch, U, V)
+    coupled_rate, final_state, initial_state, Q, scenario_start, simulate, simulate_batch, U,
+    V)
 
 __all__: list[str] = []
 
@@ -37,7 +38,6 @@ HIGH = ARM.soft_range[:, 1] + 0.1
 #: from the forward posture, where the elbow's net stiffness d(g - alpha)/du is ~0, the elbow
 #: moves first, the shoulder follows.
 KNOWN_MISSES = {
-    'downward': {'peaks', 'movement_time'},
     (0.46, -0.257): {'peaks'},
     (0.554, 0.385): {'movement_time', 'peak_time_rel'},
 }
@@ -156,27 +156,36 @@ def test_reaches_from_rest_do_not_depend_on_the_delta_origin():
         np.testing.assert_allclose(traj.u[-1], x[U], rtol=0, atol=1e-12)
 
 
-def test_chained_reach_takes_its_delta_origin_from_the_posture_it_starts_in():
+def test_chained_reach_continues_the_delta_clock_from_the_posture_it_starts_in():
     # The downward reach starts where the forward one ends, away from rest: its origin is
-    # (g - alpha)(u) there, and it removes exactly delta(0) times that pull toward rest.
+    # (g - alpha)(u) there, it removes exactly delta times that pull toward rest, and delta
+    # goes on from the forward reach's 3 s (kappa starts again: MODEL.md "The delta clock").
     s = SCENARIOS['downward']
-    x = scenario_start(ARM, s, SCENARIOS)
+    before = scenario_start(ARM, s, SCENARIOS)
+    elapsed = SCENARIOS[s.start].duration
+    x = final_state(before)
     origin = ARM.posture.origin(x[U])
     assert np.abs(origin).max() > 1.0                       # N m, rest: 0
     w = ARM.weight(s.goal, ARM.skeleton.hand(x[Q]))
-    relative = coupled_rate(ARM, x, s.goal, 0.0, w, origin)
-    literal = coupled_rate(ARM, x, s.goal, 0.0, w)
+    relative = coupled_rate(ARM, x, s.goal, 0.0, w, origin, elapsed)
+    literal = coupled_rate(ARM, x, s.goal, 0.0, w, None, elapsed)
     np.testing.assert_array_equal(relative[V], literal[V])
     np.testing.assert_array_equal(relative[Q], literal[Q])
     np.testing.assert_allclose(relative[U] - literal[U],
-                               ARM.network.mu * ARM.posture.delta(0.0) * origin, rtol=1e-9)
-    # ... and simulate sets it so.
+                               ARM.network.mu * ARM.posture.delta(elapsed) * origin, rtol=1e-9)
+    off = x.copy()
+    off[U] += 0.1                                           # rad: u away from u0
+    restarted = coupled_rate(ARM, off, s.goal, 0.0, w, origin)
+    assert np.abs(restarted[U] - coupled_rate(ARM, off, s.goal, 0.0, w, origin, elapsed)[U]
+                  ).max() > 1.0                             # rad/s: the clock matters
+    # ... and simulate sets both so.
     y = x.copy()
     for k in range(20):
-        y = rk4_step(lambda t, xx: coupled_rate(ARM, xx, s.goal, t, w, origin), k * ARM.dt, y,
-                     ARM.dt)
+        y = rk4_step(lambda t, xx: coupled_rate(ARM, xx, s.goal, t, w, origin, elapsed),
+                     k * ARM.dt, y, ARM.dt)
     for solver in ('numpy', 'compiled'):
-        traj = simulate(ARM, s.goal, 20 * ARM.dt, start=x, solver=solver)
+        traj = simulate(ARM, s.goal, 20 * ARM.dt, start=before, solver=solver)
+        assert traj.elapsed == elapsed
         np.testing.assert_allclose(traj.u[-1], y[U], rtol=0, atol=1e-12)
 
 

@@ -51,8 +51,9 @@ def test_rate_equals_coupled_rate(name):
     origins = np.random.default_rng(7).normal(0.0, 5.0, (200, 3))   # (g - alpha)(u0), N m
     for k, (x, goal, t, w) in enumerate(_random_states(arm, 200, seed=len(name))):
         origin = origins[k] if k % 2 else None
-        expected = coupled_rate(arm, x, goal, t, w, origin)
-        out = compiled.rates(arm, x[None], goal, t, w, origin)[0]
+        elapsed = 3.0 * (k % 3 == 1)                               # the delta clock
+        expected = coupled_rate(arm, x, goal, t, w, origin, elapsed)
+        out = compiled.rates(arm, x[None], goal, t, w, origin, elapsed)[0]
         scale = np.abs(expected) + 1e-9 * np.abs(expected).max()
         assert np.max(np.abs(out - expected) / scale) < 1e-11, (x, goal, t, w, origin)
 
@@ -77,6 +78,9 @@ def test_stage_coefficients_are_the_posture_networks_time_functions():
     for stage, tt in enumerate((t, t + 0.5 * ARM.dt, t + ARM.dt)):
         assert c[k, stage, 0] == ARM.posture.delta(tt)
         assert c[k, stage, 1] == ARM.posture.kappa(tt)
+    later = compiled.stage_coefficients(ARM, 600, elapsed=3.0)      # a later goal
+    assert later[k, 0, 0] == ARM.posture.delta(t + 3.0)
+    assert later[k, 0, 1] == ARM.posture.kappa(t)
 
 
 def _states(traj: reference.Trajectory) -> np.ndarray:
@@ -116,10 +120,12 @@ def test_held_state_equals_numpy_solver():
 
 def test_chained_start_equals_numpy_solver():
     first = simulate(ARM, (0.55, 0.0), 1.0, solver='numpy')
-    start = reference.final_state(first)
-    fast = simulate(ARM, (0.4, -0.3), 1.0, start=start, solver='compiled')
-    slow = simulate(ARM, (0.4, -0.3), 1.0, start=start, solver='numpy')
+    fast = simulate(ARM, (0.4, -0.3), 1.0, start=first, solver='compiled')
+    slow = simulate(ARM, (0.4, -0.3), 1.0, start=first, solver='numpy')
+    assert fast.elapsed == slow.elapsed == 1.0                # the delta clock goes on
     assert np.max(np.abs(_states(fast) - _states(slow))) < 1e-9
+    restarted = simulate(ARM, (0.4, -0.3), 1.0, start=first, solver='compiled', elapsed=0.0)
+    assert np.max(np.abs(_states(restarted) - _states(fast))) > 1e-3
 
 
 def test_diverging_reach_gives_nan_like_numpy_not_an_error():

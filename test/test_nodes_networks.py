@@ -118,6 +118,37 @@ def test_posture_delta_origin_is_the_posture_when_the_goal_takes_effect(ros, arm
     assert np.abs(rig.node.origin).max() < 1e-12
 
 
+def test_posture_second_goal_continues_the_delta_clock(ros, arm):
+    # docs/MODEL.md "The delta clock": kappa(t) starts again with each goal, delta(t) runs
+    # from the first goal on; a reset starts both again.
+    rig = _PostureRig(ros, arm)
+    rig.goal.publish(_point(*GOAL))
+    assert ros.wait_for(lambda: rig.node._next_goal is not None, 5.0)
+    rest = arm.rest_state()
+    dt_ns = int(round(arm.dt * 1e9))
+    for k in range(3):
+        rig.tick(k * dt_ns, rest)
+        assert rig.torque.wait(k + 1, 5.0)
+    time.sleep(1.0 / rig.node.p['max_goal_rate'])
+    second = np.array([0.40, -0.30])
+    rig.goal.publish(_point(*second))
+    assert ros.wait_for(lambda: rig.node._next_goal is not None, 5.0)
+    u = rig.node.u.copy()
+    rig.tick(3 * dt_ns, rest)
+    assert rig.torque.wait(4, 5.0)
+    assert rig.node.t_sequence_ns == 0 and rig.node.t_goal_ns == 3 * dt_ns
+    out = arm.plant_outputs(rest)
+    w = arm.weight(second, out.hand)
+    t_fb = arm.feedback_torque(out.T, np.zeros(8))
+    origin = arm.posture_origin(u)
+    expected = arm.posture_step(u, rest.q, out.hand, t_fb, second, 0.0, w, arm.dt, origin,
+                                3 * arm.dt)
+    np.testing.assert_allclose(rig.node.u, expected, rtol=0, atol=1e-12)
+    rig.tick(dt_ns, rest)                          # earlier stamp: the plant was reset
+    assert ros.wait_for(lambda: rig.node.resets == 1 and rig.node.t_goal_ns == dt_ns, 5.0)
+    assert rig.node.t_sequence_ns == dt_ns         # a new movement sequence
+
+
 def test_posture_matches_reordered_joint_states_by_name(ros, arm):
     rig = _PostureRig(ros, arm)
     rest = arm.rest_state()

@@ -212,17 +212,19 @@ class Arm:
         return self.posture.torque_command(u, q, w)
 
     def posture_step(self, u, q, hand, t_fb, goal, t_goal: float, w,
-                     dt: float | None = None, origin: np.ndarray | None = None) -> np.ndarray:
+                     dt: float | None = None, origin: np.ndarray | None = None,
+                     elapsed: float = 0.0) -> np.ndarray:
         """One RK4 step of Eq. 10* over ``dt`` with q, hand, feedback and goal held.
 
         ``origin``: the delta origin (g - alpha)(u0), u0 = u when the goal was set
         (:meth:`posture_origin`); None: 0 (Eq. 10* as printed, the same from rest).
+        ``elapsed``: s of the movement sequence before the goal was set (the delta clock).
         """
         dt = self.dt if dt is None else dt
         q_torque = self.skeleton.gravity_torque(q) - self.passive.alpha(q)   # q is held
 
         def f(t: float, x: np.ndarray) -> np.ndarray:
-            return self.posture.rate(x, q, hand, t_fb, goal, t, w, q_torque, origin)
+            return self.posture.rate(x, q, hand, t_fb, goal, t, w, q_torque, origin, elapsed)
         return rk4_step(f, t_goal, np.asarray(u, dtype=float), dt)
 
     def posture_origin(self, u0: np.ndarray) -> np.ndarray:

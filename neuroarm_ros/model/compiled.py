@@ -163,15 +163,16 @@ def set_threads(n: int) -> None:
         numba.set_num_threads(min(int(n), numba.config.NUMBA_NUM_THREADS))
 
 
-def stage_coefficients(arm, steps: int) -> np.ndarray:
-    """delta(t) and kappa(t) of the posture network at every RK4 stage time, (steps, 3, 2).
+def stage_coefficients(arm, steps: int, elapsed: float = 0.0) -> np.ndarray:
+    """delta(t + elapsed) and kappa(t) at every RK4 stage time, (steps, 3, 2).
 
-    Stage times as in the numpy solver: t = k dt, t + dt/2, t + dt.
+    Stage times as in the numpy solver: t = k dt, t + dt/2, t + dt; ``elapsed`` is the
+    delta clock at t = 0 (s of the movement sequence before the goal was set).
     """
     dt = arm.dt
     t = np.arange(steps) * dt
     times = np.stack((t, t + 0.5 * dt, t + dt), axis=-1)
-    return np.stack((arm.posture.delta(times), arm.posture.kappa(times)), axis=-1)
+    return np.stack((arm.posture.delta(times + elapsed), arm.posture.kappa(times)), axis=-1)
 
 
 @_jit(inline='always', error_model='numpy')
@@ -430,7 +431,7 @@ def _padded(a: np.ndarray, n: int) -> np.ndarray:
 
 def integrate(arm, x0: np.ndarray, goals: np.ndarray, w: np.ndarray, steps: int,
               stride: int = 1, clamp: np.ndarray | None = None,
-              origin: np.ndarray | None = None) -> np.ndarray:
+              origin: np.ndarray | None = None, elapsed: float = 0.0) -> np.ndarray:
     """Run ``steps`` RK4 steps of every reach; the recorded states (steps//stride + 1, B, 25).
 
     Args:
@@ -442,6 +443,7 @@ def integrate(arm, x0: np.ndarray, goals: np.ndarray, w: np.ndarray, steps: int,
         stride: record every stride-th step.
         clamp: (25,) factor on the derivatives (default all ones).
         origin: (B, 3) N m, (g - alpha)(u0) of the posture network (default zeros).
+        elapsed: the delta clock at t = 0, s (one for all reaches).
     """
     if not AVAILABLE:  # pragma: no cover
         raise RuntimeError('the compiled solver needs numba (pip install numba)')
@@ -455,14 +457,15 @@ def integrate(arm, x0: np.ndarray, goals: np.ndarray, w: np.ndarray, steps: int,
     rec = np.empty((steps // stride + 1,) + x0.shape)
     chunk = numba.set_parallel_chunksize(1)         # hand blocks to threads one by one
     try:
-        _integrate(x0, goals, w, origin, stage_coefficients(arm, steps), clamp,
+        _integrate(x0, goals, w, origin, stage_coefficients(arm, steps, elapsed), clamp,
                    float(arm.dt), int(steps), int(stride), *kernel_parameters(arm), rec)
     finally:
         numba.set_parallel_chunksize(chunk)
     return rec[:, :n]
 
 
-def rates(arm, x: np.ndarray, goal: np.ndarray, t: float, w, origin=None) -> np.ndarray:
+def rates(arm, x: np.ndarray, goal: np.ndarray, t: float, w, origin=None,
+          elapsed: float = 0.0) -> np.ndarray:
     """d/dt of packed states x (B, 25) by the compiled rate, as reference.coupled_rate."""
     n = x.shape[0]
     buf = np.zeros((_ROWS, n + (-n) % LANES))
@@ -473,7 +476,7 @@ def rates(arm, x: np.ndarray, goal: np.ndarray, t: float, w, origin=None) -> np.
         buf[_ORIG:_ORIG + 3, :n] = np.broadcast_to(origin, (n, 3)).T
     out = np.empty((n, 25))
     params = kernel_parameters(arm)
-    delta, kappa = float(arm.posture.delta(t)), float(arm.posture.kappa(t))
+    delta, kappa = float(arm.posture.delta(t + elapsed)), float(arm.posture.kappa(t))
     for first in range(0, n, LANES):
         block = np.ascontiguousarray(buf[:, first:first + LANES]).reshape(-1)
         rate_block(block, delta, kappa, *params)

@@ -30,7 +30,11 @@ class PostureNetwork:
         self._unit2 = 1.0 / params.position_unit ** 2
 
     def delta(self, t: np.ndarray | float) -> np.ndarray | float:
-        """Return the coefficient delta at t s after the goal was set (Sec. 3)."""
+        """Return the coefficient delta t s into the movement sequence (Sec. 3).
+
+        The sequence begins with the first goal set from rest (or after a reset); later goals
+        do not restart it (docs/MODEL.md "The delta clock").
+        """
         return self.p.delta * (np.maximum(t, 0.0) + 1.0) ** self.p.delta_exponent
 
     def kappa(self, t: np.ndarray | float) -> np.ndarray | float:
@@ -65,7 +69,8 @@ class PostureNetwork:
     def rate(self, u: np.ndarray, q: np.ndarray, hand: np.ndarray, t_fb: np.ndarray,
              goal: np.ndarray | None, t: np.ndarray | float, w,
              q_torque: np.ndarray | None = None,
-             origin: np.ndarray | None = None) -> np.ndarray:
+             origin: np.ndarray | None = None,
+             elapsed: np.ndarray | float = 0.0) -> np.ndarray:
         """du/dt of Eq. 10*, rad/s.
 
         The delta term is delta(t) ((g - alpha)(u) - (g - alpha)(u0)), u0 the posture held
@@ -83,6 +88,8 @@ class PostureNetwork:
             q_torque: g(q) - alpha(q) if the caller has it already (it does not depend on u).
             origin: (g - alpha)(u0) (..., 3) N m, :meth:`origin`; None: 0 (the goal set at
                 rest, or Eq. 10* read literally).
+            elapsed: s of the movement sequence before this goal was set: delta is taken at
+                t + elapsed, kappa at t (docs/MODEL.md "The delta clock").
         """
         w = np.asarray(w)[..., None]
         if q_torque is None:
@@ -90,6 +97,7 @@ class PostureNetwork:
         n = w * (u - q) + q_torque                                  # Eq. 11
         grad = -self.p.lam * w * (t_fb - n)
         if goal is not None:
+            td = np.asarray(t + elapsed)[..., None]
             t = np.asarray(t)[..., None]
             jac = self.skeleton.jacobian(u)
             r = np.einsum('...dj,...j->...d', jac, u - q) - (goal - hand)
@@ -97,7 +105,7 @@ class PostureNetwork:
             if origin is not None:
                 elastic = elastic - origin
             grad = (grad
-                    + self.delta(t) * elastic
+                    + self.delta(td) * elastic
                     + self.kappa(t) * self._unit2 * np.einsum('...dj,...d->...j', jac, r))
         return -self.p.mu * grad
 

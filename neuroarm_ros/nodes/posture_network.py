@@ -8,20 +8,22 @@ Tick k (the plant's ``joint_states`` and ``hand`` stamped t_k, matched by stamp)
   tick k: in lockstep the ``motor_command`` stamped t_{k-1} (waited for, up to
   ``input_timeout``), in realtime the freshest one;
 * publish ``posture_state`` = u_k stamped t_k (the state at that time);
-* u_{k+1} = posture_step(u_k, q_k, hand_k, T_fb, goal, t_k - t_goal_set, w, dt, origin);
+* u_{k+1} = posture_step(u_k, q_k, hand_k, T_fb, goal, t_k - t_goal_set, w, dt, origin,
+  t_goal_set - t_sequence);
 * publish ``torque_command`` effort = N_k = torque_command(u_{k+1}, q_k, w), stamped t_k.
 
 The network starts at u_0 = q_0. A goal (``goal``, PointStamped in frame ``shoulder``) takes
 effect at the first tick processed after it arrived: t_goal_set is that tick's time and
 w = arm.weight(goal, hand at that tick) and origin = (g - alpha)(u at that tick), the delta
-term's origin (docs/MODEL.md "The delta term"). Goals that are not finite, not reachable,
-in another frame, or that come faster than ``max_goal_rate`` are refused with a warning and
-counted; the last valid goal stays. In lockstep the network waits for its first goal before
-it computes.
+term's origin (docs/MODEL.md "The delta term"). t_sequence, where the delta clock starts, is
+the time the first goal took effect: later goals continue its movement sequence (docs/MODEL.md
+"The delta clock"). Goals that are not finite, not reachable, in another frame, or that come
+faster than ``max_goal_rate`` are refused with a warning and counted; the last valid goal
+stays. In lockstep the network waits for its first goal before it computes.
 
 A tick stamped earlier than the last one seen is a reset of the plant: u, the goal's time, its
-origin and the buffers start again (the goal is re-applied, its origin taken anew). A tick
-received twice (lockstep resend) is answered again with the same messages.
+origin, the delta clock and the buffers start again (the goal is re-applied, its origin taken
+anew). A tick received twice (lockstep resend) is answered again with the same messages.
 """
 
 from __future__ import annotations
@@ -92,6 +94,7 @@ class PostureNetwork(ArmNode):
         self.u: np.ndarray | None = None
         self.w = self.arm.network.w_up
         self.t_goal_ns: int | None = None
+        self.t_sequence_ns: int | None = None     # when the first goal took effect
         self.origin: np.ndarray | None = None     # (g - alpha)(u) when the goal took effect
         if self.goal is not None and self._next_goal is None:
             self._next_goal = self.goal      # the goal applies anew from the rest posture
@@ -190,13 +193,18 @@ class PostureNetwork(ArmNode):
             self.goal = self._next_goal
             self._next_goal = None
             self.t_goal_ns = ns
+            if self.t_sequence_ns is None:
+                self.t_sequence_ns = ns
             self.w = arm.weight(self.goal, hand)
             self.origin = arm.posture_origin(self.u)
         t_fb = arm.feedback_torque(torque, y)
         self._pub_state.publish(self._state_out.fill(ns, self.u))
-        t_goal = 0.0 if self.t_goal_ns is None else (ns - self.t_goal_ns) * 1e-9
+        t_goal = elapsed = 0.0
+        if self.t_goal_ns is not None:
+            t_goal = (ns - self.t_goal_ns) * 1e-9
+            elapsed = (self.t_goal_ns - self.t_sequence_ns) * 1e-9
         u1 = arm.posture_step(self.u, q, hand, t_fb, self.goal, t_goal, self.w, self.dt,
-                              self.origin)
+                              self.origin, elapsed)
         n = arm.torque_command(u1, q, self.w)
         self._pub_torque.publish(self._torque_out.fill(ns, None, None, n))
         self.u = u1
