@@ -1,7 +1,8 @@
 # Coefficients of the nervous model (Eq. 9-14) and of the integration (Sec. 3).
 # Every number: {value, unit, source}. Read in the units said here: docs/MODEL.md "Units".
-# Time functions (Sec. 3): delta(t) = delta * (t + 1)^delta_exponent,
-# kappa(t) = kappa * (t + 1)^kappa_exponent, t = time since the goal was set, in s.
+# Time functions (Sec. 3): delta(t) = delta * (t + 1)^delta_exponent, t = time since the
+# first goal of the movement sequence; kappa(t) = kappa * (t + 1)^kappa_exponent, t = time
+# since the current goal was set; in s (docs/MODEL.md "The delta clock").
 
 posture:  # Eq. 9-11, 10*
   mu: {value: 0.0175, unit: rad s^-1 per (N m), source: "paper 0.01; changed: MODEL.md Coefficients (fit round 3)"}
