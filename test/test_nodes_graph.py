@@ -35,14 +35,16 @@ def arm():
     return load_arm()
 
 
-def _graph(harness: RosHarness, arm, mode: str, duration: float = 0.0, goal=GOAL):
+def _graph(harness: RosHarness, arm, mode: str, duration: float = 0.0, goal=GOAL,
+           goal_params=()):
     ctx = harness.context
     common = [Parameter('mode', value=mode)]
+    goal_params = list(goal_params) or [Parameter('goal', value=list(goal))]
     nodes = {
         'posture': PostureNetwork(arm, context=ctx, parameter_overrides=common),
         'motoneuron': MotoneuronNetwork(arm, context=ctx, parameter_overrides=common),
-        'goal': GoalPublisher(arm, context=ctx, parameter_overrides=common + [
-            Parameter('goal', value=list(goal)), Parameter('timeout', value=30.0)]),
+        'goal': GoalPublisher(arm, context=ctx, parameter_overrides=common + goal_params + [
+            Parameter('timeout', value=30.0)]),
         'plant': Plant(arm, context=ctx, parameter_overrides=common + [
             Parameter('duration', value=float(duration))]),
     }
@@ -110,6 +112,34 @@ def test_lockstep_equals_pipeline_and_is_deterministic(ros_domain_id, arm):
     assert np.abs(got['q'][-1] - got['q'][0]).max() > 1e-3, 'the arm did not move'
     for key in got:
         np.testing.assert_array_equal(runs[1][key], got[key], err_msg=f'{key} not deterministic')
+
+
+def test_lockstep_second_goal_equals_the_chained_pipeline(ros, arm, tmp_path):
+    """A goal sequence in lockstep: the second reach continues the delta clock of the first,
+    tick for tick as simulate_pipeline chained from the first reach (MODEL.md "The delta
+    clock")."""
+    duration, second = 1.5, (0.40, -0.30)
+    goals = tmp_path / 'goals.yaml'
+    goals.write_text(f'frame: shoulder\ngoals:\n  - {list(GOAL)}\n  - {list(second)}\n')
+    js = ros.probe(JointState, 'joint_states', SIGNAL_QOS)
+    nodes = _graph(ros, arm, 'lockstep', duration, goal_params=[
+        Parameter('goals_file', value=str(goals)), Parameter('tolerance', value=0.1),
+        Parameter('settle_time', value=0.05)])
+    ros.start()
+    plant, posture = nodes['plant'], nodes['posture']
+    assert ros.wait_for(lambda: plant.finished_sim, timeout=60.0)
+    switch = posture.t_goal_ns
+    assert posture.t_sequence_ns == 0 and 0 < switch < duration * 1e9, switch
+    np.testing.assert_array_equal(posture.goal, second)
+    first = simulate_pipeline(arm, np.array(GOAL), switch * 1e-9)
+    chained = simulate_pipeline(arm, np.array(second), duration - switch * 1e-9, start=first)
+    assert chained.elapsed == pytest.approx(switch * 1e-9)
+    ref = np.concatenate((first.q, chained.q[1:]))
+    steps = int(round(duration / arm.dt))
+    assert ros.wait_for(lambda: len(_by_stamp(js)) >= steps + 1, 5.0)
+    got = _by_stamp(js)
+    q = np.array([got[k * plant.dt_ns].position for k in range(steps + 1)])
+    np.testing.assert_allclose(q, ref, rtol=0, atol=1e-9)
 
 
 def test_realtime_graph_reaches_the_goal(ros, arm):
