@@ -64,7 +64,7 @@ def chained(literal: bool, elapsed: float) -> tuple[float, dict[str, int]]:
 
 def downward_set(elapsed: float, kappa_too: bool = False) -> dict[str, int]:
     """Misses of 30 downward reaches: the ends of 3 s reaches from rest to 5 goals in front,
-    each to 6 low goals. ``kappa_too``: kappa continued as well (numpy solver, shifted)."""
+    each to 6 low goals. ``kappa_too``: kappa continued as well (kappa(t) shifted)."""
     arm = load_arm() if kappa_too else ARM
     if kappa_too:
         kappa = arm.posture.kappa
@@ -74,8 +74,7 @@ def downward_set(elapsed: float, kappa_too: bool = False) -> dict[str, int]:
     counts = {'reaches failing': 0}
     for start in ((0.55, 0.0), (0.45, 0.25), (0.5, 0.15), (0.6, 0.1), (0.35, 0.3)):
         before = simulate(ARM, start, 3.0)
-        tr = simulate_batch(arm, goals, 4.0, start=before, elapsed=elapsed,
-                            solver='numpy' if kappa_too else 'auto')
+        tr = simulate_batch(arm, goals, 4.0, start=before, elapsed=elapsed)
         for b, goal in enumerate(goals):
             missed = behaviour.check_reach(tr.t, tr.q[:, b], tr.a[:, b], tr.y[:, b],
                                            tr.hand[:, b], goal, False)
