@@ -34,9 +34,8 @@ HIGH = ARM.soft_range[:, 1] + 0.1
 
 #: Measured misses (docs/MODEL.md "Known departures"): a second speed lobe of 12 % of the
 #: peak after a small overshoot for one goal below the shoulder, a slow finish (1.51 s, peak
-#: at 0.295 of it) for one of the highest goals, and the downward reach's two lobes (2.00 s):
-#: from the forward posture, where the elbow's net stiffness d(g - alpha)/du is ~0, the elbow
-#: moves first, the shoulder follows.
+#: at 0.295 of it) for one of the highest goals. Both come from the final approach's slow
+#: mode, damping ratio 0.44-0.53 with W = w I (docs/science/final_modes.py).
 KNOWN_MISSES = {
     (0.46, -0.257): {'peaks'},
     (0.554, 0.385): {'movement_time', 'peak_time_rel'},
