@@ -115,9 +115,10 @@ def test_lockstep_equals_pipeline_and_is_deterministic(ros_domain_id, arm):
 
 
 def test_lockstep_second_goal_equals_the_chained_pipeline(ros, arm, tmp_path):
-    """A goal sequence in lockstep: the second reach continues the delta clock of the first,
-    tick for tick as simulate_pipeline chained from the first reach (MODEL.md "The delta
-    clock")."""
+    """A goal sequence in lockstep equals simulate_pipeline chained from the first reach.
+
+    The second reach continues the first one's delta clock (MODEL.md "The delta clock").
+    """
     duration, second = 1.5, (0.40, -0.30)
     goals = tmp_path / 'goals.yaml'
     goals.write_text(f'frame: shoulder\ngoals:\n  - {list(GOAL)}\n  - {list(second)}\n')
