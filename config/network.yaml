@@ -15,6 +15,7 @@ posture:  # Eq. 9-11, 10*
   w_up: {value: 7.0, unit: N m/rad, source: "paper 10; changed: MODEL.md Coefficients (damping of the u -> q loop, the overshoot's second speed peak)"}
   w_down: {value: 4.0, unit: N m/rad, source: "paper Sec. 3 (downward motion); downward = goal below the hand when set"}
   lambda: {value: 100.0, unit: dimensionless, source: paper Sec. 3}
+  damping: {value: 0.0, unit: N m s/rad, source: "paper: Eq. 11 has no velocity term (0); b of N = W (u - q) - alpha(q) + g(q) - b qd, a departure: MODEL.md 'A velocity term in N' (config/network_damped.yaml)"}
 
 motoneuron:  # Eq. 12-14
   mu_prime: {value: 0.02, unit: s^-1 per unit of I_v gradient, source: paper Sec. 3}

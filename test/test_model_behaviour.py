@@ -15,7 +15,7 @@ import pytest
 
 from neuroarm_ros.cli.bench import random_goals
 from neuroarm_ros.model import load_arm
-from neuroarm_ros.model.config import load_scenarios
+from neuroarm_ros.model.config import config_dir, load_scenarios
 from neuroarm_ros.model.integrate import rk4_step
 from neuroarm_ros.model.metrics import reach_metrics
 from neuroarm_ros.model.pipeline import simulate_pipeline
@@ -40,6 +40,10 @@ KNOWN_MISSES = {
     (0.46, -0.257): {'peaks'},
     (0.554, 0.385): {'movement_time', 'peak_time_rel'},
 }
+#: The nervous model with the velocity term b qd in N (config/network_damped.yaml, a
+#: departure: docs/MODEL.md "A velocity term in N"): every reach meets every criterion.
+DAMPED = load_arm(network=config_dir() / 'network_damped.yaml')
+MODELS = {'network.yaml': (ARM, KNOWN_MISSES), 'network_damped.yaml': (DAMPED, {})}
 
 
 def check_reach(t, q, a, y, hand, goal, anti_gravity: bool) -> dict[str, str]:
@@ -69,13 +73,15 @@ def check_reach(t, q, a, y, hand, goal, anti_gravity: bool) -> dict[str, str]:
     return missed
 
 
+@pytest.mark.parametrize('model', sorted(MODELS))
 @pytest.mark.parametrize('name', sorted(SCENARIOS))
-def test_scenario_reaches_like_a_human(name):
+def test_scenario_reaches_like_a_human(name, model):
+    arm, known = MODELS[model]
     s = SCENARIOS[name]
-    traj = simulate(ARM, s.goal, DURATION, start=scenario_start(ARM, s, SCENARIOS))
+    traj = simulate(arm, s.goal, DURATION, start=scenario_start(arm, s, SCENARIOS))
     anti_gravity = bool(s.goal[1] > traj.hand[0, 1])
     missed = check_reach(traj.t, traj.q, traj.a, traj.y, traj.hand, s.goal, anti_gravity)
-    assert set(missed) == KNOWN_MISSES.get(name, set()), missed
+    assert set(missed) == known.get(name, set()), missed
     # Whatever else, every reach ends on its goal.
     assert np.linalg.norm(traj.hand[-1] - s.goal) < 0.01
 
@@ -90,10 +96,12 @@ def test_fig3_reaches_are_anti_gravitational_and_curved():
         assert m.min_jerk_deviation > 0.05
 
 
-def test_random_upper_workspace_goals_reach_like_a_human():
-    goals = random_goals(ARM, 20, seed=1)
-    assert all(ARM.in_upper_workspace(g) for g in goals)
-    traj = simulate_batch(ARM, goals, DURATION)
+@pytest.mark.parametrize('model', sorted(MODELS))
+def test_random_upper_workspace_goals_reach_like_a_human(model):
+    arm, known = MODELS[model]
+    goals = random_goals(arm, 20, seed=1)
+    assert all(arm.in_upper_workspace(g) for g in goals)
+    traj = simulate_batch(arm, goals, DURATION)
     missed = {}
     for b, goal in enumerate(goals):
         anti_gravity = bool(goal[1] > traj.hand[0, b, 1])
@@ -102,8 +110,7 @@ def test_random_upper_workspace_goals_reach_like_a_human():
         if found:
             missed[tuple(float(x) for x in goal.round(3))] = set(found)
         assert np.linalg.norm(traj.hand[-1, b] - goal) < 0.01
-    known = {k: v for k, v in KNOWN_MISSES.items() if isinstance(k, tuple)}
-    assert missed == known
+    assert missed == {k: v for k, v in known.items() if isinstance(k, tuple)}
     assert len(missed) <= 2
 
 

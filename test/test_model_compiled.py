@@ -11,6 +11,7 @@ import pytest
 
 from neuroarm_ros.model import Arm, compiled, load_arm, ModelError
 from neuroarm_ros.model import reference
+from neuroarm_ros.model.config import config_dir
 from neuroarm_ros.model.reference import (
     coupled_rate, held_state, resolve_solver, simulate, simulate_batch)
 
@@ -18,9 +19,11 @@ __all__: list[str] = []
 
 ARM = load_arm()
 #: Variants whose constants reach the kernel by other paths: the commanded-torque feedback,
-#: positions in dm, a different body (Table 1's k1, k4 and c scaled).
+#: positions in dm, a different body (Table 1's k1, k4 and c scaled), the damping term of N
+#: (config/network_damped.yaml).
 VARIANTS = {
     'shipped': ARM,
+    'damped': load_arm(network=config_dir() / 'network_damped.yaml'),
     # mu and kappa' as printed: with the shipped ones the commanded loop diverges at 5 ms.
     'commanded': Arm(ARM.body, dataclasses.replace(ARM.network, feedback='commanded',
                                                    mu=0.01, kappa_prime=5.0)),
@@ -87,7 +90,7 @@ def _states(traj: reference.Trajectory) -> np.ndarray:
     return np.concatenate((traj.q, traj.qd, traj.a, traj.u, traj.v), axis=-1)
 
 
-@pytest.mark.parametrize('name', ['shipped', 'commanded'])
+@pytest.mark.parametrize('name', ['shipped', 'commanded', 'damped'])
 def test_reach_equals_numpy_solver(name):
     arm = VARIANTS[name]
     fast = simulate(arm, (0.55, 0.0), 3.0, solver='compiled')

@@ -16,6 +16,7 @@ from rclpy.parameter import Parameter
 from sensor_msgs.msg import JointState
 
 from neuroarm_ros.model import load_arm
+from neuroarm_ros.model.config import config_dir
 from neuroarm_ros.model.pipeline import simulate_pipeline
 from neuroarm_ros.nodes.goal_publisher import GoalPublisher
 from neuroarm_ros.nodes.motoneuron_network import MotoneuronNetwork
@@ -112,6 +113,21 @@ def test_lockstep_equals_pipeline_and_is_deterministic(ros_domain_id, arm):
     assert np.abs(got['q'][-1] - got['q'][0]).max() > 1e-3, 'the arm did not move'
     for key in got:
         np.testing.assert_array_equal(runs[1][key], got[key], err_msg=f'{key} not deterministic')
+
+
+def test_lockstep_with_the_damping_term_equals_pipeline(ros_domain_id):
+    """config/network_damped.yaml: the posture node reads qd from joint_states for N."""
+    arm = load_arm(network=config_dir() / 'network_damped.yaml')
+    assert arm.network.damping > 0
+    context = Context()
+    rclpy.init(context=context, domain_id=ros_domain_id)
+    records, plant = _lockstep_run(context, arm)
+    got = _arrays(records, int(round(DURATION / arm.dt)), plant.dt_ns)
+    ref = simulate_pipeline(arm, np.array(GOAL), DURATION)
+    np.testing.assert_allclose(got['q'], ref.q, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(got['u'], ref.u[:-1], rtol=0, atol=1e-9)
+    undamped = simulate_pipeline(load_arm(), np.array(GOAL), DURATION)
+    assert np.abs(undamped.q - ref.q).max() > 1e-3
 
 
 def test_lockstep_second_goal_equals_the_chained_pipeline(ros, arm, tmp_path):

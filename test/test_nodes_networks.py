@@ -14,6 +14,7 @@ from rclpy.parameter import Parameter
 from sensor_msgs.msg import JointState
 
 from neuroarm_ros.model import load_arm
+from neuroarm_ros.model.config import config_dir
 from neuroarm_ros.nodes.motoneuron_network import MotoneuronNetwork
 from neuroarm_ros.nodes.posture_network import PostureNetwork
 from neuroarm_ros.nodes.qos import GOAL_QOS, SIGNAL_QOS
@@ -164,6 +165,31 @@ def test_posture_rejects_wrong_length_joint_states(ros, arm):
     assert ros.wait_for(lambda: rig.node.rejected['joint_states'] == 1, 5.0)
     time.sleep(0.05)
     assert len(rig.torque) == 0
+
+
+def test_posture_with_damping_reads_joint_velocities_for_n(ros):
+    # config/network_damped.yaml: N = W (u - q) - alpha(q) + g(q) - b qd needs qd, so
+    # joint_states without velocities are refused; with them N carries -b qd.
+    arm = load_arm(network=config_dir() / 'network_damped.yaml')
+    rig = _PostureRig(ros, arm)
+    rig.goal.publish(_point(*GOAL))
+    assert ros.wait_for(lambda: rig.node._next_goal is not None, 5.0)
+    state = arm.rest_state()._replace(qd=np.array([0.5, -0.3, 0.2]))
+    out = arm.plant_outputs(state)
+    rig.js.publish(_js(arm.joint_names, 0, state.q, out.T))          # no velocity
+    assert ros.wait_for(lambda: rig.node.rejected['joint_states'] == 1, 5.0)
+    msg = _js(arm.joint_names, 0, state.q, out.T)
+    msg.velocity = [float(v) for v in state.qd]
+    rig.js.publish(msg)
+    rig.hand.publish(_point(*out.hand, ns=0))
+    assert rig.torque.wait(1, 5.0)
+    w = arm.weight(GOAL, out.hand)
+    t_fb = arm.feedback_torque(out.T, np.zeros(8))
+    u1 = arm.posture_step(state.q, state.q, out.hand, t_fb, GOAL, 0.0, w, arm.dt, qd=state.qd)
+    n = arm.torque_command(u1, state.q, w, state.qd)
+    np.testing.assert_allclose(rig.torque.messages[0].effort, n, rtol=0, atol=1e-12)
+    still = arm.torque_command(u1, state.q, w)
+    np.testing.assert_allclose(n - still, -arm.network.damping * state.qd, atol=1e-12)
 
 
 @pytest.mark.parametrize('bad, reason', [

@@ -129,7 +129,7 @@ def write_run_bag(path: str | Path, arm, trajectories: Sequence, *, namespace: s
             n = len(traj.t)
             out = arm.plant_outputs(PlantState(q=traj.q, qd=traj.qd, a=traj.a))
             w = arm.weight(goal, traj.hand[0])
-            N = arm.torque_command(traj.u, traj.q, w)
+            N = arm.torque_command(traj.u, traj.q, w, traj.qd)
             gsec = t_off + goal_stamp_offset
             put('goal', t_off, PointStamped(header=Header(stamp=stamp(gsec),
                                                           frame_id='shoulder'),

@@ -207,21 +207,23 @@ class Arm:
             return np.asarray(T, dtype=float)
         return self.muscles.commanded_torque(y)
 
-    def torque_command(self, u: np.ndarray, q: np.ndarray, w) -> np.ndarray:
-        """N of Eq. 11."""
-        return self.posture.torque_command(u, q, w)
+    def torque_command(self, u: np.ndarray, q: np.ndarray, w,
+                       qd: np.ndarray | None = None) -> np.ndarray:
+        """N of Eq. 11 (``qd`` for the damping term; None: the arm still)."""
+        return self.posture.torque_command(u, q, w, qd)
 
     def posture_step(self, u, q, hand, t_fb, goal, t_goal: float, w,
                      dt: float | None = None, origin: np.ndarray | None = None,
-                     elapsed: float = 0.0) -> np.ndarray:
+                     elapsed: float = 0.0, qd: np.ndarray | None = None) -> np.ndarray:
         """One RK4 step of Eq. 10* over ``dt`` with q, hand, feedback and goal held.
 
         ``origin``: the delta origin (g - alpha)(u0), u0 = u when the goal was set
         (:meth:`posture_origin`); None: 0 (Eq. 10* as printed, the same from rest).
         ``elapsed``: s of the movement sequence before the goal was set (the delta clock).
+        ``qd``: the joint velocities held with q (the damping term of N; None: still).
         """
         dt = self.dt if dt is None else dt
-        q_torque = self.skeleton.gravity_torque(q) - self.passive.alpha(q)   # q is held
+        q_torque = self.posture.held_torque(q, qd)            # q and qd are held
 
         def f(t: float, x: np.ndarray) -> np.ndarray:
             return self.posture.rate(x, q, hand, t_fb, goal, t, w, q_torque, origin, elapsed)

@@ -45,7 +45,7 @@ _B_P00, _B_P01, _B_P02, _B_P11, _B_P12, _B_P22 = range(6)
 _B_IB0, _B_IB1, _B_IB2, _B_GK0, _B_GK1, _B_GK2, _B_L0, _B_L1, _B_L2, _B_VMAX, _B_TAU = (
     range(6, 17))
 _M_G, _M_GF, _M_FMAX, _M_LEN0, _M_OPT = 0, 3, 6, 7, 8
-(_N_MU, _N_LAM, _N_UNIT2, _N_MUP, _N_XI, _N_KP, _N_MEASURED) = range(7)
+(_N_MU, _N_LAM, _N_UNIT2, _N_MUP, _N_XI, _N_KP, _N_MEASURED, _N_DAMP) = range(8)
 
 
 def _jit(**options):
@@ -60,8 +60,8 @@ def kernel_parameters(arm) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarr
 
     body (17,): P entries, suffix inertias, g * G_k, link lengths, v_max, tau;
     joints (7, 3): k1..k6 of Eq. 2 and c of Eq. 3; muscles (8, 9): moment-arm row G_i,
-    G_i * Fbar_i, Fbar_i, L_i at q = 0, optimal length; network (7,): mu, lambda,
-    1/position_unit^2, mu', xi, kappa', 1 if the feedback is the measured torque.
+    G_i * Fbar_i, Fbar_i, L_i at q = 0, optimal length; network (8,): mu, lambda,
+    1/position_unit^2, mu', xi, kappa', 1 if the feedback is the measured torque, damping b.
     """
     sk, pj, ms, p = arm.skeleton, arm.passive, arm.muscles, arm.network
     body = np.array([sk.P[0, 0], sk.P[0, 1], sk.P[0, 2], sk.P[1, 1], sk.P[1, 2], sk.P[2, 2],
@@ -69,7 +69,7 @@ def kernel_parameters(arm) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarr
     joints = np.array([pj.k1, pj.k2, pj.k3, pj.k4, pj.k5, pj.k6, pj.c], dtype=float)
     muscles = np.column_stack((ms.G, ms.GtFbar.T, ms.max_force, ms._len0, ms.optimal_length))
     network = np.array([p.mu, p.lam, 1.0 / p.position_unit ** 2, p.mu_prime, p.xi,
-                        p.kappa_prime, 1.0 if p.feedback == 'measured' else 0.0])
+                        p.kappa_prime, 1.0 if p.feedback == 'measured' else 0.0, p.damping])
     return body, joints, muscles, network
 
 
@@ -248,6 +248,7 @@ def _rate_block(buf, delta, kappa, body, joints, muscles, network):
     k60, k61, k62 = joints[5, 0], joints[5, 1], joints[5, 2]
     c0, c1, c2 = joints[6, 0], joints[6, 1], joints[6, 2]
     lam = network[_N_LAM]
+    damp = network[_N_DAMP]
     ku = kappa * network[_N_UNIT2]
     mu = network[_N_MU]
     for lane in range(LANES):
@@ -308,10 +309,10 @@ def _rate_block(buf, delta, kappa, body, joints, muscles, network):
         buf[(_OUT + 3) * LANES + lane] = (d00 * b0 + d01 * b1 + d02 * b2) * inv_det
         buf[(_OUT + 4) * LANES + lane] = (d01 * b0 + d11 * b1 + d12 * b2) * inv_det
         buf[(_OUT + 5) * LANES + lane] = (d02 * b0 + d12 * b1 + d22 * b2) * inv_det
-        # Posture network (Eq. 10*, 11).
-        n0 = w * (u0 - q0) + (gg0 - al0)
-        n1 = w * (u1 - q1) + (gg1 - al1)
-        n2 = w * (u2 - q2) + (gg2 - al2)
+        # Posture network (Eq. 10*, 11; the damping term b qd of MODEL.md).
+        n0 = w * (u0 - q0) + ((gg0 - al0) - damp * qd0)
+        n1 = w * (u1 - q1) + ((gg1 - al1) - damp * qd1)
+        n2 = w * (u2 - q2) + ((gg2 - al2) - damp * qd2)
         lam_w = -lam * w
         gr0 = lam_w * (fb0 - n0)
         gr1 = lam_w * (fb1 - n1)

@@ -214,6 +214,7 @@ class NetworkConfig:
     w_up: float
     w_down: float
     lam: float
+    damping: float
     mu_prime: float
     xi: float
     kappa_prime: float
@@ -289,7 +290,8 @@ def load_network(path: str | os.PathLike | None = None) -> NetworkConfig:
     r = _Reader(path, load_yaml(path))
     r.keys(r.data, ('posture', 'motoneuron', 'feedback', 'integration'), 'top level')
     p = r.section('posture', ('mu', 'delta', 'delta_exponent', 'kappa', 'kappa_exponent',
-                              'kappa_max', 'position_unit', 'w_up', 'w_down', 'lambda'))
+                              'kappa_max', 'position_unit', 'w_up', 'w_down', 'lambda',
+                              'damping'))
     m = r.section('motoneuron', ('mu_prime', 'xi', 'kappa_prime'))
     f = r.section('feedback', ('torque',))
     i = r.section('integration', ('dt',))
@@ -304,6 +306,7 @@ def load_network(path: str | os.PathLike | None = None) -> NetworkConfig:
         w_up=r.number(p, 'w_up', 'posture', positive=True),
         w_down=r.number(p, 'w_down', 'posture', positive=True),
         lam=r.number(p, 'lambda', 'posture', nonnegative=True),
+        damping=r.number(p, 'damping', 'posture', nonnegative=True),
         mu_prime=r.number(m, 'mu_prime', 'motoneuron', positive=True),
         xi=r.number(m, 'xi', 'motoneuron', nonnegative=True),
         kappa_prime=r.number(m, 'kappa_prime', 'motoneuron', nonnegative=True),

@@ -7,7 +7,7 @@ the values of the latest message it has (docs/MODEL.md
 "Loop delay"). Tick k, time t_k = k dt:
 
 1. posture:    u_{k+1} = posture_step(u_k, q_k, hand_k, T_fb, goal, t_k - t_set, w, o, e),
-               N_k = torque_command(u_{k+1}, q_k, w),  T_fb = feedback_torque(T_k, y_k);
+               N_k = torque_command(u_{k+1}, q_k, w, qd_k),  T_fb = feedback_torque(T_k, y_k);
 2. motoneuron: v_{k+1} = motoneuron_step(v_k, N_k, T_fb),  y_{k+1} = motor_command(v_{k+1});
 3. plant:      s_{k+1} = plant_step(s_k, y_{k+1}).
 
@@ -50,8 +50,8 @@ def pipeline_tick(arm: Arm, s: PipelineState, goal, t_goal: float, w,
     out = arm.plant_outputs(s.plant)
     t_fb = arm.feedback_torque(out.T, s.y)
     s.u = arm.posture_step(s.u, s.plant.q, out.hand, t_fb, goal, t_goal, w, origin=origin,
-                           elapsed=elapsed)
-    n = arm.torque_command(s.u, s.plant.q, w)
+                           elapsed=elapsed, qd=s.plant.qd)
+    n = arm.torque_command(s.u, s.plant.q, w, s.plant.qd)
     s.v = arm.motoneuron_step(s.v, n, t_fb)
     s.y = arm.motor_command(s.v)
     s.plant = arm.plant_step(s.plant, s.y)

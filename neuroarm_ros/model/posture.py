@@ -47,10 +47,24 @@ class PostureNetwork:
         down = np.asarray(goal)[..., 1] < np.asarray(hand)[..., 1]
         return np.where(down, self.p.w_down, self.p.w_up)
 
-    def torque_command(self, u: np.ndarray, q: np.ndarray, w) -> np.ndarray:
-        """Neural torque N = W (u - q) - alpha(q) + g(q), Eq. 11, N m."""
+    def held_torque(self, q: np.ndarray, qd: np.ndarray | None = None,
+                    elastic: np.ndarray | None = None) -> np.ndarray:
+        """The part of N that does not depend on u: g(q) - alpha(q) - b qd, N m (Eq. 11).
+
+        b is the coefficient ``damping`` (0 in the paper; docs/MODEL.md "A velocity term
+        in N"). ``qd`` None: the arm still; ``elastic``: g(q) - alpha(q) if the caller has it.
+        """
+        if elastic is None:
+            elastic = self.skeleton.gravity_torque(q) - self.passive.alpha(q)
+        if qd is None or not self.p.damping:
+            return elastic
+        return elastic - self.p.damping * np.asarray(qd)
+
+    def torque_command(self, u: np.ndarray, q: np.ndarray, w,
+                       qd: np.ndarray | None = None) -> np.ndarray:
+        """Neural torque N = W (u - q) - alpha(q) + g(q) (- b qd), Eq. 11, N m."""
         w = np.asarray(w)[..., None]
-        return w * (u - q) - self.passive.alpha(q) + self.skeleton.gravity_torque(q)
+        return w * (u - q) + self.held_torque(q, qd)
 
     def constraint(self, u: np.ndarray, q: np.ndarray, hand: np.ndarray,
                    goal: np.ndarray) -> np.ndarray:
@@ -85,7 +99,8 @@ class PostureNetwork:
             goal: x0 (..., 2) m, or None before any goal (then only the lambda term acts).
             t: time since the goal was set, s.
             w: the coefficient of W = w I, N m/rad.
-            q_torque: g(q) - alpha(q) if the caller has it already (it does not depend on u).
+            q_torque: :meth:`held_torque` of q (and qd), the part of N not depending on u;
+                None: computed with the arm still.
             origin: (g - alpha)(u0) (..., 3) N m, :meth:`origin`; None: 0 (the goal set at
                 rest, or Eq. 10* read literally).
             elapsed: s of the movement sequence before this goal was set: delta is taken at
@@ -93,7 +108,7 @@ class PostureNetwork:
         """
         w = np.asarray(w)[..., None]
         if q_torque is None:
-            q_torque = self.skeleton.gravity_torque(q) - self.passive.alpha(q)
+            q_torque = self.held_torque(q)
         n = w * (u - q) + q_torque                                  # Eq. 11
         grad = -self.p.lam * w * (t_fb - n)
         if goal is not None:

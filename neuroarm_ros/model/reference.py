@@ -67,7 +67,7 @@ def coupled_rate(arm: Arm, x: np.ndarray, goal: np.ndarray, t: float, w,
     grav = arm.skeleton.gravity_torque(q)
     alpha = arm.passive.alpha(q)
     qdd = arm.skeleton.forward_dynamics(q, qd, torque + alpha - arm.passive.beta(qd), grav)
-    q_torque = grav - alpha
+    q_torque = arm.posture.held_torque(q, qd, grav - alpha)
     udot = arm.posture.rate(u, q, arm.skeleton.hand(q), t_fb, goal, t, w, q_torque, origin,
                             elapsed)
     n = np.asarray(w)[..., None] * (u - q) + q_torque                          # Eq. 11

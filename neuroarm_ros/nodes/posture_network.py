@@ -9,8 +9,9 @@ Tick k (the plant's ``joint_states`` and ``hand`` stamped t_k, matched by stamp)
   ``input_timeout``), in realtime the freshest one;
 * publish ``posture_state`` = u_k stamped t_k (the state at that time);
 * u_{k+1} = posture_step(u_k, q_k, hand_k, T_fb, goal, t_k - t_goal_set, w, dt, origin,
-  t_goal_set - t_sequence);
-* publish ``torque_command`` effort = N_k = torque_command(u_{k+1}, q_k, w), stamped t_k.
+  t_goal_set - t_sequence, qd_k);
+* publish ``torque_command`` effort = N_k = torque_command(u_{k+1}, q_k, w, qd_k), stamped t_k
+  (qd_k, the joint_states velocity, is read only when the network's ``damping`` is set).
 
 The network starts at u_0 = q_0. A goal (``goal``, PointStamped in frame ``shoulder``) takes
 effect at the first tick processed after it arrived: t_goal_set is that tick's time and
@@ -108,11 +109,10 @@ class PostureNetwork(ArmNode):
     # --- inputs -----------------------------------------------------------------------------
     def _on_joint_states(self, msg: JointState) -> None:
         ns = stamp_ns(msg.header.stamp)
-        read = self.inputs.read('joint_states', lambda: (self._js_reader.read(msg, 'position'),
-                                                         self._js_reader.read(msg, 'effort')))
+        read = self.inputs.read('joint_states', lambda: self._read_joint_states(msg))
         if read is None:
             return
-        q, torque = read
+        q, qd, torque = read
         if ns < self._latest_js:
             self.resets += 1
             self._restart()
@@ -120,8 +120,13 @@ class PostureNetwork(ArmNode):
             self._resend()
             return
         self._latest_js = ns
-        self._js[ns] = (q, torque, wall_ns())
+        self._js[ns] = (q, qd, torque, wall_ns())
         self._try(ns)
+
+    def _read_joint_states(self, msg: JointState):
+        """(q, qd, T) of a joint_states message; qd only with the damping term (else None)."""
+        qd = self._js_reader.read(msg, 'velocity') if self.arm.network.damping else None
+        return (self._js_reader.read(msg, 'position'), qd, self._js_reader.read(msg, 'effort'))
 
     def _on_hand(self, msg: PointStamped) -> None:
         ns = stamp_ns(msg.header.stamp)
@@ -185,7 +190,7 @@ class PostureNetwork(ArmNode):
 
     def _compute(self, ns: int, y: np.ndarray) -> None:
         arm = self.arm
-        q, torque, _ = self._js[ns]
+        q, qd, torque, _ = self._js[ns]
         hand = self._hands[ns]
         if self.u is None:
             self.u = q.copy()
@@ -204,8 +209,8 @@ class PostureNetwork(ArmNode):
             t_goal = (ns - self.t_goal_ns) * 1e-9
             elapsed = (self.t_goal_ns - self.t_sequence_ns) * 1e-9
         u1 = arm.posture_step(self.u, q, hand, t_fb, self.goal, t_goal, self.w, self.dt,
-                              self.origin, elapsed)
-        n = arm.torque_command(u1, q, self.w)
+                              self.origin, elapsed, qd)
+        n = arm.torque_command(u1, q, self.w, qd)
         self._pub_torque.publish(self._torque_out.fill(ns, None, None, n))
         self.u = u1
         if self._done_ns >= 0 and ns - self._done_ns > self.dt_ns:
@@ -232,7 +237,7 @@ class PostureNetwork(ArmNode):
         if not self._js:
             return
         ns = max(self._js)
-        _, _, arrived = self._js[ns]
+        arrived = self._js[ns][-1]
         if wall_ns() - arrived > self.p['input_timeout'] * 1e9:
             self._try(ns, timed_out=True)
         if len(self._js) > _KEEP:
