@@ -105,6 +105,29 @@ def test_lockstep_processes_equal_the_pipeline(ros, arm_model, tmp_path):
     print(f'lockstep {duration} s in {wall:.1f} s wall (incl. start-up)')
 
 
+def test_in_process_run_takes_the_network_config_of_its_params(ros, tmp_path):
+    """--in-process with network_config = config/network_damped.yaml: the damped pipeline."""
+    from neuroarm_ros.model.config import config_dir
+    damped = config_dir() / 'network_damped.yaml'
+    duration = 0.5
+    js = ros.probe(JointState, 'joint_states', QoSProfile(depth=1000))
+    ros.start()
+    params = tmp_path / 'params.yaml'
+    params.write_text(f'/**:\n  ros__parameters:\n    network_config: {damped}\n'
+                      'plant:\n  ros__parameters:\n    start_subscribers: 3\n')
+    proc = _run('--in-process', '--mode', 'lockstep', '--goal', *map(str, GOAL),
+                '--duration', str(duration), '--no-record', '--params', str(params))
+    out, err = proc.communicate(timeout=60)
+    assert proc.returncode == 0, err
+    arm = load_arm(network=damped)
+    ref = simulate_pipeline(arm, np.array(GOAL), duration)
+    steps = int(round(duration / arm.dt))
+    assert wait_for(lambda: len({stamp_ns(m.header.stamp) for m in js.messages}) > steps, 5.0)
+    got = {stamp_ns(m.header.stamp): np.array(m.position) for m in js.messages}
+    q = np.array([got[k * 5_000_000] for k in range(steps + 1)])
+    np.testing.assert_allclose(q, ref.q, rtol=0, atol=1e-9)
+
+
 @pytest.fixture(scope='module')
 def arm_model():
     return load_arm()

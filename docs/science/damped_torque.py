@@ -67,6 +67,23 @@ def evaluate(arm: Arm, goals: np.ndarray) -> tuple[int, float, dict]:
     return fails, pen, dict(sorted(by.items()))
 
 
+def chained(arm: Arm) -> tuple[int, dict]:
+    """Misses of 20 random goals (seed 1) each set at the forward reach's end (3 s)."""
+    goals = behaviour.random_goals(arm, 20, seed=1)
+    before = simulate(arm, (0.55, 0.0), 3.0)
+    hand0 = before.hand[-1]
+    with np.errstate(all='ignore'):
+        tr = simulate_batch(arm, goals, behaviour.DURATION, start=before)
+    fails, by = 0, {}
+    for b, goal in enumerate(goals):
+        missed = behaviour.check_reach(tr.t, tr.q[:, b], tr.a[:, b], tr.y[:, b], tr.hand[:, b],
+                                       goal, bool(goal[1] > hand0[1]))
+        fails += bool(missed)
+        for key in missed:
+            by[key] = by.get(key, 0) + 1
+    return fails, dict(sorted(by.items()))
+
+
 def search(base: Arm, seconds: float) -> dict:
     """(1+1) evolution strategy from ``base``'s coefficients; print each improvement."""
     goals = goal_set(base, (1, 2, 3, 4))
@@ -110,6 +127,8 @@ def main() -> None:
                              ('seed 1 (the test)', (1,))):
             fails, _, by = evaluate(arm, goal_set(arm, seeds))
             print(f'{name}, {label} and downward: {fails} miss; {by}')
+        fails, by = chained(arm)
+        print(f'{name}, 20 goals chained from the forward reach: {fails} miss; {by}')
 
 
 if __name__ == '__main__':

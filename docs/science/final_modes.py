@@ -17,6 +17,7 @@ import dataclasses
 import numpy as np
 
 from neuroarm_ros.model import Arm, load_arm
+from neuroarm_ros.model.config import config_dir
 from neuroarm_ros.model.reference import coupled_rate, final_state, simulate
 
 BASE = load_arm()
@@ -54,7 +55,7 @@ def describe(mode) -> str:
 
 
 def main() -> None:
-    """Print the slow mode at each goal, then at (0.46, -0.257) for other coefficients."""
+    """Print the slow mode at each goal, at (0.46, -0.257) for other coefficients, damped."""
     for goal in GOALS:
         print(f'goal {goal}: {describe(slow_mode(BASE, goal))}')
     for change in ({'w_up': 3.0}, {'w_up': 4.0}, {'w_up': 5.0}, {'w_up': 10.0},
@@ -62,6 +63,9 @@ def main() -> None:
                    {'mu_prime': 0.04}, {'kappa_max': 16000.0}):
         arm = Arm(BASE.body, dataclasses.replace(BASE.network, **change))
         print(f'goal (0.46, -0.257), {change}: {describe(slow_mode(arm, GOALS[0]))}')
+    damped = load_arm(network=config_dir() / 'network_damped.yaml')
+    for goal in GOALS:
+        print(f'network_damped.yaml, goal {goal}: {describe(slow_mode(damped, goal))}')
 
 
 if __name__ == '__main__':

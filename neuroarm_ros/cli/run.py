@@ -437,7 +437,6 @@ def _run_in_process(plan: RunPlan, reporter: Reporter, stop: _Stop) -> int:
     from rclpy.node import Node
     from rclpy.parameter import Parameter
 
-    from neuroarm_ros.model import load_arm
     from neuroarm_ros.nodes.common import make_executor, StartupError
     from neuroarm_ros.nodes.goal_publisher import GoalPublisher
     from neuroarm_ros.nodes.motoneuron_network import MotoneuronNetwork
@@ -454,7 +453,6 @@ def _run_in_process(plan: RunPlan, reporter: Reporter, stop: _Stop) -> int:
         else:
             reporter.line('neuroarm run: recorder not installed; running without recording')
     context = _start_ros(plan.log_level)
-    arm = load_arm()
     executor = make_executor(context)
     nodes = []
     status = 0
@@ -474,7 +472,8 @@ def _run_in_process(plan: RunPlan, reporter: Reporter, stop: _Stop) -> int:
             if name == 'goal_publisher' and plan.goals_file is not None:
                 overrides.append(Parameter('goals_file', value=plan.goals_file))
             try:
-                nodes.append(classes[name](arm, context=context, namespace=plan.namespace,
+                # Each node loads the arm of its own body_config / network_config.
+                nodes.append(classes[name](None, context=context, namespace=plan.namespace,
                                            cli_args=argv, parameter_overrides=overrides))
             except StartupError as exc:
                 reporter.line(f'neuroarm run: {name}: {exc}')
