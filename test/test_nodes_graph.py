@@ -182,9 +182,11 @@ def test_network_killed_mid_reach_plant_goes_stale_and_recovers(ros, arm):
     killed = time.monotonic()
     assert ros.wait_for(lambda: plant.stale, timeout=1.0)
     assert time.monotonic() - killed < 0.05 + 0.03, 'stale detection slower than 50 ms'
-    # activations decay with y = 0 (tau = 0.07 s): after 0.3 s of simulation, below half
+    # activations decay with y = 0 (tau = 0.07 s): after 0.6 s of simulation, below half.
+    # An outage this long left the arm stuck off the goal until the posture network applied
+    # the goal anew on the motor commands' return (MODEL.md "Outages").
     stale_at = plant.t_ns
-    assert ros.wait_for(lambda: plant.t_ns >= stale_at + 300_000_000, timeout=5.0)
+    assert ros.wait_for(lambda: plant.t_ns >= stale_at + 600_000_000, timeout=5.0)
     assert float(np.max(plant.state.a)) < 0.5 * a_before
     status = plant.status()
     assert status[2]['stale'] is True and status[2]['stale_events'] >= 1
@@ -192,6 +194,7 @@ def test_network_killed_mid_reach_plant_goes_stale_and_recovers(ros, arm):
     ros.add(MotoneuronNetwork(arm, context=ros.context,
                               parameter_overrides=[Parameter('mode', value='realtime')]))
     assert ros.wait_for(lambda: not plant.stale, timeout=5.0)
+    assert ros.wait_for(lambda: nodes['posture'].outages == 1, timeout=5.0)
     assert ros.wait_for(lambda: nodes['goal'].reaches, timeout=20.0)
     reach = nodes['goal'].reaches[0]
     assert reach.reached and reach.error <= 0.01, reach

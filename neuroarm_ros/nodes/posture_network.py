@@ -22,6 +22,12 @@ the time the first goal took effect: later goals continue its movement sequence 
 faster than ``max_goal_rate`` are refused with a warning and counted; the last valid goal
 stays. In lockstep the network waits for its first goal before it computes.
 
+In realtime, a gap of more than ``outage_timeout`` between motor commands is an outage of the
+motoneuron network (the plant has held y = 0): when commands return, the goal is applied anew
+at the next tick, as a later goal of the same sequence (kappa(t) restarts, w and the origin
+are taken anew). Without this, an outage of more than about 0.4 s left the arm 10-22 cm off
+the goal, muscles saturated (docs/MODEL.md "Outages").
+
 A tick stamped earlier than the last one seen is a reset of the plant: u, the goal's time, its
 origin, the delta clock and the buffers start again (the goal is re-applied, its origin taken
 anew). A tick received twice (lockstep resend) is answered again with the same messages.
@@ -60,6 +66,10 @@ class PostureNetwork(ArmNode):
         ParamSpec('input_timeout', 'double',
                   '[s] lockstep: wall time to wait for the motor command of the previous '
                   'tick before computing with the freshest one', low=0.001, high=600.0),
+        ParamSpec('outage_timeout', 'double',
+                  '[s] realtime: a gap in motor commands longer than this (wall time) is an '
+                  'outage of the motoneurons; when they return the goal is applied anew',
+                  low=0.001, high=60.0),
     )
 
     def __init__(self, arm=None, **kwargs):
@@ -87,6 +97,8 @@ class PostureNetwork(ArmNode):
         self.skipped = 0
         self.waited_out = 0
         self.resets = 0
+        self.outages = 0
+        self._cmd_wall: int | None = None
         self._restart()
         self._latest_js = -1
 
@@ -145,6 +157,16 @@ class PostureNetwork(ArmNode):
             return
         if ns > self._latest_js:
             return      # from before a reset
+        now = wall_ns()
+        if (not self.lockstep and self._cmd_wall is not None and self.goal is not None
+                and now - self._cmd_wall > self.p['outage_timeout'] * 1e9):
+            self.outages += 1     # the motoneurons were gone: reach for the goal anew
+            self.get_logger().warning(
+                f'motor commands back after {(now - self._cmd_wall) * 1e-9:.2f} s: '
+                'the goal applies anew')
+            if self._next_goal is None:
+                self._next_goal = self.goal
+        self._cmd_wall = now
         self._y = y
         self._ys[ns] = y
         waiting = ns + self.dt_ns
@@ -253,7 +275,8 @@ class PostureNetwork(ArmNode):
         level, message, values = self.inputs.status(periodic)
         values.update({'mode': self.p['mode'], 'sim_time_s': self.t_ns * 1e-9,
                        'skipped_ticks': self.skipped, 'waited_out': self.waited_out,
-                       'resets': self.resets, 'accepted_goals': self.accepted_goals})
+                       'resets': self.resets, 'outages': self.outages,
+                       'accepted_goals': self.accepted_goals})
         if self.goal is not None:
             values.update(goal_x_m=float(self.goal[0]), goal_z_m=float(self.goal[1]),
                           w=float(self.w))
