@@ -24,7 +24,7 @@ posture_network:
   ros__parameters:
     max_goal_rate: 10.0     # Hz wall: goals coming faster are refused
     input_timeout: 0.25     # s wall: lockstep wait for the previous tick's motor command
-    outage_timeout: 0.25    # s wall, realtime: a longer gap in motor commands is an outage, the goal applies anew (chosen: y = 0 for 0.38 s recovers without it, 0.42 s does not; MODEL.md Outages)
+    outage_timeout: 0.25    # s of simulation, realtime: a longer gap in motor-command stamps is an outage, the goal applies anew (chosen: y = 0 for 0.38 s recovers without it, 0.42 s does not; MODEL.md Outages)
 
 motoneuron_network:
   ros__parameters: {}

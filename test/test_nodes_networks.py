@@ -167,6 +167,33 @@ def test_posture_rejects_wrong_length_joint_states(ros, arm):
     assert len(rig.torque) == 0
 
 
+def test_posture_outage_is_a_gap_in_simulation_time_not_a_pause(ros, arm):
+    # docs/MODEL.md "Outages": commands back after more than outage_timeout (0.25 s) of
+    # simulation without them -> the goal applies anew; a wall-time pause is no outage.
+    rig = _PostureRig(ros, arm)
+    cmd = ros.publisher(JointState, 'motor_command', SIGNAL_QOS)
+    assert ros.wait_for(lambda: cmd.get_subscription_count() > 0, 5.0)
+    rig.goal.publish(_point(*GOAL))
+    assert ros.wait_for(lambda: rig.node._next_goal is not None, 5.0)
+    rest, dt_ns = arm.rest_state(), int(round(arm.dt * 1e9))
+    for k in (0, 1):
+        rig.tick(k * dt_ns, rest)
+        assert rig.torque.wait(k + 1, 5.0)
+        cmd.publish(_js(arm.muscle_names, k * dt_ns, np.full(8, 0.1)))
+        assert ros.wait_for(lambda: rig.node._cmd_ns == k * dt_ns, 5.0)
+        time.sleep(0.4)                               # wall time: a pause of the plant
+    assert rig.node.outages == 0 and rig.node._next_goal is None
+    late = 100 * dt_ns                                # 0.5 s of simulation later
+    rig.tick(late, rest)
+    assert rig.torque.wait(3, 5.0)
+    cmd.publish(_js(arm.muscle_names, late, np.full(8, 0.1)))
+    assert ros.wait_for(lambda: rig.node.outages == 1, 5.0)
+    np.testing.assert_array_equal(rig.node._next_goal, GOAL)
+    rig.tick(late + dt_ns, rest)
+    assert ros.wait_for(lambda: rig.node.t_goal_ns == late + dt_ns, 5.0)
+    assert rig.node.t_sequence_ns == 0                # a later goal of the same sequence
+
+
 def test_posture_with_damping_reads_joint_velocities_for_n(ros):
     # config/network_damped.yaml: N = W (u - q) - alpha(q) + g(q) - b qd needs qd, so
     # joint_states without velocities are refused; with them N carries -b qd.

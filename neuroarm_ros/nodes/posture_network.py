@@ -22,8 +22,9 @@ the time the first goal took effect: later goals continue its movement sequence 
 faster than ``max_goal_rate`` are refused with a warning and counted; the last valid goal
 stays. In lockstep the network waits for its first goal before it computes.
 
-In realtime, a gap of more than ``outage_timeout`` between motor commands is an outage of the
-motoneuron network (the plant has held y = 0): when commands return, the goal is applied anew
+In realtime, a gap of more than ``outage_timeout`` between the stamps of motor commands
+(simulation time: a pause of the plant is no outage) is an outage of the motoneuron network
+(the plant has stepped with y = 0): when commands return, the goal is applied anew
 at the next tick, as a later goal of the same sequence (kappa(t) restarts, w and the origin
 are taken anew). Without this, an outage of more than about 0.4 s left the arm 10-22 cm off
 the goal, muscles saturated (docs/MODEL.md "Outages").
@@ -67,9 +68,9 @@ class PostureNetwork(ArmNode):
                   '[s] lockstep: wall time to wait for the motor command of the previous '
                   'tick before computing with the freshest one', low=0.001, high=600.0),
         ParamSpec('outage_timeout', 'double',
-                  '[s] realtime: a gap in motor commands longer than this (wall time) is an '
-                  'outage of the motoneurons; when they return the goal is applied anew',
-                  low=0.001, high=60.0),
+                  '[s] realtime: a gap in the stamps of the motor commands longer than this '
+                  '(simulation time, so a pause is none) is an outage of the motoneurons; when '
+                  'they return the goal is applied anew', low=0.001, high=60.0),
     )
 
     def __init__(self, arm=None, **kwargs):
@@ -98,7 +99,6 @@ class PostureNetwork(ArmNode):
         self.waited_out = 0
         self.resets = 0
         self.outages = 0
-        self._cmd_wall: int | None = None
         self._restart()
         self._latest_js = -1
 
@@ -114,6 +114,7 @@ class PostureNetwork(ArmNode):
         self._js: dict[int, tuple[np.ndarray, np.ndarray, int]] = {}
         self._hands: dict[int, np.ndarray] = {}
         self._ys: dict[int, np.ndarray] = {}
+        self._cmd_ns: int | None = None           # stamp of the latest motor command
         self._y = np.zeros(len(self.arm.muscle_names))
         self._done_ns = -1
         self.t_ns = 0
@@ -157,16 +158,15 @@ class PostureNetwork(ArmNode):
             return
         if ns > self._latest_js:
             return      # from before a reset
-        now = wall_ns()
-        if (not self.lockstep and self._cmd_wall is not None and self.goal is not None
-                and now - self._cmd_wall > self.p['outage_timeout'] * 1e9):
-            self.outages += 1     # the motoneurons were gone: reach for the goal anew
+        if (not self.lockstep and self._cmd_ns is not None and self.goal is not None
+                and ns - self._cmd_ns > self.p['outage_timeout'] * 1e9):
+            self.outages += 1     # the plant stepped without the motoneurons: reach anew
             self.get_logger().warning(
-                f'motor commands back after {(now - self._cmd_wall) * 1e-9:.2f} s: '
-                'the goal applies anew')
+                f'motor commands back after {(ns - self._cmd_ns) * 1e-9:.2f} s of simulation '
+                'without them: the goal applies anew')
             if self._next_goal is None:
                 self._next_goal = self.goal
-        self._cmd_wall = now
+        self._cmd_ns = max(ns, self._cmd_ns or 0)
         self._y = y
         self._ys[ns] = y
         waiting = ns + self.dt_ns
