@@ -71,16 +71,12 @@ def downward_set(elapsed: float, kappa_too: bool = False) -> dict[str, int]:
         arm.posture.kappa = lambda t: kappa(t + elapsed)
     goals = np.array([(0.40, -0.30), (0.5, -0.2), (0.3, -0.25), (0.45, -0.1), (0.6, -0.15),
                       (0.35, -0.15)])
-    counts = {'reaches failing': 0}
+    counts: dict[str, int] = {}
     for start in ((0.55, 0.0), (0.45, 0.25), (0.5, 0.15), (0.6, 0.1), (0.35, 0.3)):
         before = simulate(ARM, start, 3.0)
         tr = simulate_batch(arm, goals, 4.0, start=before, elapsed=elapsed)
-        for b, goal in enumerate(goals):
-            missed = behaviour.check_reach(tr.t, tr.q[:, b], tr.a[:, b], tr.y[:, b],
-                                           tr.hand[:, b], goal, False)
-            counts['reaches failing'] += bool(missed)
-            for key in missed:
-                counts[key] = counts.get(key, 0) + 1
+        for key, n in behaviour.tally_misses(tr, np.zeros(len(goals), bool)).items():
+            counts[key] = counts.get(key, 0) + n
     return dict(sorted(counts.items()))
 
 

@@ -73,6 +73,21 @@ def check_reach(t, q, a, y, hand, goal, anti_gravity: bool) -> dict[str, str]:
     return missed
 
 
+def tally_misses(traj, anti_gravity) -> dict[str, int]:
+    """Reaches of a batch Trajectory that miss a criterion, and the misses by criterion.
+
+    ``anti_gravity``: one bool a reach (for docs/ scripts that count readings).
+    """
+    counts = {'reaches failing': 0}
+    for b, goal in enumerate(traj.goal):
+        missed = check_reach(traj.t, traj.q[:, b], traj.a[:, b], traj.y[:, b], traj.hand[:, b],
+                             goal, bool(anti_gravity[b]))
+        counts['reaches failing'] += bool(missed)
+        for key in missed:
+            counts[key] = counts.get(key, 0) + 1
+    return dict(sorted(counts.items()))
+
+
 @pytest.mark.parametrize('model', sorted(MODELS))
 @pytest.mark.parametrize('name', sorted(SCENARIOS))
 def test_scenario_reaches_like_a_human(name, model):

@@ -71,17 +71,10 @@ def chained(arm: Arm) -> tuple[int, dict]:
     """Misses of 20 random goals (seed 1) each set at the forward reach's end (3 s)."""
     goals = behaviour.random_goals(arm, 20, seed=1)
     before = simulate(arm, (0.55, 0.0), 3.0)
-    hand0 = before.hand[-1]
     with np.errstate(all='ignore'):
         tr = simulate_batch(arm, goals, behaviour.DURATION, start=before)
-    fails, by = 0, {}
-    for b, goal in enumerate(goals):
-        missed = behaviour.check_reach(tr.t, tr.q[:, b], tr.a[:, b], tr.y[:, b], tr.hand[:, b],
-                                       goal, bool(goal[1] > hand0[1]))
-        fails += bool(missed)
-        for key in missed:
-            by[key] = by.get(key, 0) + 1
-    return fails, dict(sorted(by.items()))
+    by = behaviour.tally_misses(tr, goals[:, 1] > before.hand[-1, 1])
+    return by.pop('reaches failing'), by
 
 
 def search(base: Arm, seconds: float) -> dict:
