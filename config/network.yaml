@@ -27,3 +27,11 @@ feedback:
 
 integration:
   dt: {value: 0.005, unit: s, source: "paper Sec. 3 (RK4, 5 ms)"}
+
+# Loop delays (docs/MODEL.md "Loop delays"), s, each a whole multiple of integration.dt.
+# 0: the path is continuous (the paper's joint integration); d >= 1 tick: the consumer sees
+# the signal of t - d dt, held over each RK4 step (neuroarm_ros/model/delays.py).
+delays:
+  afferent: {value: 0.0, unit: s, source: "paper Sec. 3: Eq. 1, 6, 10*, 13 integrated jointly (no delay)"}
+  internal: {value: 0.0, unit: s, source: "paper Sec. 3: Eq. 1, 6, 10*, 13 integrated jointly (no delay)"}
+  efferent: {value: 0.0, unit: s, source: "paper Sec. 3: Eq. 1, 6, 10*, 13 integrated jointly (no delay)"}

@@ -16,6 +16,7 @@ import numpy as np
 
 from neuroarm_ros.model.config import (
     BodyConfig, JOINTS, load_body, load_network, NetworkConfig)
+from neuroarm_ros.model.delays import LoopDelays
 from neuroarm_ros.model.errors import GoalError, ModelError
 from neuroarm_ros.model.integrate import rk4_step
 from neuroarm_ros.model.motoneuron import MotoneuronNetwork, motor_command
@@ -24,7 +25,11 @@ from neuroarm_ros.model.passive_torque import PassiveJoints
 from neuroarm_ros.model.posture import PostureNetwork
 from neuroarm_ros.model.skeleton import Skeleton
 
-__all__ = ['Arm', 'PlantOutputs', 'PlantState', 'load_arm']
+__all__ = ['ABLATIONS', 'Arm', 'PlantOutputs', 'PlantState', 'load_arm']
+
+#: What an :class:`Arm` can be built without (plant and networks alike): the gravity of
+#: Eq. 1, 9-11, or the passive elastic torque alpha of Eq. 1-2, 9-11 (viscosity stays).
+ABLATIONS = ('gravity', 'passive')
 
 #: Velocities above this (rad/s) mean the integration has diverged.
 DIVERGED_SPEED = 200.0
@@ -54,18 +59,28 @@ class Arm:
 
     joint_names = JOINTS
 
-    def __init__(self, body: BodyConfig, network: NetworkConfig):
-        """Assemble the model parts from a body and a network configuration."""
+    def __init__(self, body: BodyConfig, network: NetworkConfig, ablate=()):
+        """Assemble the model parts from a body and a network configuration.
+
+        ``ablate``: names of :data:`ABLATIONS` to leave out of plant and networks alike.
+        """
+        self.ablate = frozenset(ablate)
+        unknown = sorted(self.ablate - set(ABLATIONS))
+        if unknown:
+            raise ModelError(f'unknown ablation {unknown[0]!r}; accepted: {", ".join(ABLATIONS)}')
         self.body = body
         self.network = network
-        self.skeleton = Skeleton(body.segments, body.gravity)
-        self.passive = PassiveJoints(body.joints)
+        self.skeleton = Skeleton(body.segments, 0.0 if 'gravity' in self.ablate else body.gravity)
+        self.passive = PassiveJoints(body.joints, elastic='passive' not in self.ablate)
         self.muscles = MuscleSet(body.muscles, self.passive.neutral, body.max_velocity,
                                  body.activation_time_constant)
         self.posture = PostureNetwork(network, self.skeleton, self.passive)
         self.motoneuron = MotoneuronNetwork(network, self.muscles)
         self.muscle_names = self.muscles.names
         self.dt = network.dt
+        #: The loop delays of config/network.yaml, ticks (docs/MODEL.md "Loop delays").
+        self.delays = LoopDelays.from_seconds(network.dt, network.afferent_delay,
+                                              network.internal_delay, network.efferent_delay)
         self.soft_range = np.stack((self.passive.k3, self.passive.k6), axis=-1)   # (3, 2)
         self._rest = None
         self._workspace: dict = {}
@@ -101,11 +116,18 @@ class Arm:
         x = np.concatenate((state.q, state.qd, state.a), axis=-1)
         return bool(np.all(np.isfinite(x)) and np.all(np.abs(state.qd) < DIVERGED_SPEED))
 
+    def ablated(self, *names: str) -> Arm:
+        """This arm without the named parts (:data:`ABLATIONS`), same config otherwise."""
+        return Arm(self.body, self.network, self.ablate | set(names))
+
     def rest_posture(self) -> np.ndarray:
         """The posture where gravity and passive joint torques balance, muscles silent.
 
-        Solves g(q) - alpha(q) = 0 by Newton's method from a hanging arm.
+        Solves g(q) - alpha(q) = 0 by Newton's method from a hanging arm. With both gravity
+        and elasticity ablated every posture balances: the neutral posture is returned.
         """
+        if self._rest is None and self.ablate >= set(ABLATIONS):
+            self._rest = self.passive.neutral.copy()
         if self._rest is None:
             q = np.array([0.1, 0.6, 0.1])
             for _ in range(50):

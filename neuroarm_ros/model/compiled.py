@@ -36,6 +36,8 @@ __all__ = ['AVAILABLE', 'LANES', 'integrate', 'kernel_parameters', 'rates', 'set
 
 #: Whether the compiled path can be used.
 AVAILABLE = numba is not None
+#: Whether :func:`integrate` takes loop delays (neuroarm_ros.model.delays).
+SUPPORTS_DELAYS = False
 #: Reaches per block: the vector width the loops over lanes are compiled for (32 measured
 #: fastest of 16, 32 and 64 on AVX-512).
 LANES = 32

@@ -18,7 +18,8 @@ from typing import Any
 import numpy as np
 import yaml
 
-from neuroarm_ros.model.errors import ConfigError
+from neuroarm_ros.model.delays import LoopDelays
+from neuroarm_ros.model.errors import ConfigError, ModelError
 
 __all__ = [
     'BodyConfig', 'JointConfig', 'MuscleConfig', 'NetworkConfig', 'Scenario', 'SegmentConfig',
@@ -220,6 +221,11 @@ class NetworkConfig:
     kappa_prime: float
     feedback: str
     dt: float
+    #: Loop delays, s (docs/MODEL.md "Loop delays"): plant -> networks, posture ->
+    #: motoneuron, motoneuron -> muscles. Whole multiples of dt.
+    afferent_delay: float = 0.0
+    internal_delay: float = 0.0
+    efferent_delay: float = 0.0
     path: str = ''
 
 
@@ -288,13 +294,21 @@ def load_network(path: str | os.PathLike | None = None) -> NetworkConfig:
     """Load and validate a network file (default ``config/network.yaml``)."""
     path = Path(path) if path is not None else config_dir() / 'network.yaml'
     r = _Reader(path, load_yaml(path))
-    r.keys(r.data, ('posture', 'motoneuron', 'feedback', 'integration'), 'top level')
+    r.keys(r.data, ('posture', 'motoneuron', 'feedback', 'integration', 'delays'), 'top level')
     p = r.section('posture', ('mu', 'delta', 'delta_exponent', 'kappa', 'kappa_exponent',
                               'kappa_max', 'position_unit', 'w_up', 'w_down', 'lambda',
                               'damping'))
     m = r.section('motoneuron', ('mu_prime', 'xi', 'kappa_prime'))
     f = r.section('feedback', ('torque',))
     i = r.section('integration', ('dt',))
+    d = r.section('delays', ('afferent', 'internal', 'efferent'))
+    dt = r.number(i, 'dt', 'integration', positive=True, high=0.05)
+    delays = {name: r.number(d, name, 'delays', low=0.0, high=0.5)
+              for name in ('afferent', 'internal', 'efferent')}
+    try:
+        LoopDelays.from_seconds(dt, **delays)
+    except ModelError as exc:
+        raise ConfigError(f'{path}: delays: {exc}') from None
     return NetworkConfig(
         mu=r.number(p, 'mu', 'posture', positive=True),
         delta=r.number(p, 'delta', 'posture', nonnegative=True),
@@ -311,7 +325,10 @@ def load_network(path: str | os.PathLike | None = None) -> NetworkConfig:
         xi=r.number(m, 'xi', 'motoneuron', nonnegative=True),
         kappa_prime=r.number(m, 'kappa_prime', 'motoneuron', nonnegative=True),
         feedback=r.choice(f, 'torque', 'feedback', ('measured', 'commanded')),
-        dt=r.number(i, 'dt', 'integration', positive=True, high=0.05),
+        dt=dt,
+        afferent_delay=delays['afferent'],
+        internal_delay=delays['internal'],
+        efferent_delay=delays['efferent'],
         path=str(path),
     )
 

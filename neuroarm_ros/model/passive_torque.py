@@ -16,13 +16,20 @@ __all__ = ['PassiveJoints']
 class PassiveJoints:
     """alpha(q) and beta(qd) of the three joints, Table 1 coefficients."""
 
-    def __init__(self, joints: Sequence[JointConfig]):
-        """Collect the coefficients of Table 1 as arrays (one entry a joint)."""
+    def __init__(self, joints: Sequence[JointConfig], elastic: bool = True):
+        """Collect the coefficients of Table 1 as arrays (one entry a joint).
+
+        ``elastic`` False: the ablation without the elastic torque alpha (k1 = k4 = 0); the
+        viscosity c, the ranges k3..k6 and the neutral posture of Table 1 stay.
+        """
         k = np.array([j.k for j in joints], dtype=float)
         self.k1, self.k2, self.k3, self.k4, self.k5, self.k6 = k.T
         self.c = np.array([j.c for j in joints], dtype=float)
         self.names = tuple(j.name for j in joints)
         self.neutral = self.neutral_posture()
+        if not elastic:
+            self.k1 = np.zeros_like(self.k1)
+            self.k4 = np.zeros_like(self.k4)
 
     def alpha(self, q: np.ndarray) -> np.ndarray:
         """Elastic torque of Eq. 2, N m (positive pushes the joint toward flexion)."""

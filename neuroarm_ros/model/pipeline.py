@@ -2,14 +2,22 @@
 # SPDX-License-Identifier: Apache-2.0
 """The one-tick-per-hop pipeline: what the node graph computes in lockstep, in one process.
 
-Each part advances by one RK4 step per tick with the other parts' signals held at
-the values of the latest message it has (docs/MODEL.md
-"Loop delay"). Tick k, time t_k = k dt:
+Each part advances by one RK4 step per tick with the other parts' signals held at the
+values of the message of the tick its path's delay names (docs/MODEL.md "Loop delays",
+:mod:`neuroarm_ros.model.delays`). Tick k, time t_k = k dt, delays (a, i, e) in ticks;
+P_j, N_j, y_j are the plant state, torque command and motor command of tick j:
 
-1. posture:    u_{k+1} = posture_step(u_k, q_k, hand_k, T_fb, goal, t_k - t_set, w, o, e),
-               N_k = torque_command(u_{k+1}, q_k, w, qd_k),  T_fb = feedback_torque(T_k, y_k);
-2. motoneuron: v_{k+1} = motoneuron_step(v_k, N_k, T_fb),  y_{k+1} = motor_command(v_{k+1});
-3. plant:      s_{k+1} = plant_step(s_k, y_{k+1}).
+1. posture:    u_{k+1} = posture_step(u_k, P_{k+1-a}, T_fb, goal, t_k - t_set, w, o, e),
+               N_{k+1} = torque_command(u_{k+1}, q of P_{k+1-a}, w);
+               T_fb = feedback_torque(T of P_{k+1-a}, y_{k+1-a-e}), the command it ran on;
+2. motoneuron: v_{k+1} = motoneuron_step(v_k, N_{k+1-i}, T_fb),  y_{k+1} = motor_command(v_{k+1});
+3. plant:      P_{k+1} = plant_step(P_k, y_{k+1-e}).
+
+A message cannot be seen before its tick has been computed, so an afferent delay of 0
+acts as 1 tick here; an internal or efferent delay of 0 means the same tick, in the order
+above (posture, motoneuron, plant: three hops in one tick). With every delay >= 1 tick
+this is :func:`neuroarm_ros.model.reference.simulate` at the same delays, to round-off.
+Ticks before 0 are tick 0 (the arm was held in its initial state).
 
 o = (g - alpha)(u at t_set) is the delta origin, fixed when the goal is set (docs/MODEL.md
 "The delta term"); e the delta clock at t_set, s of the movement sequence before it
@@ -23,42 +31,93 @@ from __future__ import annotations
 import numpy as np
 
 from neuroarm_ros.model.arm import Arm, PlantState
-from neuroarm_ros.model.reference import (
-    A, initial_state, Q, QD, start_elapsed, Trajectory, U, V)
+from neuroarm_ros.model.delays import LoopDelays
+from neuroarm_ros.model.reference import initial_state, start_elapsed, Trajectory
+from neuroarm_ros.model.state import A, Q, QD, SIZE, U, V
 
-__all__ = ['PipelineState', 'pipeline_tick', 'simulate_pipeline']
+__all__ = ['PipelineState', 'pipeline_delays', 'pipeline_tick', 'simulate_pipeline']
+
+
+def pipeline_delays(delays: LoopDelays) -> LoopDelays:
+    """The delays the pipeline and the node graph run: an afferent 0 acts as 1 tick."""
+    return LoopDelays(max(delays.afferent, 1), delays.internal, delays.efferent)
 
 
 class PipelineState:
-    """The state the three hops carry between ticks (mutable, advanced by pipeline_tick)."""
+    """The state the three hops carry between ticks (mutable, advanced by pipeline_tick).
 
-    def __init__(self, plant: PlantState, u: np.ndarray, v: np.ndarray, y: np.ndarray):
-        """Hold the plant state, u, v and the last motor command y."""
+    Besides the current plant state, u, v and y it keeps the messages of the last ticks
+    that the delayed paths still need.
+    """
+
+    def __init__(self, plant: PlantState, u: np.ndarray, v: np.ndarray, y: np.ndarray,
+                 delays: LoopDelays | None = None):
+        """Hold the plant state, u, v and the last motor command y at tick 0."""
         self.plant = plant
         self.u = u
         self.v = v
         self.y = y
+        self.delays = pipeline_delays(LoopDelays() if delays is None else delays)
+        self.k = 0
+        self._plants = {0: plant}
+        self._commands = {0: y}
+        self._torques: dict[int, np.ndarray] = {}
+
+    def plant_at(self, j: int) -> PlantState:
+        """The plant state of tick j (tick 0 before it)."""
+        return self._plants[max(j, 0)]
+
+    def command_at(self, j: int) -> np.ndarray:
+        """The motor command y_j (tick 0's before it)."""
+        return self._commands[max(j, 0)]
+
+    def torque_at(self, arm: Arm, j: int, w) -> np.ndarray:
+        """The torque command N_j; N_0 is that of the initial u and plant state."""
+        j = max(j, 0)
+        if j not in self._torques:     # only N_0 is ever computed here
+            p = self.plant_at(0)
+            self._torques[j] = arm.torque_command(self.u, p.q, w, p.qd)
+        return self._torques[j]
+
+    def _record(self, n: np.ndarray) -> None:
+        """Keep tick k+1's messages; forget those no path can reach any more."""
+        self.k += 1
+        k = self.k
+        self._plants[k] = self.plant
+        self._commands[k] = self.y
+        self._torques[k] = n
+        oldest = k + 1 - self.delays.total
+        for store in (self._plants, self._commands, self._torques):
+            for j in [j for j in store if 0 < j < oldest]:
+                del store[j]
 
 
 def pipeline_tick(arm: Arm, s: PipelineState, goal, t_goal: float, w,
                   origin: np.ndarray | None = None, elapsed: float = 0.0) -> np.ndarray:
-    """Advance the pipeline by one tick in place; return N_k (for inspection).
+    """Advance the pipeline by one tick in place; return N_{k+1} (for inspection).
 
     ``origin``: the posture network's delta origin, :meth:`Arm.posture_origin` of u when
     the goal was set (None: 0); ``elapsed``: the delta clock when it was set, s.
     """
-    out = arm.plant_outputs(s.plant)
-    t_fb = arm.feedback_torque(out.T, s.y)
-    s.u = arm.posture_step(s.u, s.plant.q, out.hand, t_fb, goal, t_goal, w, origin=origin,
-                           elapsed=elapsed, qd=s.plant.qd)
-    n = arm.torque_command(s.u, s.plant.q, w, s.plant.qd)
-    s.v = arm.motoneuron_step(s.v, n, t_fb)
+    d, k = s.delays, s.k
+    s.torque_at(arm, 0, w)              # N_0 from the initial u, before u moves
+    seen = s.plant_at(k + 1 - d.afferent)
+    out = arm.plant_outputs(seen)
+    t_fb = arm.feedback_torque(out.T, s.command_at(k + 1 - d.afferent - d.efferent))
+    s.u = arm.posture_step(s.u, seen.q, out.hand, t_fb, goal, t_goal, w, origin=origin,
+                           elapsed=elapsed, qd=seen.qd)
+    n = arm.torque_command(s.u, seen.q, w, seen.qd)
+    n_seen = n if d.internal == 0 else s.torque_at(arm, k + 1 - d.internal, w)
+    s.v = arm.motoneuron_step(s.v, n_seen, t_fb)
     s.y = arm.motor_command(s.v)
-    s.plant = arm.plant_step(s.plant, s.y)
+    y_seen = s.y if d.efferent == 0 else s.command_at(k + 1 - d.efferent)
+    s.plant = arm.plant_step(s.plant, y_seen)
+    s._record(n)
     return n
 
 
-def simulate_pipeline(arm: Arm, goal, duration: float, start=None) -> Trajectory:
+def simulate_pipeline(arm: Arm, goal, duration: float, start=None,
+                      delays: LoopDelays | None = None) -> Trajectory:
     """Simulate one reach with the one-tick-per-hop pipeline; same record as the reference.
 
     Args:
@@ -66,16 +125,19 @@ def simulate_pipeline(arm: Arm, goal, duration: float, start=None) -> Trajectory
         goal: x0 (2,) m, set at t = 0.
         duration: simulated time, s.
         start: as for :func:`neuroarm_ros.model.reference.simulate`.
+        delays: the loop delays (None: the arm's); an afferent 0 runs as 1 tick.
     """
     goal = np.asarray(goal, dtype=float)
-    x0 = initial_state(arm, start)
+    delays = arm.delays if delays is None else delays
+    x0 = initial_state(arm, start, delays=delays)    # a held posture: the model's delays
+    delays = pipeline_delays(delays)
     elapsed = start_elapsed(start)
     s = PipelineState(PlantState(x0[Q], x0[QD], x0[A]), x0[U], x0[V],
-                      arm.motor_command(x0[V]))
+                      arm.motor_command(x0[V]), delays)
     w = arm.weight(goal, arm.skeleton.hand(s.plant.q))
     origin = arm.posture_origin(s.u)
     steps = int(round(duration / arm.dt))
-    rec = np.empty((steps + 1, 25))
+    rec = np.empty((steps + 1, SIZE))
     rec[0] = x0
     for k in range(steps):
         pipeline_tick(arm, s, goal, k * arm.dt, w, origin, elapsed)
@@ -83,4 +145,4 @@ def simulate_pipeline(arm: Arm, goal, duration: float, start=None) -> Trajectory
     q, qd, a, v = rec[:, Q], rec[:, QD], rec[:, A], rec[:, V]
     return Trajectory(np.arange(steps + 1) * arm.dt, q, qd, a, rec[:, U], v,
                       arm.motor_command(v), arm.skeleton.hand(q), arm.muscles.forces(a, q, qd),
-                      goal, elapsed)
+                      goal, elapsed, delays)

@@ -2,8 +2,10 @@
 # SPDX-License-Identifier: Apache-2.0
 """The reference solver: the 25 ODEs (Eq. 1, 6, 10*, 13) integrated jointly by RK4 (Sec. 3).
 
-State layout of the packed vector: q (3), qd (3), a (8), u (3), v (8). Every signal
-is computed from the same instant's state (no loop delay), as in the paper.
+State layout of the packed vector: :mod:`neuroarm_ros.model.state`. With the loop delays
+at 0 every signal is computed from the same instant's state, as in the paper; a delayed
+path sees the signal of d ticks before, held over each RK4 step
+(:mod:`neuroarm_ros.model.delays`), taken from the history of the integration.
 :func:`simulate` runs one reach, :func:`simulate_batch` many at once, vectorised
 over the batch. Both run the compiled path (:mod:`neuroarm_ros.model.compiled`, the same
 equations, held to this module's :func:`coupled_rate` by the tests) when numba is installed
@@ -18,17 +20,17 @@ import numpy as np
 
 from neuroarm_ros.model import compiled
 from neuroarm_ros.model.arm import Arm, PlantState
+from neuroarm_ros.model.delays import LoopDelays
 from neuroarm_ros.model.errors import ModelError
 from neuroarm_ros.model.integrate import rk4_step
+from neuroarm_ros.model.state import A, Q, QD, SIZE, U, V
 
-__all__ = ['HOLD', 'SOLVERS', 'Trajectory', 'coupled_rate', 'final_state', 'held_state',
-           'initial_state', 'resolve_solver', 'scenario_start', 'simulate', 'simulate_batch',
-           'start_elapsed']
+__all__ = ['Afferent', 'HOLD', 'Held', 'SOLVERS', 'Trajectory', 'afferent_signals',
+           'coupled_rate', 'final_state', 'held_inputs', 'held_state', 'initial_state',
+           'resolve_solver', 'scenario_start', 'simulate', 'simulate_batch', 'start_elapsed']
 
 #: The integrators of the coupled system: 'auto' is 'compiled' where numba is installed.
 SOLVERS = ('auto', 'compiled', 'numpy')
-
-Q, QD, A, U, V = slice(0, 3), slice(3, 6), slice(6, 14), slice(14, 17), slice(17, 25)
 
 #: s a posture given as joint angles has been held when a reach starts from it (held_state).
 HOLD = 4.0
@@ -50,28 +52,86 @@ class Trajectory(NamedTuple):
     #: s of the movement sequence before t = 0: the delta clock there (MODEL.md "The delta
     #: clock"); 0 for a reach from rest.
     elapsed: float = 0.0
+    #: The loop delays the reach was computed with (None: all 0).
+    delays: LoopDelays | None = None
+
+
+class Afferent(NamedTuple):
+    """What the networks see of the plant (the afferent path): Eq. 10*, 11, 13."""
+
+    q: np.ndarray          #: (..., 3) rad
+    qd: np.ndarray         #: (..., 3) rad/s
+    hand: np.ndarray       #: (..., 2) m
+    t_fb: np.ndarray       #: (..., 3) N m, the muscle torque fed back (MODEL.md Feedback)
+    q_torque: np.ndarray   #: (..., 3) N m, g(q) - alpha(q) (- b qd): N's part without u
+
+
+class Held(NamedTuple):
+    """Signals held over one RK4 step by the delayed paths; None where a path is continuous."""
+
+    afferent: Afferent | None = None
+    n: np.ndarray | None = None      #: (..., 3) N m, the torque command N (internal path)
+    y: np.ndarray | None = None      #: (..., 8) the motor command (efferent path)
+
+
+def afferent_signals(arm: Arm, q: np.ndarray, qd: np.ndarray, a: np.ndarray,
+                     y_applied: np.ndarray) -> Afferent:
+    """What the plant in state (q, qd, a), driven by ``y_applied``, feeds back."""
+    torque = arm.muscles.torque(arm.muscles.forces(a, q, qd))
+    elastic = arm.skeleton.gravity_torque(q) - arm.passive.alpha(q)
+    return Afferent(q, qd, arm.skeleton.hand(q), arm.feedback_torque(torque, y_applied),
+                    arm.posture.held_torque(q, qd, elastic))
+
+
+def held_inputs(arm: Arm, hist, k: int, w, delays: LoopDelays) -> Held:
+    """The held signals of the RK4 step from tick k to k+1 (:mod:`~neuroarm_ros.model.delays`).
+
+    ``hist(j)`` returns the packed state at tick j (the initial state for j < 0).
+    """
+    def aff(j: int) -> Afferent:
+        x = hist(j)
+        return afferent_signals(arm, x[..., Q], x[..., QD], x[..., A],
+                                arm.motor_command(hist(j - delays.efferent)[..., V]))
+
+    afferent = aff(k + 1 - delays.afferent) if delays.afferent else None
+    n = None
+    if delays.internal:
+        j = k + 1 - delays.internal
+        seen = aff(j - delays.afferent)
+        n = np.asarray(w)[..., None] * (hist(j)[..., U] - seen.q) + seen.q_torque  # Eq. 11
+    y = arm.motor_command(hist(k + 1 - delays.efferent)[..., V]) if delays.efferent else None
+    return Held(afferent, n, y)
 
 
 def coupled_rate(arm: Arm, x: np.ndarray, goal: np.ndarray, t: float, w,
-                 origin: np.ndarray | None = None, elapsed: float = 0.0) -> np.ndarray:
+                 origin: np.ndarray | None = None, elapsed: float = 0.0,
+                 held: Held | None = None) -> np.ndarray:
     """d/dt of the packed 25-state vector (Eq. 1, 6, 10*, 13), t s after the goal was set.
 
     ``origin`` (..., 3) N m is the posture network's delta origin (g - alpha)(u0), u0 the
     u of the state the goal was set in (PostureNetwork.origin); None: 0 (from rest).
     ``elapsed``: s of the movement sequence before the goal was set (the delta clock).
+    ``held``: the signals the delayed paths hold over this step (:func:`held_inputs`);
+    None: every path continuous, as in the paper.
     """
+    held = Held() if held is None else held
     q, qd, a, u, v = x[..., Q], x[..., QD], x[..., A], x[..., U], x[..., V]
-    y = arm.motor_command(v)
+    y = arm.motor_command(v) if held.y is None else held.y
     torque = arm.muscles.torque(arm.muscles.forces(a, q, qd))
-    t_fb = arm.feedback_torque(torque, y)
     grav = arm.skeleton.gravity_torque(q)
     alpha = arm.passive.alpha(q)
     qdd = arm.skeleton.forward_dynamics(q, qd, torque + alpha - arm.passive.beta(qd), grav)
-    q_torque = arm.posture.held_torque(q, qd, grav - alpha)
-    udot = arm.posture.rate(u, q, arm.skeleton.hand(q), t_fb, goal, t, w, q_torque, origin,
-                            elapsed)
-    n = np.asarray(w)[..., None] * (u - q) + q_torque                          # Eq. 11
-    vdot = arm.motoneuron.rate(v, n, t_fb)
+    seen = held.afferent
+    if seen is None:
+        seen = Afferent(q, qd, None, arm.feedback_torque(torque, y),
+                        arm.posture.held_torque(q, qd, grav - alpha))
+        seen = seen._replace(hand=arm.skeleton.hand(q))
+    udot = arm.posture.rate(u, seen.q, seen.hand, seen.t_fb, goal, t, w, seen.q_torque,
+                            origin, elapsed)
+    n = held.n
+    if n is None:
+        n = np.asarray(w)[..., None] * (u - seen.q) + seen.q_torque             # Eq. 11
+    vdot = arm.motoneuron.rate(v, n, seen.t_fb)
     return np.concatenate((qd, qdd, arm.muscles.activation_rate(a, y), udot, vdot), axis=-1)
 
 
@@ -89,13 +149,20 @@ def resolve_solver(solver: str) -> str:
 
 def _integrate(arm: Arm, x: np.ndarray, goal: np.ndarray, w, steps: int, stride: int,
                solver: str, clamp: np.ndarray | None = None,
-               origin: np.ndarray | None = None, elapsed: float = 0.0) -> np.ndarray:
+               origin: np.ndarray | None = None, elapsed: float = 0.0,
+               delays: LoopDelays | None = None) -> np.ndarray:
     """RK4 steps of the coupled system; the states every stride-th step, (n, ..., 25).
 
     ``origin``: the posture network's delta origin (..., 3) N m (None: 0); ``elapsed``: the
-    delta clock at the first step, s.
+    delta clock at the first step, s; ``delays``: the loop delays (None: all 0).
     """
+    delays = LoopDelays() if delays is None else delays
+    if delays.longest and solver == 'auto' and not compiled.SUPPORTS_DELAYS:
+        solver = 'numpy'
     if resolve_solver(solver) == 'compiled':
+        if delays.longest and not compiled.SUPPORTS_DELAYS:
+            raise ModelError('the compiled solver does not take loop delays yet; '
+                             "use solver 'numpy'")
         batch = x.shape[:-1]
         if origin is not None:
             origin = np.broadcast_to(origin, batch + (3,)).reshape(-1, 3)
@@ -107,22 +174,34 @@ def _integrate(arm: Arm, x: np.ndarray, goal: np.ndarray, w, steps: int, stride:
     dt = arm.dt
     rec = np.empty((steps // stride + 1,) + x.shape)
     rec[0] = x
+    # The states of the last total + 1 ticks, for the delayed paths (tick j at j % size):
+    # N seen over the internal path carries q seen over the afferent one, which carries the
+    # command applied over the efferent one.
+    size = delays.total + 1
+    ring = np.empty((size,) + x.shape)
+    ring[0] = x
 
-    def f(tt: float, xx: np.ndarray) -> np.ndarray:
-        r = coupled_rate(arm, xx, goal, tt, w, origin, elapsed)
-        return r if clamp is None else r * clamp
+    def hist(j: int) -> np.ndarray:
+        return ring[max(j, 0) % size]
 
-    t = 0.0
-    for k in range(1, steps + 1):
-        x = rk4_step(f, t, x, dt)
-        t = k * dt
-        if k % stride == 0:
-            rec[k // stride] = x
+    held = Held()
+    for k in range(steps):
+        if delays.longest:
+            held = held_inputs(arm, hist, k, w, delays)
+
+        def f(tt: float, xx: np.ndarray) -> np.ndarray:
+            r = coupled_rate(arm, xx, goal, tt, w, origin, elapsed, held)
+            return r if clamp is None else r * clamp
+
+        x = rk4_step(f, k * dt, x, dt)
+        ring[(k + 1) % size] = x
+        if (k + 1) % stride == 0:
+            rec[(k + 1) // stride] = x
     return rec
 
 
 def held_state(arm: Arm, q: np.ndarray, duration: float = HOLD,
-               solver: str = 'auto') -> np.ndarray:
+               solver: str = 'auto', delays: LoopDelays | None = None) -> np.ndarray:
     """The packed state of the arm holding posture ``q``: the networks settled on it.
 
     The whole model runs with the goal at the hand, x0 = x(q), and the plant clamped at q
@@ -130,7 +209,9 @@ def held_state(arm: Arm, q: np.ndarray, duration: float = HOLD,
     (delta(t), kappa(t) at their values ``duration`` s after the goal was set). u starts
     at q, so the delta origin is (g - alpha)(q). A reach from the result continues the
     movement sequence the hold began: its delta clock starts at ``duration``.
+    ``delays``: the loop delays of the hold (None: the arm's, ``arm.delays``).
     """
+    delays = arm.delays if delays is None else delays
     q = np.asarray(q, dtype=float)
     goal = arm.skeleton.hand(q)
     w = arm.weight(goal, goal)
@@ -141,11 +222,11 @@ def held_state(arm: Arm, q: np.ndarray, duration: float = HOLD,
     clamp[QD] = 0.0
     steps = int(round(duration / arm.dt))
     return _integrate(arm, x, goal, w, steps, max(steps, 1), solver, clamp,
-                      arm.posture.origin(q))[-1]
+                      arm.posture.origin(q), delays=delays)[-1]
 
 
 def initial_state(arm: Arm, start: Trajectory | PlantState | np.ndarray | None = None,
-                  solver: str = 'auto') -> np.ndarray:
+                  solver: str = 'auto', delays: LoopDelays | None = None) -> np.ndarray:
     """Packed initial state from ``start``.
 
     Args:
@@ -154,7 +235,7 @@ def initial_state(arm: Arm, start: Trajectory | PlantState | np.ndarray | None =
             a Trajectory (its final state: the next reach of its movement sequence), a
             packed 25-state vector, or a PlantState (the networks then start at u = q,
             v = 0).
-        solver: for :func:`held_state`.
+        solver, delays: for :func:`held_state`.
     """
     if isinstance(start, Trajectory):
         return final_state(start)
@@ -167,7 +248,7 @@ def initial_state(arm: Arm, start: Trajectory | PlantState | np.ndarray | None =
     start = np.asarray(start, dtype=float)
     if start.shape[-1] == 25:
         return start.copy()
-    return held_state(arm, start, solver=solver)
+    return held_state(arm, start, solver=solver, delays=delays)
 
 
 def start_elapsed(start) -> float:
@@ -203,21 +284,23 @@ def scenario_start(arm: Arm, scenario, scenarios: dict, solver: str = 'auto'):
 
 
 def _run(arm: Arm, x: np.ndarray, goal: np.ndarray, duration: float, stride: int,
-         solver: str, elapsed: float) -> Trajectory:
+         solver: str, elapsed: float, delays: LoopDelays) -> Trajectory:
     """Set ``goal`` in state x at t = 0 and integrate: w and the delta origin from x."""
     steps = int(round(duration / arm.dt))
     w = arm.weight(goal, arm.skeleton.hand(x[..., Q]))
     origin = arm.posture.origin(x[..., U])
-    rec = _integrate(arm, x, goal, w, steps, stride, solver, origin=origin, elapsed=elapsed)
+    rec = _integrate(arm, x, goal, w, steps, stride, solver, origin=origin, elapsed=elapsed,
+                     delays=delays)
     times = np.arange(rec.shape[0]) * arm.dt * stride
     q, qd, a, v = rec[..., Q], rec[..., QD], rec[..., A], rec[..., V]
     return Trajectory(times, q, qd, a, rec[..., U], v, arm.motor_command(v),
                       arm.skeleton.hand(q), arm.muscles.forces(a, q, qd), np.asarray(goal),
-                      float(elapsed))
+                      float(elapsed), delays)
 
 
 def simulate(arm: Arm, goal, duration: float, start=None, stride: int = 1,
-             solver: str = 'auto', elapsed: float | None = None) -> Trajectory:
+             solver: str = 'auto', elapsed: float | None = None,
+             delays: LoopDelays | None = None) -> Trajectory:
     """Integrate one reach to ``goal`` (2,) m for ``duration`` s from ``start``.
 
     Args:
@@ -230,19 +313,24 @@ def simulate(arm: Arm, goal, duration: float, start=None, stride: int = 1,
         stride: record every stride-th step.
         solver: one of :data:`SOLVERS`.
         elapsed: the delta clock at the start, s; None: :func:`start_elapsed` of ``start``.
+        delays: the loop delays (:class:`~neuroarm_ros.model.delays.LoopDelays`); None: the
+            arm's (``arm.delays``, config/network.yaml).
     """
     goal = np.asarray(goal, dtype=float)
+    delays = arm.delays if delays is None else delays
     elapsed = start_elapsed(start) if elapsed is None else float(elapsed)
-    return _run(arm, initial_state(arm, start, solver), goal, duration, stride, solver,
-                elapsed)
+    return _run(arm, initial_state(arm, start, solver, delays), goal, duration, stride,
+                solver, elapsed, delays)
 
 
 def simulate_batch(arm: Arm, goals: np.ndarray, duration: float, start=None,
                    stride: int = 1, solver: str = 'auto',
-                   elapsed: float | None = None) -> Trajectory:
+                   elapsed: float | None = None,
+                   delays: LoopDelays | None = None) -> Trajectory:
     """Integrate many reaches at once; goals (B, 2). Arrays come back as (n, B, ...)."""
     goals = np.asarray(goals, dtype=float)
+    delays = arm.delays if delays is None else delays
     elapsed = start_elapsed(start) if elapsed is None else float(elapsed)
-    x0 = initial_state(arm, start, solver)
-    x = np.broadcast_to(x0, goals.shape[:-1] + x0.shape[-1:]).copy()
-    return _run(arm, x, goals, duration, stride, solver, elapsed)
+    x0 = initial_state(arm, start, solver, delays)
+    x = np.broadcast_to(x0, goals.shape[:-1] + (SIZE,)).copy()
+    return _run(arm, x, goals, duration, stride, solver, elapsed, delays)
