@@ -15,6 +15,7 @@ posture:  # Eq. 9-11, 10*
   w_up: {value: 10.0, unit: N m/rad, source: paper Sec. 3}
   w_down: {value: 7.93, unit: N m/rad, source: "paper 4 (downward motion); changed: MODEL.md Coefficients (fit round 4); downward = goal below the hand when set"}
   lambda: {value: 100.0, unit: dimensionless, source: paper Sec. 3}
+  delta_clock: {value: sequence, unit: "goal | sequence", source: "paper Sec. 3 gives delta(t), kappa(t) for one reach from t = 0; MODEL.md 'The delta clock'"}
   damping: {value: 0.0, unit: N m s/rad, source: "paper: Eq. 11 has no velocity term (0); b of N = W (u - q) - alpha(q) + g(q) - b qd, an option for experiments: MODEL.md 'A velocity term in N'"}
 
 motoneuron:  # Eq. 12-14

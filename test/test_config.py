@@ -118,6 +118,12 @@ NETWORK_CASES = [
      r"feedback\.torque must be one of measured, commanded, got 'both'"),
     (_set(['integration', 'dt', 'value'], 0.5), r'integration\.dt must be in \[None, 0\.05\]'),
     (_set(['posture', 'w_up', 'value'], [10]), r'posture\.w_up must be a number'),
+    (_set(['posture', 'delta_clock', 'value'], 'wall'),
+     r"posture\.delta_clock must be one of goal, sequence, got 'wall'"),
+    (_set(['delays', 'afferent', 'value'], 0.012),
+     r'delays: afferent delay must be a multiple of dt = 5 ms and >= 0, got 12 ms'),
+    (_set(['delays', 'efferent', 'value'], -0.005), r'delays\.efferent must be in \[0'),
+    (_set(['delays', 'internal'], KeyError), r'missing key delays\.internal'),
 ]
 
 

@@ -174,7 +174,8 @@ def stage_coefficients(arm, steps: int, elapsed: float = 0.0) -> np.ndarray:
     dt = arm.dt
     t = np.arange(steps) * dt
     times = np.stack((t, t + 0.5 * dt, t + dt), axis=-1)
-    return np.stack((arm.posture.delta(times + elapsed), arm.posture.kappa(times)), axis=-1)
+    return np.stack((arm.posture.delta(arm.posture.delta_time(times, elapsed)),
+                     arm.posture.kappa(times)), axis=-1)
 
 
 @_jit(inline='always', error_model='numpy')

@@ -216,6 +216,9 @@ class NetworkConfig:
     w_down: float
     lam: float
     damping: float
+    #: When delta's t starts (docs/MODEL.md "The delta clock"): 'goal' (each goal, as kappa)
+    #: or 'sequence' (the first goal of a movement sequence).
+    delta_clock: str
     mu_prime: float
     xi: float
     kappa_prime: float
@@ -290,6 +293,10 @@ def load_body(path: str | os.PathLike | None = None) -> BodyConfig:
                       str(path))
 
 
+#: The readings of delta's clock (docs/MODEL.md "The delta clock").
+DELTA_CLOCKS = ('goal', 'sequence')
+
+
 def load_network(path: str | os.PathLike | None = None) -> NetworkConfig:
     """Load and validate a network file (default ``config/network.yaml``)."""
     path = Path(path) if path is not None else config_dir() / 'network.yaml'
@@ -297,7 +304,7 @@ def load_network(path: str | os.PathLike | None = None) -> NetworkConfig:
     r.keys(r.data, ('posture', 'motoneuron', 'feedback', 'integration', 'delays'), 'top level')
     p = r.section('posture', ('mu', 'delta', 'delta_exponent', 'kappa', 'kappa_exponent',
                               'kappa_max', 'position_unit', 'w_up', 'w_down', 'lambda',
-                              'damping'))
+                              'damping', 'delta_clock'))
     m = r.section('motoneuron', ('mu_prime', 'xi', 'kappa_prime'))
     f = r.section('feedback', ('torque',))
     i = r.section('integration', ('dt',))
@@ -321,6 +328,7 @@ def load_network(path: str | os.PathLike | None = None) -> NetworkConfig:
         w_down=r.number(p, 'w_down', 'posture', positive=True),
         lam=r.number(p, 'lambda', 'posture', nonnegative=True),
         damping=r.number(p, 'damping', 'posture', nonnegative=True),
+        delta_clock=r.choice(p, 'delta_clock', 'posture', DELTA_CLOCKS),
         mu_prime=r.number(m, 'mu_prime', 'motoneuron', positive=True),
         xi=r.number(m, 'xi', 'motoneuron', nonnegative=True),
         kappa_prime=r.number(m, 'kappa_prime', 'motoneuron', nonnegative=True),

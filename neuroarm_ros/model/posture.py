@@ -37,6 +37,16 @@ class PostureNetwork:
         """
         return self.p.delta * (np.maximum(t, 0.0) + 1.0) ** self.p.delta_exponent
 
+    def delta_time(self, t: np.ndarray | float, elapsed: np.ndarray | float) -> np.ndarray:
+        """The time delta is taken at, t s after the goal was set (docs/MODEL.md "The delta clock").
+
+        ``delta_clock`` 'goal': t, the clock of kappa (a reach does not depend on how long
+        the arm waited); 'sequence': t + elapsed, from the first goal of the sequence.
+        """
+        if self.p.delta_clock == 'goal':
+            return np.asarray(t, dtype=float)
+        return np.asarray(t + elapsed, dtype=float)
+
     def kappa(self, t: np.ndarray | float) -> np.ndarray | float:
         """Return the coefficient kappa at t s after the goal was set (Sec. 3), <= kappa_max."""
         k = self.p.kappa * (np.maximum(t, 0.0) + 1.0) ** self.p.kappa_exponent
@@ -112,7 +122,7 @@ class PostureNetwork:
         n = w * (u - q) + q_torque                                  # Eq. 11
         grad = -self.p.lam * w * (t_fb - n)
         if goal is not None:
-            td = np.asarray(t + elapsed)[..., None]
+            td = self.delta_time(t, elapsed)[..., None]
             t = np.asarray(t)[..., None]
             jac = self.skeleton.jacobian(u)
             r = np.einsum('...dj,...j->...d', jac, u - q) - (goal - hand)
