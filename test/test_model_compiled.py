@@ -115,7 +115,8 @@ def test_held_state_equals_numpy_solver():
     q = np.array([0.6, 1.4, 0.2])
     fast = held_state(ARM, q, solver='compiled')
     slow = held_state(ARM, q, solver='numpy')
-    assert np.array_equal(fast[:6], np.concatenate((q, np.zeros(3))))  # the plant is clamped
+    # Clamped at q, then free for the last RELEASE s: near q, nearly still.
+    assert np.abs(fast[:3] - q).max() < 0.05 and np.abs(fast[3:6]).max() < 0.05
     assert np.max(np.abs(fast - slow)) < 1e-9
 
 

@@ -25,7 +25,7 @@ from neuroarm_ros.model.errors import ModelError
 from neuroarm_ros.model.integrate import rk4_step
 from neuroarm_ros.model.state import A, Q, QD, SIZE, U, V
 
-__all__ = ['Afferent', 'HOLD', 'Held', 'SOLVERS', 'Trajectory', 'afferent_signals',
+__all__ = ['Afferent', 'HOLD', 'Held', 'RELEASE', 'SOLVERS', 'Trajectory', 'afferent_signals',
            'coupled_rate', 'final_state', 'held_inputs', 'held_state', 'initial_state',
            'resolve_solver', 'scenario_start', 'simulate', 'simulate_batch', 'start_elapsed']
 
@@ -34,6 +34,8 @@ SOLVERS = ('auto', 'compiled', 'numpy')
 
 #: s a posture given as joint angles has been held when a reach starts from it (held_state).
 HOLD = 4.0
+#: s of that hold with the arm free (the end of :func:`held_state`): the rest is clamped.
+RELEASE = 1.0
 
 
 class Trajectory(NamedTuple):
@@ -150,13 +152,16 @@ def resolve_solver(solver: str) -> str:
 def _integrate(arm: Arm, x: np.ndarray, goal: np.ndarray, w, steps: int, stride: int,
                solver: str, clamp: np.ndarray | None = None,
                origin: np.ndarray | None = None, elapsed: float = 0.0,
-               delays: LoopDelays | None = None) -> np.ndarray:
+               delays: LoopDelays | None = None, t0: float = 0.0) -> np.ndarray:
     """RK4 steps of the coupled system; the states every stride-th step, (n, ..., 25).
 
     ``origin``: the posture network's delta origin (..., 3) N m (None: 0); ``elapsed``: the
-    delta clock at the first step, s; ``delays``: the loop delays (None: all 0).
+    delta clock at the first step, s; ``delays``: the loop delays (None: all 0); ``t0``: s
+    since the goal was set at the first step (numpy only).
     """
     delays = LoopDelays() if delays is None else delays
+    if t0:
+        solver = 'numpy'
     if delays.longest and solver == 'auto' and not compiled.SUPPORTS_DELAYS:
         solver = 'numpy'
     if resolve_solver(solver) == 'compiled':
@@ -193,7 +198,7 @@ def _integrate(arm: Arm, x: np.ndarray, goal: np.ndarray, w, steps: int, stride:
             r = coupled_rate(arm, xx, goal, tt, w, origin, elapsed, held)
             return r if clamp is None else r * clamp
 
-        x = rk4_step(f, k * dt, x, dt)
+        x = rk4_step(f, t0 + k * dt, x, dt)
         ring[(k + 1) % size] = x
         if (k + 1) % stride == 0:
             rec[(k + 1) // stride] = x
@@ -204,11 +209,13 @@ def held_state(arm: Arm, q: np.ndarray, duration: float = HOLD,
                solver: str = 'auto', delays: LoopDelays | None = None) -> np.ndarray:
     """The packed state of the arm holding posture ``q``: the networks settled on it.
 
-    The whole model runs with the goal at the hand, x0 = x(q), and the plant clamped at q
-    (qd = 0) for ``duration`` s, so u, v and a reach what they are after holding that goal
-    (delta(t), kappa(t) at their values ``duration`` s after the goal was set). u starts
-    at q, so the delta origin is (g - alpha)(q). A reach from the result continues the
-    movement sequence the hold began: its delta clock starts at ``duration``.
+    The whole model runs with the goal at the hand, x0 = x(q), for ``duration`` s: first
+    with the plant clamped at q (qd = 0), so u, v and a settle on holding that goal, then
+    for the last :data:`RELEASE` s with the arm free, so the state is an equilibrium of the
+    free model (within about a millimetre of q's hand), not only of the clamped one
+    (delta(t), kappa(t) run on from the goal through both phases). u starts at q, so the
+    delta origin is (g - alpha)(q). A reach from the result continues the movement
+    sequence the hold began: its delta clock starts at ``duration``.
     ``delays``: the loop delays of the hold (None: the arm's, ``arm.delays``).
     """
     delays = arm.delays if delays is None else delays
@@ -220,9 +227,15 @@ def held_state(arm: Arm, q: np.ndarray, duration: float = HOLD,
     clamp = np.ones(25)
     clamp[Q] = 0.0
     clamp[QD] = 0.0
-    steps = int(round(duration / arm.dt))
-    return _integrate(arm, x, goal, w, steps, max(steps, 1), solver, clamp,
-                      arm.posture.origin(q), delays=delays)[-1]
+    free = int(round(min(RELEASE, duration) / arm.dt))
+    steps = int(round(duration / arm.dt)) - free
+    origin = arm.posture.origin(q)
+    x = _integrate(arm, x, goal, w, steps, max(steps, 1), solver, clamp, origin,
+                   delays=delays)[-1]
+    if not free:
+        return x
+    return _integrate(arm, x, goal, w, free, free, solver, None, origin, delays=delays,
+                      t0=steps * arm.dt)[-1]
 
 
 def initial_state(arm: Arm, start: Trajectory | PlantState | np.ndarray | None = None,
