@@ -4,19 +4,24 @@
 
 :func:`neuroarm_ros.model.reference.coupled_rate` (numpy, built from the model's parts) is
 the specification; this module computes the same 25 derivatives (Eq. 1-6, 10*, 11, 13, 14),
-same terms in the same order, and runs the whole RK4 loop (Sec. 3) in compiled code. Reaches
-are integrated in blocks of :data:`LANES`, stored lane-innermost, so that every phase of the
-rate is a loop over lanes that LLVM turns into AVX instructions; blocks run in parallel on
-numba's threads. numpy spends ~120 us of call overhead per evaluation on 3- and 8-element
-arrays; here one evaluation costs ~150 ns per reach on one core.
+same terms in the same order, and runs the whole RK4 loop (Sec. 3) in compiled code, loop
+delays included (:mod:`neuroarm_ros.model.delays`: each block keeps the signals of the last
+ticks in a ring, as the numpy solver keeps the states). Reaches are integrated in blocks of
+:data:`LANES`, stored lane-innermost, so that every phase of the rate is a loop over lanes
+that LLVM turns into AVX instructions; blocks run in parallel on numba's threads. A few
+reaches (a single one, or what is left over after the whole blocks) run in one-lane blocks,
+compiled from the same code without the lanes (:data:`ONE_LANE_COST`). numpy spends ~120 us
+of call overhead per evaluation on 3- and 8-element arrays; here one evaluation costs
+~150-250 ns per reach on one core.
 
 The libm exp, sin and cos calls would stop the vectoriser, so :func:`vexp` and
 :func:`vsincos` are written out (Cody-Waite reduction and polynomials, within 1 ulp of
 libm, measured); the time functions delta(t) and kappa(t) are not restated here: they are
 tabulated by :class:`~neuroarm_ros.model.posture.PostureNetwork` at the RK4 stage times and
-passed in. ``test/test_model_compiled.py`` holds this module to the numpy model, per
-evaluation and over whole reaches. Without numba, :data:`AVAILABLE` is False and the
-solver uses numpy.
+passed in. The packed state is :mod:`neuroarm_ros.model.state`'s; the constants come from
+the model's parts (:func:`kernel_parameters`). ``test/test_model_compiled.py`` and
+``test/test_model_delays.py`` hold this module to the numpy model, per evaluation and over
+whole reaches. Without numba, :data:`AVAILABLE` is False and the solver uses numpy.
 """
 
 from __future__ import annotations
@@ -26,21 +31,29 @@ import time
 
 import numpy as np
 
+from neuroarm_ros.model.delays import LoopDelays
+from neuroarm_ros.model.state import OFFSETS, SIZE
+
 try:  # numba is a dependency (setup.py); the model stays usable without it.
     import numba
 except ImportError:  # pragma: no cover - exercised only where numba is missing
     numba = None
 
-__all__ = ['AVAILABLE', 'LANES', 'integrate', 'kernel_parameters', 'rates', 'set_threads',
-           'stage_coefficients', 'threads', 'vexp', 'vsincos', 'warm_up']
+__all__ = ['AVAILABLE', 'LANES', 'ONE_LANE_COST', 'SUPPORTS_DELAYS', 'integrate',
+           'kernel_parameters', 'rates', 'set_threads', 'stage_coefficients', 'threads',
+           'vexp', 'vsincos', 'warm_up']
 
 #: Whether the compiled path can be used.
 AVAILABLE = numba is not None
 #: Whether :func:`integrate` takes loop delays (neuroarm_ros.model.delays).
-SUPPORTS_DELAYS = False
+SUPPORTS_DELAYS = True
 #: Reaches per block: the vector width the loops over lanes are compiled for (32 measured
 #: fastest of 16, 32 and 64 on AVX-512).
 LANES = 32
+#: Cost of a reach in a one-lane block over that of a lane of a full block (measured 2.3-2.8
+#: with `neuroarm bench reference`, AVX-512, one thread): the reaches left over after the
+#: whole blocks run one lane each when that is cheaper than a padded block.
+ONE_LANE_COST = 3
 
 # Layout of the packed parameter arrays (see kernel_parameters).
 _B_P00, _B_P01, _B_P02, _B_P11, _B_P12, _B_P22 = range(6)
@@ -67,9 +80,11 @@ def kernel_parameters(arm) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarr
     """
     sk, pj, ms, p = arm.skeleton, arm.passive, arm.muscles, arm.network
     body = np.array([sk.P[0, 0], sk.P[0, 1], sk.P[0, 2], sk.P[1, 1], sk.P[1, 2], sk.P[2, 2],
-                     *sk._ibar, *(sk.gravity * sk.Gk), *sk.lengths, ms.max_velocity, ms.tau])
+                     *sk.suffix_inertias, *(sk.gravity * sk.Gk), *sk.lengths,
+                     ms.max_velocity, ms.tau])
     joints = np.array([pj.k1, pj.k2, pj.k3, pj.k4, pj.k5, pj.k6, pj.c], dtype=float)
-    muscles = np.column_stack((ms.G, ms.GtFbar.T, ms.max_force, ms._len0, ms.optimal_length))
+    muscles = np.column_stack((ms.G, ms.GtFbar.T, ms.max_force, ms.length_at_zero,
+                               ms.optimal_length))
     network = np.array([p.mu, p.lam, 1.0 / p.position_unit ** 2, p.mu_prime, p.xi,
                         p.kappa_prime, 1.0 if p.feedback == 'measured' else 0.0, p.damping])
     return body, joints, muscles, network
@@ -191,52 +206,89 @@ def _link_sincos(a0, a1, a2):
     return s0, c0, sp1, cp1, sp1 * c2 + cp1 * s2, cp1 * c2 - sp1 * s2, s1, c1, s2, c2
 
 
-# --- the rate of LANES reaches at once ---------------------------------------------------
-# Rows of a block buffer, each LANES long: the state x (25), d/dt (25), scratch (6: the muscle
-# torque T and -G^T Fbar y, then T_fb - N), goal (2), w, origin (3). One flat buffer with
-# compile-time row offsets lets LLVM prove the rows disjoint; separate arrays would need
-# run-time alias checks, and with that many arrays the vectoriser gives up.
-_OUT, _SCR, _GOAL, _W, _ORIG = 25, 50, 56, 58, 59
-_ROWS = 62
+# --- the rate of a block of reaches ------------------------------------------------------
+# Rows of a block buffer, each ``lanes`` long (a compile-time constant of each kernel:
+# _integrate_block). One flat buffer with compile-time row offsets lets LLVM prove the rows
+# disjoint; separate arrays would need run-time alias checks, and with that many arrays the
+# vectoriser gives up. The state rows are the packed layout of model/state.py.
+_Q, _QD, _A, _U, _V = (OFFSETS[name] for name in ('q', 'qd', 'a', 'u', 'v'))
+_OUT = SIZE                  # d/dt of the state
+_T = _OUT + SIZE             # (3) the muscle torque T = -G^T F (Eq. 4)
+_CT = _T + 3                 # (3) -G^T Fbar y of the command applied
+_DRV = _CT + 3               # (3) T_fb - N as the motoneurons see them
+_HAND = _DRV + 3             # (2) the hand point x(q)
+_QT = _HAND + 2              # (3) g(q) - alpha(q) - b qd: N's part without u (Eq. 11)
+_Y = _QT + 3                 # (8) the motor command driving the muscles (Eq. 6)
+_GOAL = _Y + 8               # (2) x0
+_W = _GOAL + 2               # (1) w of W = w I
+_ORIG = _W + 1               # (3) the delta origin (g - alpha)(u0)
+_HELD = _ORIG + 3            # (14) the held signals of the step: a tick's first rows below
+_ROWS = _HELD + 14
+# One tick in the ring of the delayed paths (reference.held_inputs): what the plant feeds
+# back at tick j (q, x, T_fb, g - alpha - b qd), N_j and y_j.
+_R_Q, _R_HAND, _R_FB, _R_QT, _R_N, _R_Y = 0, 3, 5, 8, 11, 14
+_TICK = 22
 
 
-def _rate_block(buf, delta, kappa, body, joints, muscles, network):
-    """Write d/dt of the block's LANES states into their rows: Eq. 1, 6, 10*, 13.
+@_jit(inline='always', error_model='numpy')
+def _command(v):
+    """Return the motor command y = max(2 / (1 + exp(-3 v)) - 1, 0) of Eq. 14."""
+    y = 2.0 / (1.0 + vexp(-3.0 * v)) - 1.0
+    return y if v > 0.0 else 0.0
 
-    Same terms in the same order as reference.coupled_rate; delta and kappa are delta(t)
-    and kappa(t) at this instant, origin is (g - alpha)(u0) of the posture held when the
-    goal was set (docs/MODEL.md).
+
+@_jit(inline='always', error_model='numpy')
+def _pick(first, a, b):
+    """Return a if ``first`` else b, both already computed (a select, not a branch)."""
+    return a if first else b
+
+
+@_jit(error_model='numpy')
+def _plant_rate(width, buf, body, joints, muscles, network, held_y):
+    """The plant's part of the rate of a block: Eq. 1-6 and 14, into the block's rows.
+
+    Writes da/dt, dq/dt, d2q/dt2 and what the networks may see of the plant: T, the
+    commanded torque -G^T Fbar y, the hand point and g - alpha - b qd. ``held_y``: the
+    efferent path is delayed, the Y rows hold its command; else y comes from v.
+    Same terms in the same order as reference.coupled_rate. ``width``: a tuple of the
+    block's length (the lane count, a compile-time constant of each specialisation).
     """
+    lanes = len(width)
     vmax = body[_B_VMAX]
     tau = body[_B_TAU]
+    if not held_y:
+        for i in range(8):
+            for lane in range(lanes):
+                buf[(_Y + i) * lanes + lane] = _command(buf[(_V + i) * lanes + lane])
     for r in range(6):
-        for lane in range(LANES):
-            buf[(_SCR + r) * LANES + lane] = 0.0
-    # Muscles: y (Eq. 14), F (Eq. 5), T = -G^T F (Eq. 4), -G^T Fbar y, da/dt (Eq. 6).
+        for lane in range(lanes):
+            buf[(_T + r) * lanes + lane] = 0.0
+    # Muscles: F (Eq. 5), T = -G^T F (Eq. 4), -G^T Fbar y, da/dt (Eq. 6).
     for i in range(8):
         g_0, g_1, g_2 = muscles[i, _M_G], muscles[i, _M_G + 1], muscles[i, _M_G + 2]
         gf0, gf1, gf2 = muscles[i, _M_GF], muscles[i, _M_GF + 1], muscles[i, _M_GF + 2]
         fmax, len0, opt = muscles[i, _M_FMAX], muscles[i, _M_LEN0], muscles[i, _M_OPT]
-        for lane in range(LANES):
-            q0, q1, q2 = buf[lane], buf[LANES + lane], buf[2 * LANES + lane]
-            qd0, qd1, qd2 = buf[3 * LANES + lane], buf[4 * LANES + lane], buf[5 * LANES + lane]
-            vi = buf[(17 + i) * LANES + lane]
-            ai = buf[(6 + i) * LANES + lane]
-            y = 2.0 / (1.0 + vexp(-3.0 * vi)) - 1.0
-            y = y if vi > 0.0 else 0.0
+        for lane in range(lanes):
+            q0 = buf[_Q * lanes + lane]
+            q1 = buf[(_Q + 1) * lanes + lane]
+            q2 = buf[(_Q + 2) * lanes + lane]
+            qd0 = buf[_QD * lanes + lane]
+            qd1 = buf[(_QD + 1) * lanes + lane]
+            qd2 = buf[(_QD + 2) * lanes + lane]
+            y = buf[(_Y + i) * lanes + lane]
+            ai = buf[(_A + i) * lanes + lane]
             xi = (len0 + (q0 * g_0 + q1 * g_1 + q2 * g_2)) / opt
             eta = (qd0 * g_0 + qd1 * g_1 + qd2 * g_2) / vmax
             sn, _ = vsincos(3.72 * (xi - 0.66))
             k = max(0.32 + 0.71 * vexp(-1.11 * (xi - 1.0)) * sn, 0.0)
             f = fmax * k * (2.0 / (1.0 + vexp(-6.0 * eta))) * ai        # 1 + tanh(3 eta)
-            buf[_SCR * LANES + lane] -= f * g_0
-            buf[(_SCR + 1) * LANES + lane] -= f * g_1
-            buf[(_SCR + 2) * LANES + lane] -= f * g_2
-            buf[(_SCR + 3) * LANES + lane] -= y * gf0
-            buf[(_SCR + 4) * LANES + lane] -= y * gf1
-            buf[(_SCR + 5) * LANES + lane] -= y * gf2
-            buf[(_OUT + 6 + i) * LANES + lane] = (y - ai) / tau
-    measured = network[_N_MEASURED] == 1.0      # the torque the networks see (MODEL.md)
+            buf[_T * lanes + lane] -= f * g_0
+            buf[(_T + 1) * lanes + lane] -= f * g_1
+            buf[(_T + 2) * lanes + lane] -= f * g_2
+            buf[_CT * lanes + lane] -= y * gf0
+            buf[(_CT + 1) * lanes + lane] -= y * gf1
+            buf[(_CT + 2) * lanes + lane] -= y * gf2
+            buf[(_OUT + _A + i) * lanes + lane] = (y - ai) / tau
     pm00, pm01, pm02 = body[_B_P00], body[_B_P01], body[_B_P02]
     pm11, pm12, pm22 = body[_B_P11], body[_B_P12], body[_B_P22]
     ib0, ib1, ib2 = body[_B_IB0], body[_B_IB1], body[_B_IB2]
@@ -249,21 +301,14 @@ def _rate_block(buf, delta, kappa, body, joints, muscles, network):
     k50, k51, k52 = joints[4, 0], joints[4, 1], joints[4, 2]
     k60, k61, k62 = joints[5, 0], joints[5, 1], joints[5, 2]
     c0, c1, c2 = joints[6, 0], joints[6, 1], joints[6, 2]
-    lam = network[_N_LAM]
     damp = network[_N_DAMP]
-    ku = kappa * network[_N_UNIT2]
-    mu = network[_N_MU]
-    for lane in range(LANES):
-        q0, q1, q2 = buf[lane], buf[LANES + lane], buf[2 * LANES + lane]
-        qd0, qd1, qd2 = buf[3 * LANES + lane], buf[4 * LANES + lane], buf[5 * LANES + lane]
-        u0, u1, u2 = buf[14 * LANES + lane], buf[15 * LANES + lane], buf[16 * LANES + lane]
-        t0 = buf[_SCR * LANES + lane]
-        t1 = buf[(_SCR + 1) * LANES + lane]
-        t2 = buf[(_SCR + 2) * LANES + lane]
-        fb0 = t0 if measured else buf[(_SCR + 3) * LANES + lane]
-        fb1 = t1 if measured else buf[(_SCR + 4) * LANES + lane]
-        fb2 = t2 if measured else buf[(_SCR + 5) * LANES + lane]
-        w = buf[_W * LANES + lane]
+    for lane in range(lanes):
+        q0 = buf[_Q * lanes + lane]
+        q1 = buf[(_Q + 1) * lanes + lane]
+        q2 = buf[(_Q + 2) * lanes + lane]
+        qd0 = buf[_QD * lanes + lane]
+        qd1 = buf[(_QD + 1) * lanes + lane]
+        qd2 = buf[(_QD + 2) * lanes + lane]
         # sin and cos of the link angles phi and of q1, q1 + q2 by the addition rules.
         sq0, cq0, sp1, cp1, sp2, cp2, s1, cq1, s2, cq2 = _link_sincos(q0, q1, q2)
         s12 = s1 * cq2 + cq1 * s2
@@ -286,9 +331,9 @@ def _rate_block(buf, delta, kappa, body, joints, muscles, network):
         h2 = -r2
         h1 = h2 - r1
         h0 = h1 - r0
-        b0 = t0 + al0 - c0 * qd0 - h0 - gg0
-        b1 = t1 + al1 - c1 * qd1 - h1 - gg1
-        b2 = t2 + al2 - c2 * qd2 - h2 - gg2
+        b0 = buf[_T * lanes + lane] + al0 - c0 * qd0 - h0 - gg0
+        b1 = buf[(_T + 1) * lanes + lane] + al1 - c1 * qd1 - h1 - gg1
+        b2 = buf[(_T + 2) * lanes + lane] + al2 - c2 * qd2 - h2 - gg2
         e01 = pm01 * cq1
         e12 = pm12 * cq2
         e02 = pm02 * c12
@@ -305,22 +350,81 @@ def _rate_block(buf, delta, kappa, body, joints, muscles, network):
         d12 = m02 * m01 - m00 * m12
         d22 = m00 * m11 - m01 * m01
         inv_det = 1.0 / (m00 * d00 + m01 * d01 + m02 * d02)
-        buf[_OUT * LANES + lane] = qd0
-        buf[(_OUT + 1) * LANES + lane] = qd1
-        buf[(_OUT + 2) * LANES + lane] = qd2
-        buf[(_OUT + 3) * LANES + lane] = (d00 * b0 + d01 * b1 + d02 * b2) * inv_det
-        buf[(_OUT + 4) * LANES + lane] = (d01 * b0 + d11 * b1 + d12 * b2) * inv_det
-        buf[(_OUT + 5) * LANES + lane] = (d02 * b0 + d12 * b1 + d22 * b2) * inv_det
+        buf[(_OUT + _Q) * lanes + lane] = qd0
+        buf[(_OUT + _Q + 1) * lanes + lane] = qd1
+        buf[(_OUT + _Q + 2) * lanes + lane] = qd2
+        buf[(_OUT + _QD) * lanes + lane] = (d00 * b0 + d01 * b1 + d02 * b2) * inv_det
+        buf[(_OUT + _QD + 1) * lanes + lane] = (d01 * b0 + d11 * b1 + d12 * b2) * inv_det
+        buf[(_OUT + _QD + 2) * lanes + lane] = (d02 * b0 + d12 * b1 + d22 * b2) * inv_det
+        # What the posture network sees of this state: x(q) and N's part without u.
+        buf[_HAND * lanes + lane] = ll0 * sq0 + ll1 * sp1 + ll2 * sp2
+        buf[(_HAND + 1) * lanes + lane] = -(ll0 * cq0 + ll1 * cp1 + ll2 * cp2)
+        buf[_QT * lanes + lane] = (gg0 - al0) - damp * qd0
+        buf[(_QT + 1) * lanes + lane] = (gg1 - al1) - damp * qd1
+        buf[(_QT + 2) * lanes + lane] = (gg2 - al2) - damp * qd2
+
+
+@_jit(error_model='numpy')
+def _network_rate(width, buf, delta, kappa, body, joints, muscles, network, held_aff,
+                  held_n):
+    """The networks' part of the rate of a block: Eq. 10*, 11 and 13, into the block's rows.
+
+    Runs after :func:`_plant_rate`. ``held_aff``: the afferent path is delayed, the networks
+    see the held q, x, T_fb and g - alpha - b qd (the _HELD rows), else the plant's rows of
+    this state; ``held_n``: the motoneurons see the held N, else the posture network's N.
+    delta and kappa are delta(t) and kappa(t) at this instant, origin is (g - alpha)(u0) of
+    the posture held when the goal was set (docs/MODEL.md). ``width`` as for
+    :func:`_plant_rate`.
+    """
+    lanes = len(width)
+    measured = network[_N_MEASURED] == 1.0      # the torque the networks see (MODEL.md)
+    gk0, gk1, gk2 = body[_B_GK0], body[_B_GK1], body[_B_GK2]
+    ll0, ll1, ll2 = body[_B_L0], body[_B_L1], body[_B_L2]
+    k10, k11, k12 = joints[0, 0], joints[0, 1], joints[0, 2]
+    k20, k21, k22 = joints[1, 0], joints[1, 1], joints[1, 2]
+    k30, k31, k32 = joints[2, 0], joints[2, 1], joints[2, 2]
+    k40, k41, k42 = joints[3, 0], joints[3, 1], joints[3, 2]
+    k50, k51, k52 = joints[4, 0], joints[4, 1], joints[4, 2]
+    k60, k61, k62 = joints[5, 0], joints[5, 1], joints[5, 2]
+    lam = network[_N_LAM]
+    ku = kappa * network[_N_UNIT2]
+    mu = network[_N_MU]
+    # Each seen signal from the held rows or from this state's: both loaded, one selected
+    # (a branch around the loads would stop the vectoriser).
+    for lane in range(lanes):
+        q0 = _pick(held_aff, buf[(_HELD + _R_Q) * lanes + lane], buf[_Q * lanes + lane])
+        q1 = _pick(held_aff, buf[(_HELD + _R_Q + 1) * lanes + lane],
+                   buf[(_Q + 1) * lanes + lane])
+        q2 = _pick(held_aff, buf[(_HELD + _R_Q + 2) * lanes + lane],
+                   buf[(_Q + 2) * lanes + lane])
+        hx = _pick(held_aff, buf[(_HELD + _R_HAND) * lanes + lane], buf[_HAND * lanes + lane])
+        hz = _pick(held_aff, buf[(_HELD + _R_HAND + 1) * lanes + lane],
+                   buf[(_HAND + 1) * lanes + lane])
+        fb0 = _pick(held_aff, buf[(_HELD + _R_FB) * lanes + lane],
+                    _pick(measured, buf[_T * lanes + lane], buf[_CT * lanes + lane]))
+        fb1 = _pick(held_aff, buf[(_HELD + _R_FB + 1) * lanes + lane],
+                    _pick(measured, buf[(_T + 1) * lanes + lane],
+                          buf[(_CT + 1) * lanes + lane]))
+        fb2 = _pick(held_aff, buf[(_HELD + _R_FB + 2) * lanes + lane],
+                    _pick(measured, buf[(_T + 2) * lanes + lane],
+                          buf[(_CT + 2) * lanes + lane]))
+        qt0 = _pick(held_aff, buf[(_HELD + _R_QT) * lanes + lane], buf[_QT * lanes + lane])
+        qt1 = _pick(held_aff, buf[(_HELD + _R_QT + 1) * lanes + lane],
+                    buf[(_QT + 1) * lanes + lane])
+        qt2 = _pick(held_aff, buf[(_HELD + _R_QT + 2) * lanes + lane],
+                    buf[(_QT + 2) * lanes + lane])
+        u0 = buf[_U * lanes + lane]
+        u1 = buf[(_U + 1) * lanes + lane]
+        u2 = buf[(_U + 2) * lanes + lane]
+        w = buf[_W * lanes + lane]
         # Posture network (Eq. 10*, 11; the damping term b qd of MODEL.md).
-        n0 = w * (u0 - q0) + ((gg0 - al0) - damp * qd0)
-        n1 = w * (u1 - q1) + ((gg1 - al1) - damp * qd1)
-        n2 = w * (u2 - q2) + ((gg2 - al2) - damp * qd2)
+        n0 = w * (u0 - q0) + qt0
+        n1 = w * (u1 - q1) + qt1
+        n2 = w * (u2 - q2) + qt2
         lam_w = -lam * w
         gr0 = lam_w * (fb0 - n0)
         gr1 = lam_w * (fb1 - n1)
         gr2 = lam_w * (fb2 - n2)
-        hx = ll0 * sq0 + ll1 * sp1 + ll2 * sp2
-        hz = -(ll0 * cq0 + ll1 * cp1 + ll2 * cp2)
         sf0, cf0, sf1, cf1, sf2, cf2, _, _, _, _ = _link_sincos(u0, u1, u2)
         jx2 = ll2 * cf2
         jx1 = ll1 * cf1 + jx2
@@ -329,117 +433,246 @@ def _rate_block(buf, delta, kappa, body, joints, muscles, network):
         jz1 = ll1 * sf1 + jz2
         jz0 = ll0 * sf0 + jz1
         e0, e1, e2 = u0 - q0, u1 - q1, u2 - q2
-        rx = (jx0 * e0 + jx1 * e1 + jx2 * e2) - (buf[_GOAL * LANES + lane] - hx)
-        rz = (jz0 * e0 + jz1 * e1 + jz2 * e2) - (buf[(_GOAL + 1) * LANES + lane] - hz)
+        rx = (jx0 * e0 + jx1 * e1 + jx2 * e2) - (buf[_GOAL * lanes + lane] - hx)
+        rz = (jz0 * e0 + jz1 * e1 + jz2 * e2) - (buf[(_GOAL + 1) * lanes + lane] - hz)
         ug2 = gk2 * sf2
         ug1 = ug2 + gk1 * sf1
         ug0 = ug1 + gk0 * sf0
         ua0 = k10 * vexp(-k20 * (u0 - k30)) - k40 * vexp(-k50 * (k60 - u0))
         ua1 = k11 * vexp(-k21 * (u1 - k31)) - k41 * vexp(-k51 * (k61 - u1))
         ua2 = k12 * vexp(-k22 * (u2 - k32)) - k42 * vexp(-k52 * (k62 - u2))
-        o0 = buf[_ORIG * LANES + lane]
-        o1 = buf[(_ORIG + 1) * LANES + lane]
-        o2 = buf[(_ORIG + 2) * LANES + lane]
+        o0 = buf[_ORIG * lanes + lane]
+        o1 = buf[(_ORIG + 1) * lanes + lane]
+        o2 = buf[(_ORIG + 2) * lanes + lane]
         gr0 = gr0 + delta * (ug0 - ua0 - o0) + ku * (jx0 * rx + jz0 * rz)
         gr1 = gr1 + delta * (ug1 - ua1 - o1) + ku * (jx1 * rx + jz1 * rz)
         gr2 = gr2 + delta * (ug2 - ua2 - o2) + ku * (jx2 * rx + jz2 * rz)
-        buf[(_OUT + 14) * LANES + lane] = -mu * gr0
-        buf[(_OUT + 15) * LANES + lane] = -mu * gr1
-        buf[(_OUT + 16) * LANES + lane] = -mu * gr2
-        buf[_SCR * LANES + lane] = fb0 - n0          # for the motoneurons
-        buf[(_SCR + 1) * LANES + lane] = fb1 - n1
-        buf[(_SCR + 2) * LANES + lane] = fb2 - n2
+        buf[(_OUT + _U) * lanes + lane] = -mu * gr0
+        buf[(_OUT + _U + 1) * lanes + lane] = -mu * gr1
+        buf[(_OUT + _U + 2) * lanes + lane] = -mu * gr2
+        # For the motoneurons: T_fb - N, N over the internal path.
+        buf[_DRV * lanes + lane] = fb0 - _pick(held_n, buf[(_HELD + _R_N) * lanes + lane], n0)
+        buf[(_DRV + 1) * lanes + lane] = fb1 - _pick(
+            held_n, buf[(_HELD + _R_N + 1) * lanes + lane], n1)
+        buf[(_DRV + 2) * lanes + lane] = fb2 - _pick(
+            held_n, buf[(_HELD + _R_N + 2) * lanes + lane], n2)
     # Motoneuron network (Eq. 13): dv/dt = -mu' (2 xi v - kappa' (G^T Fbar)^T (T_fb - N)).
     mup, two_xi, kp = network[_N_MUP], 2.0 * network[_N_XI], network[_N_KP]
     for i in range(8):
         gf0, gf1, gf2 = muscles[i, _M_GF], muscles[i, _M_GF + 1], muscles[i, _M_GF + 2]
-        for lane in range(LANES):
-            drive = (buf[_SCR * LANES + lane] * gf0 + buf[(_SCR + 1) * LANES + lane] * gf1
-                     + buf[(_SCR + 2) * LANES + lane] * gf2)
-            buf[(_OUT + 17 + i) * LANES + lane] = -mup * (
-                two_xi * buf[(17 + i) * LANES + lane] - kp * drive)
+        for lane in range(lanes):
+            drive = (buf[_DRV * lanes + lane] * gf0 + buf[(_DRV + 1) * lanes + lane] * gf1
+                     + buf[(_DRV + 2) * lanes + lane] * gf2)
+            buf[(_OUT + _V + i) * lanes + lane] = -mup * (
+                two_xi * buf[(_V + i) * lanes + lane] - kp * drive)
+
+
+# --- the delayed paths: a ring of the last ticks' signals per block -----------------------
+@_jit(inline='always', error_model='numpy')
+def _slot(j, size):
+    """The ring slot of tick j (ticks before 0 are tick 0: the arm was held in x0)."""
+    return max(j, 0) % size
 
 
 @_jit(inline='always', error_model='numpy')
-def _stage(buf, x, slope, clamp, h):
-    """One RK4 stage: slope = the rate in buf (clamped); the next stage's state x + h slope."""
-    for j in range(25):
-        for lane in range(LANES):
-            i = j * LANES + lane
-            d = buf[(_OUT + j) * LANES + lane] * clamp[j]
-            slope[i] = d
+def _command_tick(buf, ring, lanes, k, d_eff, size):
+    """With the efferent path delayed: keep y_k = y(v_k), put y_{k+1-d_eff} in the Y rows."""
+    now = _slot(k, size) * _TICK
+    for i in range(8):
+        for lane in range(lanes):
+            ring[(now + _R_Y + i) * lanes + lane] = _command(buf[(_V + i) * lanes + lane])
+    src = _slot(k + 1 - d_eff, size) * _TICK
+    for i in range(8):
+        for lane in range(lanes):
+            buf[(_Y + i) * lanes + lane] = ring[(src + _R_Y + i) * lanes + lane]
+
+
+@_jit(inline='always', error_model='numpy')
+def _record_tick(buf, ring, lanes, muscles, measured, k, d_aff, d_int, d_eff, size):
+    """Keep tick k's signals in the ring; put the held signals of step k in the _HELD rows.
+
+    Runs between the plant and the network part of the step's first stage (the state is
+    x_k): the afferent signals of tick k, with T_fb of the command applied at tick k - d_eff
+    for the commanded feedback; N_k = w (u_k - q_{k-d_aff}) + (g - alpha - b qd)_{k-d_aff};
+    y_k. Then q, x, T_fb, g - alpha - b qd of tick k+1-d_aff and N_{k+1-d_int}
+    (reference.held_inputs).
+    """
+    now = _slot(k, size) * _TICK
+    if d_eff == 0:                  # y_k: the plant part has just computed it from v_k
+        for i in range(8):
+            for lane in range(lanes):
+                ring[(now + _R_Y + i) * lanes + lane] = buf[(_Y + i) * lanes + lane]
+    for j in range(3):
+        for lane in range(lanes):
+            ring[(now + _R_Q + j) * lanes + lane] = buf[(_Q + j) * lanes + lane]
+            ring[(now + _R_QT + j) * lanes + lane] = buf[(_QT + j) * lanes + lane]
+    for j in range(2):
+        for lane in range(lanes):
+            ring[(now + _R_HAND + j) * lanes + lane] = buf[(_HAND + j) * lanes + lane]
+    if measured:
+        for j in range(3):
+            for lane in range(lanes):
+                ring[(now + _R_FB + j) * lanes + lane] = buf[(_T + j) * lanes + lane]
+    else:                           # -G^T Fbar y_{k-d_eff}, in the plant part's order
+        src = _slot(k - d_eff, size) * _TICK
+        for j in range(3):
+            for lane in range(lanes):
+                ring[(now + _R_FB + j) * lanes + lane] = 0.0
+        for i in range(8):
+            gf0, gf1, gf2 = muscles[i, _M_GF], muscles[i, _M_GF + 1], muscles[i, _M_GF + 2]
+            for lane in range(lanes):
+                y = ring[(src + _R_Y + i) * lanes + lane]
+                ring[(now + _R_FB) * lanes + lane] -= y * gf0
+                ring[(now + _R_FB + 1) * lanes + lane] -= y * gf1
+                ring[(now + _R_FB + 2) * lanes + lane] -= y * gf2
+    src = _slot(k - d_aff, size) * _TICK
+    for j in range(3):
+        for lane in range(lanes):
+            ring[(now + _R_N + j) * lanes + lane] = (
+                buf[_W * lanes + lane] * (buf[(_U + j) * lanes + lane]
+                                          - ring[(src + _R_Q + j) * lanes + lane])
+                + ring[(src + _R_QT + j) * lanes + lane])                    # Eq. 11
+    if d_aff:
+        src = _slot(k + 1 - d_aff, size) * _TICK
+        for r in range(_R_N):
+            for lane in range(lanes):
+                buf[(_HELD + r) * lanes + lane] = ring[(src + r) * lanes + lane]
+    if d_int:
+        src = _slot(k + 1 - d_int, size) * _TICK
+        for j in range(3):
+            for lane in range(lanes):
+                buf[(_HELD + _R_N + j) * lanes + lane] = ring[(src + _R_N + j) * lanes + lane]
+
+
+# --- RK4 ----------------------------------------------------------------------------------
+@_jit(inline='always', error_model='numpy')
+def _stage(buf, x, slopes, s, clamp, lanes, h):
+    """RK4 stage s of 0-2: keep the (clamped) rate in buf as its slope; x + h slope in buf."""
+    at = s * SIZE * lanes
+    for j in range(SIZE):
+        for lane in range(lanes):
+            i = j * lanes + lane
+            d = buf[(_OUT + j) * lanes + lane] * clamp[j]
+            slopes[at + i] = d
             buf[i] = x[i] + h * d
 
 
-def _integrate_blocks(x0, goals, w, origin, coeff, clamp, dt, steps, stride, body, joints,
-                      muscles, network, rec):
-    """RK4 (integrate.rk4_step, Sec. 3) of every reach, a block of LANES at a time.
+@_jit(inline='always', error_model='numpy')
+def _combine(buf, x, slopes, clamp, lanes, sixth):
+    """The last RK4 stage: x + dt/6 (k1 + 2 k2 + 2 k3 + k4), into x and the state rows."""
+    n = SIZE * lanes
+    for j in range(SIZE):
+        for lane in range(lanes):
+            i = j * lanes + lane
+            d = buf[(_OUT + j) * lanes + lane] * clamp[j]
+            x[i] = x[i] + sixth * (((slopes[i] + 2.0 * slopes[n + i]) + 2.0 * slopes[2 * n + i])
+                                   + d)
+            buf[i] = x[i]
 
-    x0 (B, 25) are the packed initial states with B a multiple of LANES, goals (B, 2) m,
-    w (B,) N m/rad, origin (B, 3) N m; coeff (steps, 3, 2) holds delta and kappa at each
-    step's stage times t, t + dt/2, t + dt; clamp (25,) multiplies every derivative (0 holds
-    a state still, as held_state does); rec (steps // stride + 1, B, 25) receives x0 and
-    every stride-th state. The other arguments are those of :func:`kernel_parameters`.
+
+# The kernels below take the block width as a tuple whose length is the lane count: numba
+# compiles one specialisation per tuple type, in which the loops over lanes have a constant
+# trip count (what lets LLVM vectorise them), and caches each.
+#: Blocks of LANES reaches (batches) and of one (a single reach, what is left of a batch).
+_WIDE = (0,) * LANES
+_NARROW = (0,)
+
+
+@_jit(error_model='numpy')
+def _integrate_block(width, x0, goals, w, origin, coeff, clamp, dt, steps, stride, body,
+                     joints, muscles, network, d_aff, d_int, d_eff, start, last, rec):
+    """RK4 (integrate.rk4_step, Sec. 3) of the block of reaches start..start+len(width)-1.
+
+    Reaches after ``last`` are not recorded: their lanes repeat reach ``last``. The
+    arguments are those of :func:`_integrate_blocks`.
     """
+    lanes = len(width)
     half = 0.5 * dt
     sixth = dt / 6.0
-    for block in numba.prange(x0.shape[0] // LANES):
-        first = block * LANES
-        buf = np.empty(_ROWS * LANES)
-        x = np.empty(25 * LANES)
-        k1 = np.empty(25 * LANES)
-        k2 = np.empty(25 * LANES)
-        k3 = np.empty(25 * LANES)
-        for lane in range(LANES):
-            for j in range(25):
-                x[j * LANES + lane] = x0[first + lane, j]
-                buf[j * LANES + lane] = x0[first + lane, j]
-                rec[0, first + lane, j] = x0[first + lane, j]
-            buf[_GOAL * LANES + lane] = goals[first + lane, 0]
-            buf[(_GOAL + 1) * LANES + lane] = goals[first + lane, 1]
-            buf[_W * LANES + lane] = w[first + lane]
-            for j in range(3):
-                buf[(_ORIG + j) * LANES + lane] = origin[first + lane, j]
-        for k in range(steps):
-            rate_block(buf, coeff[k, 0, 0], coeff[k, 0, 1], body, joints, muscles, network)
-            _stage(buf, x, k1, clamp, half)
-            rate_block(buf, coeff[k, 1, 0], coeff[k, 1, 1], body, joints, muscles, network)
-            _stage(buf, x, k2, clamp, half)
-            rate_block(buf, coeff[k, 1, 0], coeff[k, 1, 1], body, joints, muscles, network)
-            _stage(buf, x, k3, clamp, dt)
-            rate_block(buf, coeff[k, 2, 0], coeff[k, 2, 1], body, joints, muscles, network)
-            for j in range(25):
-                for lane in range(LANES):
-                    i = j * LANES + lane
-                    d = buf[(_OUT + j) * LANES + lane] * clamp[j]
-                    x[i] = x[i] + sixth * (((k1[i] + 2.0 * k2[i]) + 2.0 * k3[i]) + d)
-                    buf[i] = x[i]
-            if (k + 1) % stride == 0:
-                r = (k + 1) // stride
-                for lane in range(LANES):
-                    for j in range(25):
-                        rec[r, first + lane, j] = x[j * LANES + lane]
+    delayed = d_aff + d_int + d_eff > 0
+    size = max(d_aff, max(d_int, d_eff)) + 1
+    measured = network[_N_MEASURED] == 1.0
+    buf = np.empty(_ROWS * lanes)
+    x = np.empty(SIZE * lanes)
+    slopes = np.empty(3 * SIZE * lanes)
+    ring = np.empty(size * _TICK * lanes if delayed else 0)
+    used = min(lanes, last + 1 - start)
+    for lane in range(lanes):
+        src = start + min(lane, used - 1)
+        for j in range(SIZE):
+            x[j * lanes + lane] = x0[src, j]
+            buf[j * lanes + lane] = x0[src, j]
+        buf[_GOAL * lanes + lane] = goals[src, 0]
+        buf[(_GOAL + 1) * lanes + lane] = goals[src, 1]
+        buf[_W * lanes + lane] = w[src]
+        for j in range(3):
+            buf[(_ORIG + j) * lanes + lane] = origin[src, j]
+    for lane in range(used):
+        for j in range(SIZE):
+            rec[0, start + lane, j] = x0[start + lane, j]
+    for k in range(steps):
+        if d_eff:
+            _command_tick(buf, ring, lanes, k, d_eff, size)
+        for s in range(4):
+            c = 0 if s == 0 else (2 if s == 3 else 1)           # t, t + dt/2, t + dt
+            _plant_rate(width, buf, body, joints, muscles, network, d_eff > 0)
+            if s == 0 and delayed:
+                _record_tick(buf, ring, lanes, muscles, measured, k, d_aff, d_int, d_eff,
+                             size)
+            _network_rate(width, buf, coeff[k, c, 0], coeff[k, c, 1], body, joints,
+                          muscles, network, d_aff > 0, d_int > 0)
+            if s < 3:
+                _stage(buf, x, slopes, s, clamp, lanes, dt if s == 2 else half)
+            else:
+                _combine(buf, x, slopes, clamp, lanes, sixth)
+        if (k + 1) % stride == 0:
+            r = (k + 1) // stride
+            for lane in range(used):
+                for j in range(SIZE):
+                    rec[r, start + lane, j] = x[j * lanes + lane]
 
 
-rate_block = _jit(error_model='numpy')(_rate_block)
-_integrate = _jit(error_model='numpy', parallel=True)(_integrate_blocks)
+@_jit(error_model='numpy', parallel=True)
+def _integrate_blocks(width, x0, goals, w, origin, coeff, clamp, dt, steps, stride, body,
+                      joints, muscles, network, d_aff, d_int, d_eff, first, count, rec):
+    """RK4 of reaches first..first+count-1 in blocks of len(width), in parallel.
+
+    x0 (B, 25) are the packed initial states, goals (B, 2) m, w (B,) N m/rad, origin
+    (B, 3) N m; coeff (steps, 3, 2) holds delta and kappa at each step's stage times t,
+    t + dt/2, t + dt; clamp (25,) multiplies every derivative (0 holds a state still, as
+    held_state does); d_aff, d_int, d_eff are the loop delays in ticks; rec
+    (steps // stride + 1, B, 25) receives x0 and every stride-th state. The other arguments
+    are those of :func:`kernel_parameters`.
+    """
+    lanes = len(width)
+    for block in numba.prange((count + lanes - 1) // lanes):
+        _integrate_block(width, x0, goals, w, origin, coeff, clamp, dt, steps, stride, body,
+                         joints, muscles, network, d_aff, d_int, d_eff,
+                         first + block * lanes, first + count - 1, rec)
 
 
-def _padded(a: np.ndarray, n: int) -> np.ndarray:
-    """``a`` (n, ...) as a contiguous float array, its last row repeated to a whole block."""
-    a = np.ascontiguousarray(a, dtype=float)
-    pad = (-n) % LANES
-    return np.concatenate((a, np.repeat(a[-1:], pad, 0))) if pad else a
+@_jit(error_model='numpy')
+def _rate_block(width, buf, delta, kappa, body, joints, muscles, network, held_y, held_aff,
+                held_n):
+    """The rate of one block into its rows (the held signals in the Y and _HELD rows)."""
+    _plant_rate(width, buf, body, joints, muscles, network, held_y)
+    _network_rate(width, buf, delta, kappa, body, joints, muscles, network, held_aff, held_n)
+
+
+def _array(a, shape: tuple) -> np.ndarray:
+    """``a`` broadcast to ``shape`` as a contiguous float array."""
+    return np.ascontiguousarray(np.broadcast_to(np.asarray(a, dtype=float), shape))
 
 
 def integrate(arm, x0: np.ndarray, goals: np.ndarray, w: np.ndarray, steps: int,
               stride: int = 1, clamp: np.ndarray | None = None,
-              origin: np.ndarray | None = None, elapsed: float = 0.0) -> np.ndarray:
+              origin: np.ndarray | None = None, elapsed: float = 0.0,
+              delays: LoopDelays | None = None) -> np.ndarray:
     """Run ``steps`` RK4 steps of every reach; the recorded states (steps//stride + 1, B, 25).
 
     Args:
         arm: the model.
-        x0: (B, 25) packed initial states (reference.py layout).
+        x0: (B, 25) packed initial states (model/state.py layout).
         goals: (B, 2) m.
         w: (B,) coefficient of W = w I, N m/rad.
         steps: RK4 steps of arm.dt.
@@ -447,43 +680,67 @@ def integrate(arm, x0: np.ndarray, goals: np.ndarray, w: np.ndarray, steps: int,
         clamp: (25,) factor on the derivatives (default all ones).
         origin: (B, 3) N m, (g - alpha)(u0) of the posture network (default zeros).
         elapsed: the delta clock at t = 0, s (one for all reaches).
+        delays: the loop delays (:class:`~neuroarm_ros.model.delays.LoopDelays`, one for
+            all reaches); None: all 0.
     """
     if not AVAILABLE:  # pragma: no cover
         raise RuntimeError('the compiled solver needs numba (pip install numba)')
     n = x0.shape[0]
-    x0 = _padded(x0, n)
-    goals = _padded(np.broadcast_to(goals, (n, 2)), n)
-    w = _padded(np.broadcast_to(w, (n,)), n)
-    origin = _padded(np.zeros((n, 3)) if origin is None else np.broadcast_to(origin, (n, 3)),
-                     n)
-    clamp = np.ones(25) if clamp is None else np.ascontiguousarray(clamp, dtype=float)
-    rec = np.empty((steps // stride + 1,) + x0.shape)
+    delays = LoopDelays() if delays is None else delays
+    args = (_array(x0, (n, SIZE)), _array(goals, (n, 2)), _array(w, (n,)),
+            _array(0.0 if origin is None else origin, (n, 3)),
+            stage_coefficients(arm, steps, elapsed),
+            _array(1.0 if clamp is None else clamp, (SIZE,)), float(arm.dt), int(steps),
+            int(stride), *kernel_parameters(arm), delays.afferent, delays.internal,
+            delays.efferent)
+    rec = np.empty((steps // stride + 1, n, SIZE))
+    blocked = n - n % LANES
+    if (n - blocked) * ONE_LANE_COST >= LANES:      # a padded block is cheaper
+        blocked = n
     chunk = numba.set_parallel_chunksize(1)         # hand blocks to threads one by one
     try:
-        _integrate(x0, goals, w, origin, stage_coefficients(arm, steps, elapsed), clamp,
-                   float(arm.dt), int(steps), int(stride), *kernel_parameters(arm), rec)
+        if blocked:
+            _integrate_blocks(_WIDE, *args, 0, blocked, rec)
+        if blocked < n:
+            _integrate_blocks(_NARROW, *args, blocked, n - blocked, rec)
     finally:
         numba.set_parallel_chunksize(chunk)
-    return rec[:, :n]
+    return rec
 
 
 def rates(arm, x: np.ndarray, goal: np.ndarray, t: float, w, origin=None,
-          elapsed: float = 0.0) -> np.ndarray:
-    """d/dt of packed states x (B, 25) by the compiled rate, as reference.coupled_rate."""
+          elapsed: float = 0.0, held=None) -> np.ndarray:
+    """d/dt of packed states x (B, 25) by the compiled rate, as reference.coupled_rate.
+
+    ``held``: the held signals of the delayed paths, a reference.Held (None: continuous).
+    """
     n = x.shape[0]
-    buf = np.zeros((_ROWS, n + (-n) % LANES))
-    buf[:25, :n] = x.T
+    width = n + (-n) % LANES
+    buf = np.zeros((_ROWS, width))
+    buf[:SIZE, :n] = x.T
     buf[_GOAL:_GOAL + 2, :n] = np.broadcast_to(goal, (n, 2)).T
     buf[_W, :n] = np.broadcast_to(w, (n,))
     if origin is not None:
         buf[_ORIG:_ORIG + 3, :n] = np.broadcast_to(origin, (n, 3)).T
-    out = np.empty((n, 25))
+    aff = getattr(held, 'afferent', None)
+    n_held = getattr(held, 'n', None)
+    y_held = getattr(held, 'y', None)
+    for row, value in ((_HELD + _R_Q, None if aff is None else aff.q),
+                       (_HELD + _R_HAND, None if aff is None else aff.hand),
+                       (_HELD + _R_FB, None if aff is None else aff.t_fb),
+                       (_HELD + _R_QT, None if aff is None else aff.q_torque),
+                       (_HELD + _R_N, n_held), (_Y, y_held)):
+        if value is not None:
+            value = np.asarray(value, dtype=float)
+            buf[row:row + value.shape[-1], :n] = np.broadcast_to(value, (n, value.shape[-1])).T
+    out = np.empty((n, SIZE))
     params = kernel_parameters(arm)
     delta, kappa = float(arm.posture.delta(t + elapsed)), float(arm.posture.kappa(t))
     for first in range(0, n, LANES):
         block = np.ascontiguousarray(buf[:, first:first + LANES]).reshape(-1)
-        rate_block(block, delta, kappa, *params)
-        rows = block.reshape(_ROWS, LANES)[_OUT:_OUT + 25].T
+        _rate_block(_WIDE, block, delta, kappa, *params, y_held is not None, aff is not None,
+                    n_held is not None)
+        rows = block.reshape(_ROWS, LANES)[_OUT:_OUT + SIZE].T
         out[first:first + LANES] = rows[:n - first]
     return out
 
@@ -493,8 +750,9 @@ def warm_up() -> float:
     from neuroarm_ros.model.arm import load_arm
     t0 = time.perf_counter()
     arm = load_arm()
-    x = np.zeros((1, 25))
-    x[0, :3] = arm.rest_posture()
-    integrate(arm, x, arm.skeleton.hand(x[0, :3])[None], np.ones(1), 1)
-    rates(arm, x, arm.skeleton.hand(x[0, :3]), 0.0, 1.0)
+    x = np.zeros((LANES + 1, SIZE))
+    x[:, _Q:_Q + 3] = arm.rest_posture()
+    goals = arm.skeleton.hand(x[:, _Q:_Q + 3])
+    integrate(arm, x, goals, np.ones(LANES + 1), 1)
+    rates(arm, x[:1], goals[0], 0.0, 1.0)
     return time.perf_counter() - t0

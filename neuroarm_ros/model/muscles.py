@@ -51,11 +51,12 @@ class MuscleSet:
         self.tau = float(time_constant)
         #: G^T Fbar (3, 8): torque per unit of motor command, as the networks use it.
         self.GtFbar = self.G.T * self.max_force
-        self._len0 = self.optimal_length - self.G @ self.neutral
+        #: L(0) (8,), m: the muscle lengths at q = 0, so that L(q) = L(0) + G q.
+        self.length_at_zero = self.optimal_length - self.G @ self.neutral
 
     def lengths(self, q: np.ndarray) -> np.ndarray:
         """Muscle lengths L(q), (..., 8) m."""
-        return self._len0 + np.asarray(q) @ self.G.T
+        return self.length_at_zero + np.asarray(q) @ self.G.T
 
     def velocities(self, qd: np.ndarray) -> np.ndarray:
         """Lengthening velocities dL/dt = G qd, (..., 8) m/s."""

@@ -157,19 +157,14 @@ def _integrate(arm: Arm, x: np.ndarray, goal: np.ndarray, w, steps: int, stride:
     delta clock at the first step, s; ``delays``: the loop delays (None: all 0).
     """
     delays = LoopDelays() if delays is None else delays
-    if delays.longest and solver == 'auto' and not compiled.SUPPORTS_DELAYS:
-        solver = 'numpy'
     if resolve_solver(solver) == 'compiled':
-        if delays.longest and not compiled.SUPPORTS_DELAYS:
-            raise ModelError('the compiled solver does not take loop delays yet; '
-                             "use solver 'numpy'")
         batch = x.shape[:-1]
         if origin is not None:
             origin = np.broadcast_to(origin, batch + (3,)).reshape(-1, 3)
-        rec = compiled.integrate(arm, x.reshape(-1, 25),
+        rec = compiled.integrate(arm, x.reshape(-1, SIZE),
                                  np.broadcast_to(goal, batch + (2,)).reshape(-1, 2),
                                  np.broadcast_to(w, batch).reshape(-1), steps, stride, clamp,
-                                 origin, elapsed)
+                                 origin, elapsed, delays)
         return rec.reshape(rec.shape[:1] + x.shape)
     dt = arm.dt
     rec = np.empty((steps // stride + 1,) + x.shape)
@@ -235,7 +230,8 @@ def initial_state(arm: Arm, start: Trajectory | PlantState | np.ndarray | None =
             a Trajectory (its final state: the next reach of its movement sequence), a
             packed 25-state vector, or a PlantState (the networks then start at u = q,
             v = 0).
-        solver, delays: for :func:`held_state`.
+        solver: for :func:`held_state`.
+        delays: for :func:`held_state`.
     """
     if isinstance(start, Trajectory):
         return final_state(start)

@@ -58,8 +58,8 @@ class Skeleton:
         self.P = p
         self.Gk = np.array([sum(self.masses[i] * f[i, k] for i in range(k, 3))
                             for k in range(3)])
-        # Suffix sums: rotational inertia seen from joint j.
-        self._ibar = np.cumsum(self.inertias[::-1])[::-1]
+        #: Suffix sums of the inertias (3,), kg m^2: the rotational inertia seen from joint j.
+        self.suffix_inertias = np.cumsum(self.inertias[::-1])[::-1]
         self.reach = float(self.lengths.sum())
         #: _suffix[k, j] = L_k for k >= j: (row of per-link terms) @ _suffix = suffix sums.
         self._suffix = np.tril(np.ones((3, 3))) * self.lengths[:, None]
@@ -101,7 +101,7 @@ class Skeleton:
     def _mass_entries(self, q: np.ndarray) -> tuple:
         """The six distinct entries m00, m01, m02, m11, m12, m22 of M(q)."""
         p = self.P
-        ib = self._ibar
+        ib = self.suffix_inertias
         c1 = np.cos(q[..., 1])
         q01 = p[0, 1] * c1
         q12 = p[1, 2] * np.cos(q[..., 2])
