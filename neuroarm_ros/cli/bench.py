@@ -10,13 +10,15 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import sys
 import time
 
 import numpy as np
 
-from neuroarm_ros.cli.args import positive_float, positive_int
+from neuroarm_ros.cli.args import nonnegative_float, positive_float, positive_int
+from neuroarm_ros.model.delays import PATHS
 
 __all__ = ['HELP', 'add_arguments', 'random_goals', 'run']
 
@@ -40,6 +42,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                      help='threads of the compiled batch (default: every core)')
     ref.add_argument('--repeat', type=positive_int, default=3, metavar='N',
                      help='single-reach repetitions; the best is reported (default 3)')
+    for path in PATHS:
+        ref.add_argument(f'--{path}-delay', type=nonnegative_float, default=None, metavar='S',
+                         help=f'{path} loop delay of every reach, s, a multiple of dt '
+                              '(default: config/network.yaml)')
     ref.add_argument('--json', action='store_true', help='print one JSON object')
     graph = sub.add_parser('graph', help='rate, jitter, latency and lockstep speed of the graph')
     try:
@@ -61,54 +67,87 @@ def random_goals(arm, n: int, seed: int = 0) -> np.ndarray:
 
 
 def bench_reference(duration: float, batch: int, repeat: int, solver: str | None = None,
-                    threads: int | None = None) -> dict:
+                    threads: int | None = None, delays: dict | None = None) -> dict:
     """Measure the reference solver; return the figures as a dict.
 
     The compiled solver is compiled (or loaded from numba's cache) by a warm-up reach
-    before timing; ``compile_s`` reports how long that took.
+    before timing; ``compile_s`` reports how long that took. ``delays``: loop delays in s
+    by path name (model.delays.PATHS); a path not given takes the config's.
     """
     from neuroarm_ros.model import compiled, load_arm
+    from neuroarm_ros.model.delays import LoopDelays
     from neuroarm_ros.model.reference import resolve_solver
     solver = resolve_solver(solver or 'auto')
     arm = load_arm()
+    seconds = dict(zip(PATHS, arm.delays.seconds(arm.dt)))
+    seconds.update({p: s for p, s in (delays or {}).items() if s is not None})
+    loop = LoopDelays.from_seconds(arm.dt, **seconds)
     goals = random_goals(arm, batch)
     previous = compiled.threads()
     if solver == 'compiled' and threads is not None:
         compiled.set_threads(threads)
     try:
-        return _measure(arm, goals, duration, repeat, solver)
+        return _measure(arm, goals, duration, repeat, solver, loop)
     finally:
         compiled.set_threads(previous)
 
 
-def _measure(arm, goals: np.ndarray, duration: float, repeat: int, solver: str) -> dict:
+def _time_single(arm, duration: float, repeat: int, solver: str, delays,
+                 clock=time.perf_counter) -> float:
+    """The best of ``repeat`` times of one reach by ``clock``, s."""
+    from neuroarm_ros.model.reference import simulate
+    best = math.inf
+    for _ in range(repeat):
+        t0 = clock()
+        simulate(arm, (0.55, 0.0), duration, solver=solver, delays=delays)
+        best = min(best, clock() - t0)
+    return best
+
+
+def _time_batch(arm, goals: np.ndarray, duration: float, solver: str, delays,
+                clock=time.perf_counter):
+    """(time s by ``clock``, reaches that stayed finite) of the batch."""
+    from neuroarm_ros.model.reference import simulate_batch
+    t0 = clock()
+    traj = simulate_batch(arm, goals, duration, stride=int(round(duration / arm.dt)),
+                          solver=solver, delays=delays)
+    return clock() - t0, int(np.isfinite(traj.hand[-1]).all(axis=-1).sum())
+
+
+def _measure(arm, goals: np.ndarray, duration: float, repeat: int, solver: str,
+             delays) -> dict:
     from neuroarm_ros.model import compiled
     from neuroarm_ros.model.reference import simulate, simulate_batch
     batch = len(goals)
     t0 = time.perf_counter()
-    simulate(arm, (0.55, 0.0), arm.dt, solver=solver)
-    simulate_batch(arm, goals[:compiled.LANES], arm.dt, solver=solver)
+    simulate(arm, (0.55, 0.0), arm.dt, solver=solver, delays=delays)
+    simulate_batch(arm, goals[:compiled.LANES], arm.dt, solver=solver, delays=delays)
     warm = time.perf_counter() - t0
-    single = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        simulate(arm, (0.55, 0.0), duration, solver=solver)
-        single.append(time.perf_counter() - t0)
-    t0 = time.perf_counter()
-    traj = simulate_batch(arm, goals, duration, stride=int(round(duration / arm.dt)),
-                          solver=solver)
-    batch_wall = time.perf_counter() - t0
-    best = min(single)
+    best = _time_single(arm, duration, repeat, solver, delays)
+    batch_wall, finite = _time_batch(arm, goals, duration, solver, delays)
+    threads = compiled.threads() if solver == 'compiled' else 1
+    # A single reach against a reach of the batch, both on one thread, in CPU time (what
+    # other processes on the machine take does not count).
+    compiled.set_threads(1)
+    try:
+        single_cpu = _time_single(arm, duration, repeat, solver, delays, time.process_time)
+        batch_cpu = _time_batch(arm, goals, duration, solver, delays, time.process_time)[0]
+    finally:
+        compiled.set_threads(threads)
     return {
         'solver': solver,
         'duration_s': duration,
+        'delays_s': list(delays.seconds(arm.dt)),
         'single_wall_s': best,
         'single_rtf': duration / best,
         'batch': batch,
-        'batch_threads': compiled.threads() if solver == 'compiled' else 1,
+        'batch_threads': threads,
         'batch_wall_s': batch_wall,
         'batch_rtf': batch * duration / batch_wall,
-        'batch_finite': int(np.isfinite(traj.hand[-1]).all(axis=-1).sum()),
+        'batch_finite': finite,
+        'single_1thread_cpu_s': single_cpu,
+        'batch_1thread_reach_cpu_s': batch_cpu / batch,
+        'single_over_batch_reach': single_cpu * batch / batch_cpu,
         'compile_s': warm,
         'cpu_count': os.cpu_count(),
     }
@@ -125,7 +164,8 @@ def run(args: argparse.Namespace) -> int:
     from neuroarm_ros.model import ModelError
     try:
         result = bench_reference(args.duration, args.batch, args.repeat, args.solver,
-                                 args.threads)
+                                 args.threads,
+                                 {p: getattr(args, f'{p}_delay') for p in PATHS})
     except ModelError as exc:
         print(f'neuroarm bench reference: error: {exc}', file=sys.stderr)
         return 2
@@ -138,5 +178,10 @@ def run(args: argparse.Namespace) -> int:
           f'batch: {result["batch"]} reaches x {result["duration_s"]:g} s in '
           f'{result["batch_wall_s"]:.2f} s on {result["batch_threads"]} thread(s) -> '
           f'{result["batch_rtf"]:.0f}x real time in aggregate '
-          f'({result["batch_finite"]} finite)')
+          f'({result["batch_finite"]} finite)\n'
+          f'one thread, CPU time: single reach {result["single_1thread_cpu_s"] * 1e3:.1f} ms, '
+          f'batch {result["batch_1thread_reach_cpu_s"] * 1e3:.2f} ms a reach -> the single '
+          f'{result["single_over_batch_reach"]:.1f}x\n'
+          f'loop delays: afferent, internal, efferent '
+          f'{", ".join(f"{d * 1e3:g}" for d in result["delays_s"])} ms')
     return 0

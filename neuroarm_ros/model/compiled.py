@@ -660,8 +660,12 @@ def _rate_block(width, buf, delta, kappa, body, joints, muscles, network, held_y
 
 
 def _array(a, shape: tuple) -> np.ndarray:
-    """``a`` broadcast to ``shape`` as a contiguous float array."""
-    return np.ascontiguousarray(np.broadcast_to(np.asarray(a, dtype=float), shape))
+    """``a`` broadcast to ``shape``, copied to a writable contiguous float array.
+
+    Always the same array type, so that the kernels are compiled (and cached) once: numba
+    types a read-only view (np.broadcast_to) apart.
+    """
+    return np.array(np.broadcast_to(np.asarray(a, dtype=float), shape), order='C')
 
 
 def integrate(arm, x0: np.ndarray, goals: np.ndarray, w: np.ndarray, steps: int,
@@ -697,14 +701,15 @@ def integrate(arm, x0: np.ndarray, goals: np.ndarray, w: np.ndarray, steps: int,
     blocked = n - n % LANES
     if (n - blocked) * ONE_LANE_COST >= LANES:      # a padded block is cheaper
         blocked = n
-    chunk = numba.set_parallel_chunksize(1)         # hand blocks to threads one by one
-    try:
-        if blocked:
-            _integrate_blocks(_WIDE, *args, 0, blocked, rec)
-        if blocked < n:
-            _integrate_blocks(_NARROW, *args, blocked, n - blocked, rec)
-    finally:
-        numba.set_parallel_chunksize(chunk)
+    for width, first, count in ((_WIDE, 0, blocked), (_NARROW, blocked, n - blocked)):
+        if count > len(width):
+            chunk = numba.set_parallel_chunksize(1)     # hand blocks to threads one by one
+            try:
+                _integrate_blocks(width, *args, first, count, rec)
+            finally:
+                numba.set_parallel_chunksize(chunk)
+        elif count:                                     # one block: no threads to wake
+            _integrate_block(width, *args, first, first + count - 1, rec)
     return rec
 
 
@@ -750,9 +755,11 @@ def warm_up() -> float:
     from neuroarm_ros.model.arm import load_arm
     t0 = time.perf_counter()
     arm = load_arm()
-    x = np.zeros((LANES + 1, SIZE))
+    x = np.zeros((2 * LANES + 2, SIZE))             # blocks of both widths, in parallel
     x[:, _Q:_Q + 3] = arm.rest_posture()
     goals = arm.skeleton.hand(x[:, _Q:_Q + 3])
-    integrate(arm, x, goals, np.ones(LANES + 1), 1)
+    integrate(arm, x, goals, np.ones(len(x)), 1)
+    integrate(arm, x[:1], goals[:1], np.ones(1), 1)    # one block of each, on this thread
+    integrate(arm, x[:LANES], goals[:LANES], np.ones(LANES), 1)
     rates(arm, x[:1], goals[0], 0.0, 1.0)
     return time.perf_counter() - t0
