@@ -5,25 +5,19 @@
 Each reading: the origin literal (0) or relative ((g - alpha)(u0)); the delta clock restarted
 with the goal (elapsed 0) or continued from the movement sequence (the shipped reading).
 
-Usage: .venv/bin/python docs/delta_origin.py (from the repository root: it uses the criteria
-of test/test_model_behaviour.py for the chained reaches).
+Usage: .venv/bin/python docs/delta_origin.py (the chained reaches are judged by the criteria
+of neuroarm_ros.model.criteria).
 """
 
 from __future__ import annotations
 
-from pathlib import Path
-import sys
-
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / 'test'))
-
-from neuroarm_ros.cli.bench import random_goals  # noqa: E402
-from neuroarm_ros.model import load_arm  # noqa: E402
-from neuroarm_ros.model.pipeline import simulate_pipeline  # noqa: E402
-from neuroarm_ros.model.reference import (  # noqa: E402
+from neuroarm_ros.model import load_arm
+from neuroarm_ros.model.criteria import check_reach, random_goals, tally_misses
+from neuroarm_ros.model.pipeline import simulate_pipeline
+from neuroarm_ros.model.reference import (
     _integrate, final_state, held_state, HOLD, Q, simulate, simulate_batch, U)
-import test_model_behaviour as behaviour  # noqa: E402
 
 ARM = load_arm()
 
@@ -54,8 +48,8 @@ def chained(literal: bool, elapsed: float) -> tuple[float, dict[str, int]]:
     for b, goal in enumerate(goals):
         if goal[1] > hand0[1]:             # goals above the hand: any fall is a sag
             drop = max(drop, float(hand0[1] - hand[:, b, 1].min()))
-        missed = behaviour.check_reach(t, rec[:, b, Q], rec[:, b, 6:14], y[:, b], hand[:, b],
-                                       goal, bool(goal[1] > hand0[1]))
+        missed = check_reach(ARM, t, rec[:, b, Q], rec[:, b, 6:14], y[:, b], hand[:, b],
+                             goal, bool(goal[1] > hand0[1]))
         counts['reaches failing'] += bool(missed)
         for key in missed:
             counts[key] = counts.get(key, 0) + 1
@@ -75,7 +69,7 @@ def downward_set(elapsed: float, kappa_too: bool = False) -> dict[str, int]:
     for start in ((0.55, 0.0), (0.45, 0.25), (0.5, 0.15), (0.6, 0.1), (0.35, 0.3)):
         before = simulate(ARM, start, 3.0)
         tr = simulate_batch(arm, goals, 4.0, start=before, elapsed=elapsed)
-        for key, n in behaviour.tally_misses(tr, np.zeros(len(goals), bool)).items():
+        for key, n in tally_misses(ARM, tr, np.zeros(len(goals), bool)).items():
             counts[key] = counts.get(key, 0) + n
     return dict(sorted(counts.items()))
 

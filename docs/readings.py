@@ -5,8 +5,9 @@
 Run from the repository root: ``.venv/bin/python docs/readings.py [SEEDS]``. Each row runs
 the two Fig. 3 scenarios and 20 random upper-workspace goals of each seed (SEEDS a
 comma-separated list, default 1,2,3,4: 82 reaches) for 4 s with the coupled reference solver
-and counts the reaches that miss a criterion of issue 2. A row changes network coefficients
-and ``c``, the joints' viscosity of Eq. 3 (shoulder, elbow, wrist).
+and counts the reaches that miss a criterion of :mod:`neuroarm_ros.model.criteria`. A row
+changes network coefficients and ``c``, the joints' viscosity of Eq. 3 (shoulder, elbow,
+wrist).
 """
 
 from __future__ import annotations
@@ -16,16 +17,19 @@ import sys
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / 'test'))
+# The fits' scripts of docs/science are scripts, not a package: their directory is added.
 sys.path.insert(0, str(Path(__file__).resolve().parent / 'science'))
 
-from neuroarm_ros.model.arm import Arm  # noqa: E402
-from neuroarm_ros.model.reference import simulate_batch  # noqa: E402
-from round4_search import ROUND3, TABLE1_C, with_viscosity  # noqa: E402
-import test_model_behaviour as behaviour  # noqa: E402
+from round4_search import ROUND3, TABLE1_C, with_viscosity  # noqa: E402, I100
 
+from neuroarm_ros.model import load_arm  # noqa: E402
+from neuroarm_ros.model.arm import Arm  # noqa: E402
+from neuroarm_ros.model.criteria import check_reach, DURATION, random_goals  # noqa: E402
+from neuroarm_ros.model.reference import simulate_batch  # noqa: E402
+
+ARM = load_arm()
 #: c of the shipped body (shoulder, elbow, wrist), N m s/rad.
-C = tuple(j.c for j in behaviour.ARM.body.joints)
+C = tuple(j.c for j in ARM.body.joints)
 PAPER = dict(delta=500.0, delta_exponent=-2.0, kappa=800.0, kappa_exponent=-2.0, w_up=10.0,
              w_down=4.0, mu=0.01, mu_prime=0.02, kappa_prime=5.0, kappa_max=1e12, c=TABLE1_C)
 #: The fit of round 2 (docs/science/round2.md), shipped until round 3.
@@ -72,22 +76,22 @@ def reading(base: Arm, changes: dict) -> Arm:
 
 def main(seeds: tuple[int, ...] = (1, 2, 3, 4)) -> None:
     """Print one Markdown table row a reading."""
-    base = behaviour.ARM
+    base = ARM
     goals = np.concatenate([np.array([(0.55, 0.0), (0.45, 0.25)])]
-                           + [behaviour.random_goals(base, 20, seed=s) for s in seeds])
+                           + [random_goals(base, 20, seed=s) for s in seeds])
     print('| reading | reaches failing | by criterion | median final error, cm |')
     print('|---|---|---|---|')
     for name, changes in ROWS:
         arm = reading(base, changes)
         with np.errstate(all='ignore'):
-            traj = simulate_batch(arm, goals, behaviour.DURATION)
+            traj = simulate_batch(arm, goals, DURATION)
         counts: dict[str, int] = {}
         failing = 0
         errors = []
         for b, goal in enumerate(goals):
             anti_gravity = bool(goal[1] > traj.hand[0, b, 1])
-            missed = behaviour.check_reach(traj.t, traj.q[:, b], traj.a[:, b], traj.y[:, b],
-                                           traj.hand[:, b], goal, anti_gravity)
+            missed = check_reach(arm, traj.t, traj.q[:, b], traj.a[:, b], traj.y[:, b],
+                                 traj.hand[:, b], goal, anti_gravity)
             failing += bool(missed)
             for key in missed:
                 counts[key] = counts.get(key, 0) + 1

@@ -2,9 +2,10 @@
 # SPDX-License-Identifier: Apache-2.0
 """The arm moves as the paper says: reaches of the scenarios and of random goals (issue 2).
 
-Each reach is judged by the issue's criteria, and every reach must meet every one: the
-scenarios, 20 random upper-workspace goals of seed 1 (within the goal sets the coefficients
-were fitted on, docs/science/round4.md) and 20 of seed 5 (held out from the fit).
+Each reach is judged by the criteria of :mod:`neuroarm_ros.model.criteria`, and every reach
+must meet every one: the scenarios, 20 random upper-workspace goals of seed 1 (within the
+goal sets the coefficients were fitted on, docs/science/round4.md) and 20 of seed 5 (held
+out from the fit).
 """
 
 from __future__ import annotations
@@ -12,9 +13,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from neuroarm_ros.cli.bench import random_goals
 from neuroarm_ros.model import load_arm
 from neuroarm_ros.model.config import load_scenarios
+from neuroarm_ros.model.criteria import check_reach, DURATION, random_goals
 from neuroarm_ros.model.integrate import rk4_step
 from neuroarm_ros.model.metrics import reach_metrics
 from neuroarm_ros.model.pipeline import simulate_pipeline
@@ -26,52 +27,6 @@ __all__: list[str] = []
 
 ARM = load_arm()
 SCENARIOS = load_scenarios()
-DURATION = 4.0
-SETTLED = 3.0
-LOW = ARM.soft_range[:, 0] - 0.1
-HIGH = ARM.soft_range[:, 1] + 0.1
-
-
-def check_reach(t, q, a, y, hand, goal, anti_gravity: bool) -> dict[str, str]:
-    """Return the criteria a reach misses, each with what was measured (empty: it passes)."""
-    if not (np.all(np.isfinite(q)) and np.all(np.isfinite(hand))):
-        return {'finite': 'NaN in the state'}
-    missed = {}
-    err = np.linalg.norm(hand[t >= SETTLED - 1e-9] - goal, axis=-1).max()
-    if err > 0.01:
-        missed['error'] = f'{err * 100:.1f} cm from the goal after 3 s'
-    if a.min() < 0 or a.max() > 1 or y.min() < 0 or y.max() > 1:
-        missed['range'] = 'a or y outside [0, 1]'
-    if np.any(q < LOW) or np.any(q > HIGH):
-        missed['joints'] = f'joints {q.min(0).round(2)}..{q.max(0).round(2)}'
-    m = reach_metrics(t, hand, goal)
-    if m.speed_peaks != 1:
-        missed['peaks'] = f'{m.speed_peaks} speed peaks'
-    if not 0.4 <= m.movement_time <= 1.5:
-        missed['movement_time'] = f'{m.movement_time:.2f} s'
-    if not 0.5 <= m.peak_speed <= 2.0:
-        missed['peak_speed'] = f'{m.peak_speed:.2f} m/s'
-    if anti_gravity:
-        if m.curvature < 0.03:
-            missed['curvature'] = f'{m.curvature:.3f}'
-        if not 0.3 <= m.peak_time_rel <= 0.6:
-            missed['peak_time_rel'] = f'{m.peak_time_rel:.3f}'
-    return missed
-
-
-def tally_misses(traj, anti_gravity) -> dict[str, int]:
-    """Reaches of a batch Trajectory that miss a criterion, and the misses by criterion.
-
-    ``anti_gravity``: one bool a reach (for docs/ scripts that count readings).
-    """
-    counts = {'reaches failing': 0}
-    for b, goal in enumerate(traj.goal):
-        missed = check_reach(traj.t, traj.q[:, b], traj.a[:, b], traj.y[:, b], traj.hand[:, b],
-                             goal, bool(anti_gravity[b]))
-        counts['reaches failing'] += bool(missed)
-        for key in missed:
-            counts[key] = counts.get(key, 0) + 1
-    return dict(sorted(counts.items()))
 
 
 @pytest.mark.parametrize('name', sorted(SCENARIOS))
@@ -79,7 +34,7 @@ def test_scenario_reaches_like_a_human(name):
     s = SCENARIOS[name]
     traj = simulate(ARM, s.goal, DURATION, start=scenario_start(ARM, s, SCENARIOS))
     anti_gravity = bool(s.goal[1] > traj.hand[0, 1])
-    missed = check_reach(traj.t, traj.q, traj.a, traj.y, traj.hand, s.goal, anti_gravity)
+    missed = check_reach(ARM, traj.t, traj.q, traj.a, traj.y, traj.hand, s.goal, anti_gravity)
     assert missed == {}
     # Whatever else, every reach ends on its goal.
     assert np.linalg.norm(traj.hand[-1] - s.goal) < 0.01
@@ -103,7 +58,7 @@ def test_random_upper_workspace_goals_reach_like_a_human(seed):
     missed = {}
     for b, goal in enumerate(goals):
         anti_gravity = bool(goal[1] > traj.hand[0, b, 1])
-        found = check_reach(traj.t, traj.q[:, b], traj.a[:, b], traj.y[:, b],
+        found = check_reach(ARM, traj.t, traj.q[:, b], traj.a[:, b], traj.y[:, b],
                             traj.hand[:, b], goal, anti_gravity)
         if found:
             missed[tuple(float(x) for x in goal.round(3))] = found

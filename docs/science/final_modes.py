@@ -13,16 +13,12 @@ values gives the linear modes of the final approach. Printed: the slow oscillato
 from __future__ import annotations
 
 import dataclasses
-from pathlib import Path
-import sys
 
 import numpy as np
+import round4_search
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-
-from neuroarm_ros.model import Arm, load_arm  # noqa: E402
-from neuroarm_ros.model.reference import coupled_rate, final_state, simulate  # noqa: E402
-import round4_search  # noqa: E402
+from neuroarm_ros.model import Arm, load_arm
+from neuroarm_ros.model.reference import coupled_rate, final_state, simulate
 
 BASE = load_arm()
 GOALS = [(0.46, -0.257), (0.55, 0.0), (0.45, 0.25), (0.35, 0.30), (0.554, 0.385)]

@@ -6,8 +6,8 @@ Run from the repository root::
 
     .venv/bin/python docs/science/round3_search.py [SECONDS] [SEEDS]
 
-The objective is the number of reaches that miss a criterion of issue 2 (``check_reach`` of
-test/test_model_behaviour.py) over the two Fig. 3 reaches, 20 random upper-workspace goals
+The objective is the number of reaches that miss a criterion (``check_reach`` of
+neuroarm_ros.model.criteria) over the two Fig. 3 reaches, 20 random upper-workspace goals
 of each seed (default 1,2,3,4) and the downward scenario chained from the forward reach,
 with a soft penalty for how near the misses are (it breaks ties and guides the search).
 Free: the coefficients in FREE, in log scale (the exponents linear); w_down, lambda and xi
@@ -19,18 +19,18 @@ from __future__ import annotations
 
 import dataclasses
 import json
-from pathlib import Path
 import sys
 import time
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / 'test'))
+from neuroarm_ros.model import Arm, load_arm
+from neuroarm_ros.model.criteria import check_reach, DURATION, random_goals
+from neuroarm_ros.model.metrics import reach_metrics, tangential_speed
+from neuroarm_ros.model.reference import final_state, simulate, simulate_batch
 
-from neuroarm_ros.model import Arm  # noqa: E402
-from neuroarm_ros.model.metrics import reach_metrics, tangential_speed  # noqa: E402
-from neuroarm_ros.model.reference import final_state, simulate, simulate_batch  # noqa: E402
-import test_model_behaviour as behaviour  # noqa: E402
+#: The shipped arm: the base of the search, and the joint ranges the criteria judge by.
+ARM = load_arm()
 
 FREE = ('delta', 'delta_exponent', 'kappa', 'kappa_exponent', 'kappa_max', 'w_up', 'mu',
         'mu_prime', 'kappa_prime')
@@ -50,7 +50,7 @@ def second_lobe(t: np.ndarray, hand: np.ndarray) -> float:
 
 def judge(t, q, a, y, hand, goal, anti_gravity: bool) -> tuple[int, float]:
     """(1 if the reach misses a criterion, how far it is from passing)."""
-    missed = behaviour.check_reach(t, q, a, y, hand, goal, anti_gravity)
+    missed = check_reach(ARM, t, q, a, y, hand, goal, anti_gravity)
     if 'finite' in missed:
         return 1, 10.0
     m = reach_metrics(t, hand, goal)
@@ -68,8 +68,8 @@ def evaluate(base: Arm, goals: np.ndarray, params: dict) -> tuple[int, float]:
     """Failing reaches and penalty of the network ``params`` (plus downward, chained)."""
     arm = Arm(base.body, dataclasses.replace(base.network, **params))
     with np.errstate(all='ignore'):
-        tr = simulate_batch(arm, goals, behaviour.DURATION)
-        down = simulate(arm, DOWNWARD, behaviour.DURATION,
+        tr = simulate_batch(arm, goals, DURATION)
+        down = simulate(arm, DOWNWARD, DURATION,
                         start=final_state(simulate(arm, FORWARD, 3.0)))
     fails, pen = judge(down.t, down.q, down.a, down.y, down.hand, DOWNWARD, False)
     for b, goal in enumerate(goals):
@@ -81,9 +81,9 @@ def evaluate(base: Arm, goals: np.ndarray, params: dict) -> tuple[int, float]:
 
 def main(seconds: float, seeds: list[int]) -> None:
     """Run the strategy for ``seconds`` of wall time."""
-    base = behaviour.ARM
+    base = ARM
     goals = np.concatenate([np.array([(0.55, 0.0), (0.45, 0.25)])]
-                           + [behaviour.random_goals(base, 20, seed=s) for s in seeds])
+                           + [random_goals(base, 20, seed=s) for s in seeds])
 
     def decode(z: np.ndarray) -> dict:
         return {n: float(v if n in LINEAR else np.exp(v)) for n, v in zip(FREE, z)}

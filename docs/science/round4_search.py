@@ -22,25 +22,22 @@ from __future__ import annotations
 
 import dataclasses
 import json
-from pathlib import Path
 import sys
 import time
 
 import numpy as np
+import round3_search
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / 'test'))
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-
-from neuroarm_ros.model import Arm, load_arm  # noqa: E402
-from neuroarm_ros.model.reference import simulate, simulate_batch  # noqa: E402
-import round3_search  # noqa: E402
-import test_model_behaviour as behaviour  # noqa: E402
+from neuroarm_ros.model import Arm, load_arm
+from neuroarm_ros.model.config import load_scenarios
+from neuroarm_ros.model.criteria import check_reach, DURATION, random_goals, tally_misses
+from neuroarm_ros.model.reference import simulate, simulate_batch
 
 VISCOUS = ('c_shoulder', 'c_elbow')
 FREE = VISCOUS + ('mu', 'delta', 'kappa', 'kappa_exponent', 'kappa_max', 'w_up', 'w_down',
                   'kappa_prime')
 LINEAR = ('kappa_exponent',)
-DOWNWARD = behaviour.SCENARIOS['downward']
+DOWNWARD = load_scenarios()['downward']
 #: Table 1's c (N m s/rad) and the network of round 3 (docs/science/round3.md), shipped before.
 TABLE1_C = (1.6, 0.8, 0.5)
 ROUND3 = dict(mu=0.0175, delta=2280.0, kappa=1283.0, kappa_exponent=3.956, kappa_max=32500.0,
@@ -64,14 +61,14 @@ def round3_arm() -> Arm:
 def goal_set(arm: Arm, seeds) -> np.ndarray:
     """The Fig. 3 goals and 20 random upper-workspace goals of each seed."""
     return np.concatenate([np.array([(0.55, 0.0), (0.45, 0.25)])]
-                          + [behaviour.random_goals(arm, 20, seed=s) for s in seeds])
+                          + [random_goals(arm, 20, seed=s) for s in seeds])
 
 
 def evaluate(arm: Arm, goals: np.ndarray) -> tuple[int, float, dict]:
     """(reaches missing a criterion, penalty, misses by criterion), the downward one too."""
     with np.errstate(all='ignore'):
-        tr = simulate_batch(arm, goals, behaviour.DURATION)
-        down = simulate(arm, DOWNWARD.goal, behaviour.DURATION,
+        tr = simulate_batch(arm, goals, DURATION)
+        down = simulate(arm, DOWNWARD.goal, DURATION,
                         start=simulate(arm, (0.55, 0.0), 3.0))
     reaches = [(down.t, down.q, down.a, down.y, down.hand, DOWNWARD.goal, False)]
     reaches += [(tr.t, tr.q[:, b], tr.a[:, b], tr.y[:, b], tr.hand[:, b], goal,
@@ -80,18 +77,18 @@ def evaluate(arm: Arm, goals: np.ndarray) -> tuple[int, float, dict]:
     for args in reaches:
         k, p = round3_search.judge(*args)
         fails, pen = fails + k, pen + p
-        for key in behaviour.check_reach(*args):
+        for key in check_reach(arm, *args):
             by[key] = by.get(key, 0) + 1
     return fails, pen, dict(sorted(by.items()))
 
 
 def chained(arm: Arm) -> tuple[int, dict]:
     """Misses of 20 random goals (seed 1) each set at the forward reach's end (3 s)."""
-    goals = behaviour.random_goals(arm, 20, seed=1)
+    goals = random_goals(arm, 20, seed=1)
     before = simulate(arm, (0.55, 0.0), 3.0)
     with np.errstate(all='ignore'):
-        tr = simulate_batch(arm, goals, behaviour.DURATION, start=before)
-    by = behaviour.tally_misses(tr, goals[:, 1] > before.hand[-1, 1])
+        tr = simulate_batch(arm, goals, DURATION, start=before)
+    by = tally_misses(arm, tr, goals[:, 1] > before.hand[-1, 1])
     return by.pop('reaches failing'), by
 
 

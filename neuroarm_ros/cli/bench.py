@@ -18,7 +18,7 @@ import numpy as np
 
 from neuroarm_ros.cli.args import positive_float, positive_int
 
-__all__ = ['HELP', 'add_arguments', 'random_goals', 'run']
+__all__ = ['HELP', 'add_arguments', 'run']
 
 HELP = 'benchmarks: reference (the coupled solver) and graph (the ROS 2 node graph)'
 
@@ -50,16 +50,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         bench_graph.add_arguments(graph)
 
 
-def random_goals(arm, n: int, seed: int = 0) -> np.ndarray:
-    """``n`` goals drawn uniformly from the upper workspace (model.arm.Arm.upper_workspace)."""
-    rng = np.random.default_rng(seed)
-    goals = []
-    while len(goals) < n:
-        cand = rng.uniform([0.15, -0.35], [0.75, 0.45], size=(4 * n, 2))
-        goals.extend(g for g in cand if arm.in_upper_workspace(g))
-    return np.array(goals[:n])
-
-
 def bench_reference(duration: float, batch: int, repeat: int, solver: str | None = None,
                     threads: int | None = None) -> dict:
     """Measure the reference solver; return the figures as a dict.
@@ -68,6 +58,7 @@ def bench_reference(duration: float, batch: int, repeat: int, solver: str | None
     before timing; ``compile_s`` reports how long that took.
     """
     from neuroarm_ros.model import compiled, load_arm
+    from neuroarm_ros.model.criteria import random_goals
     from neuroarm_ros.model.reference import resolve_solver
     solver = resolve_solver(solver or 'auto')
     arm = load_arm()
