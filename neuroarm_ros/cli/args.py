@@ -1,14 +1,24 @@
 # Copyright 2026 The neuroarm_ros authors
 # SPDX-License-Identifier: Apache-2.0
-"""argparse ``type=`` functions shared by the verbs (as ros2topic's ``positive_float``)."""
+"""argparse ``type=`` functions shared by the verbs (as ros2topic's ``positive_float``).
+
+Also the loop-delay options that ``reference`` and ``fidelity`` share
+(:func:`add_delay_arguments`, :func:`with_delays`) and one-line argument errors.
+"""
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import math
+import sys
 
-__all__ = ['finite_float', 'nonnegative_float', 'nonnegative_int', 'positive_float',
-           'positive_int']
+from neuroarm_ros.model.delays import LoopDelays, PATHS
+from neuroarm_ros.model.errors import ConfigError, ModelError
+
+__all__ = ['add_delay_arguments', 'delay_seconds', 'finite_float', 'nonnegative_float',
+           'nonnegative_int', 'one_line_errors', 'positive_float', 'positive_int',
+           'with_delays']
 
 
 def finite_float(text: str) -> float:
@@ -59,3 +69,63 @@ def nonnegative_int(text: str) -> int:
     if value < 0:
         raise argparse.ArgumentTypeError(f'{text!r} must be >= 0')
     return value
+
+
+def one_line_errors(parser: argparse.ArgumentParser) -> None:
+    """Make ``parser.error`` print one line (no usage block) and exit with status 2."""
+    def error(message: str):
+        print(f'{parser.prog}: error: {message} (see --help)', file=sys.stderr)
+        raise SystemExit(2)
+    parser.error = error
+
+
+def delay_seconds(dt: float | None):
+    """An argparse type: a loop delay in s, >= 0 and a whole multiple of ``dt`` s.
+
+    ``dt`` None (the network config unreadable when the parser is built): only >= 0 is
+    checked here; :func:`with_delays` checks the multiple against the arm's dt.
+    """
+    def parse(text: str) -> float:
+        value = finite_float(text)
+        if value < 0:
+            raise argparse.ArgumentTypeError(f'{text!r} must be >= 0 s')
+        if dt is not None:
+            try:
+                LoopDelays.from_seconds(dt, afferent=value)
+            except ModelError:
+                raise argparse.ArgumentTypeError(
+                    f'{text!r} s is not a whole multiple of dt = {dt * 1e3:g} ms') from None
+        return value
+    return parse
+
+
+def add_delay_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--afferent-delay S``, ``--internal-delay S``, ``--efferent-delay S``."""
+    from neuroarm_ros.model.config import load_network
+    try:
+        dt = load_network().dt
+    except ConfigError:
+        dt = None
+    what = {'afferent': 'plant -> networks (q, qd, hand, muscle-force feedback)',
+            'internal': 'posture -> motoneuron network (the torque command N)',
+            'efferent': 'motoneuron network -> muscles (the motor command y)'}
+    for path in PATHS:
+        parser.add_argument(f'--{path}-delay', type=delay_seconds(dt), metavar='S',
+                            help=f'loop delay {what[path]}, s, a multiple of dt '
+                                 '(default: config/network.yaml)')
+
+
+def with_delays(arm, args: argparse.Namespace):
+    """``arm`` with the loop delays given on the command line (the others from its config).
+
+    Raises ModelError (one line) for a delay that is not a multiple of the arm's dt.
+    """
+    given = {p: getattr(args, f'{p}_delay', None) for p in PATHS}
+    if all(v is None for v in given.values()):
+        return arm
+    net = arm.network
+    seconds = {p: getattr(net, f'{p}_delay') if v is None else v
+               for p, v in given.items()}
+    LoopDelays.from_seconds(arm.dt, **seconds)
+    network = dataclasses.replace(net, **{f'{p}_delay': v for p, v in seconds.items()})
+    return type(arm)(arm.body, network, arm.ablate)
