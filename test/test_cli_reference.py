@@ -98,4 +98,7 @@ def test_solvers_agree(capsys):
                      '--solver', solver]) == 0
         got[solver] = json.loads(capsys.readouterr().out)
     for key, value in got['numpy'].items():
-        assert got['compiled'][key] == pytest.approx(value, rel=1e-9, abs=1e-12), key
+        if isinstance(value, str):
+            assert got['compiled'][key] == value, key
+        else:
+            assert got['compiled'][key] == pytest.approx(value, rel=1e-9, abs=1e-12), key
