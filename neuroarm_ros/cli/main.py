@@ -24,6 +24,7 @@ VERBS = {
     'inspect': 'inspect',
     'bag': 'bag',
     'bench': 'bench',
+    'fidelity': 'fidelity',
 }
 
 

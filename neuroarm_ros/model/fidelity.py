@@ -483,7 +483,9 @@ class Row:
     goal_set: str
     delay: str                  #: 'zero', 'default' or 'scaled'
     measured: Any               #: float, or [least, largest] for a range target; None: n/a
-    target: str
+    target: str                 #: the target as text: '<= 0.01', '>= 0.05', '0.3..1'
+    low: float | None           #: the least accepted value (None: unbounded)
+    high: float | None          #: the largest accepted value (None: unbounded)
     unit: str
     source: str
     passed: bool
@@ -509,9 +511,22 @@ class Scorecard:
         """The JSON form: goal sets, delays, misses a set, rows."""
         by_set = {s: sum(not r.passed for r in self.rows if r.goal_set == s)
                   for s in self.goal_sets}
-        return {'goal_sets': list(self.goal_sets), 'delays': self.delays,
-                'solver': self.solver, 'config': self.config, 'misses': misses(self),
-                'misses_by_set': by_set, 'rows': [asdict(r) for r in self.rows]}
+        return _plain({'goal_sets': list(self.goal_sets), 'delays': self.delays,
+                       'solver': self.solver, 'config': self.config, 'misses': misses(self),
+                       'misses_by_set': by_set, 'rows': [asdict(r) for r in self.rows]})
+
+
+def _plain(x):
+    """``x`` with numpy scalars as Python ones and NaN / inf as None (strict JSON)."""
+    if isinstance(x, dict):
+        return {k: _plain(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_plain(v) for v in x]
+    if isinstance(x, np.generic):
+        x = x.item()
+    if isinstance(x, float) and not np.isfinite(x):
+        return None
+    return x
 
 
 def misses(card: Scorecard) -> int:
@@ -540,8 +555,9 @@ def _row(name: str, claim: str, goal_set: str, delay: str, target: Target,
     v = np.asarray(values, dtype=float).reshape(-1)
     count = len(v)
     if count == 0:
-        return Row(name, claim, goal_set, delay, None, target.text(), target.unit,
-                   target.source, False, 0, 0, 1.0, dict(detail or {}, note='nothing to judge'))
+        return Row(name, claim, goal_set, delay, None, target.text(), target.low, target.high,
+                   target.unit, target.source, False, 0, 0, 1.0,
+                   dict(detail or {}, note='nothing to judge'))
     ok = np.array([target.holds(x) for x in v])
     dist = np.array([target.distance(x) for x in v])
     if target.kind == 'range':
@@ -552,9 +568,9 @@ def _row(name: str, claim: str, goal_set: str, delay: str, target: Target,
         pick = worst or ('max' if target.kind == 'max' else 'min')
         bad = ~np.isfinite(v)
         measured = None if bad.any() else _finite(v.max() if pick == 'max' else v.min())
-    return Row(name, claim, goal_set, delay, measured, target.text(), target.unit,
-               target.source, bool(ok.all()), int((~ok).sum()), count, float(dist.max()),
-               dict(detail or {}))
+    return Row(name, claim, goal_set, delay, measured, target.text(), target.low, target.high,
+               target.unit, target.source, bool(ok.all()), int((~ok).sum()), count,
+               float(dist.max()), dict(detail or {}))
 
 
 _REACH_CLAIMS = {

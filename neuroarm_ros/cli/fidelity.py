@@ -1,0 +1,197 @@
+# Copyright 2026 The neuroarm_ros authors
+# SPDX-License-Identifier: Apache-2.0
+"""``neuroarm fidelity``: the fidelity benchmark's scorecard (model/fidelity.py).
+
+Prints one line a row (claim, goal set, delay level, measured, target, PASS/FAIL) or the
+scorecard as JSON; ``--plot`` draws the speed profiles up vs down, the movement time
+against amplitude and the ablation paths. Exit status 0 whether rows fail or not (the
+scorecard is a measurement), 2 for bad arguments, 1 when the plot cannot be written.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+import numpy as np
+
+from neuroarm_ros.cli.args import add_delay_arguments, one_line_errors, with_delays
+from neuroarm_ros.model import load_arm, ModelError
+from neuroarm_ros.model.fidelity import GOAL_SETS, load_fidelity, misses, scorecard, Scorecard
+from neuroarm_ros.model.metrics import tangential_speed
+from neuroarm_ros.model.reference import resolve_solver, SOLVERS
+
+__all__ = ['HELP', 'add_arguments', 'format_rows', 'plot', 'run']
+
+HELP = 'the fidelity benchmark: a battery of reaches scored against human data'
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Declare the verb's options."""
+    one_line_errors(parser)
+    parser.add_argument('--set', dest='goal_set', choices=GOAL_SETS + ('all',), default='all',
+                        help="goal sets of config/fidelity.yaml to run (default: all)")
+    parser.add_argument('--json', action='store_true', help='print the scorecard as JSON')
+    parser.add_argument('--plot', metavar='PNG',
+                        help='draw speed profiles, movement time and ablation paths')
+    add_delay_arguments(parser)
+    parser.add_argument('--solver', choices=SOLVERS, default='auto',
+                        help='integrator (default auto: compiled where numba is installed and '
+                             'the delays allow)')
+    parser.add_argument('--config', metavar='FILE',
+                        help='fidelity config (default config/fidelity.yaml)')
+    parser.add_argument('--body', metavar='FILE', help='body config (default config/body.yaml)')
+    parser.add_argument('--network', metavar='FILE',
+                        help='network config (default config/network.yaml)')
+
+
+def _measured(value) -> str:
+    if value is None:
+        return 'n/a'
+    if isinstance(value, list):
+        return '..'.join('n/a' if v is None else f'{v:.3g}' for v in value)
+    return f'{value:.3g}'
+
+
+def format_rows(card: Scorecard) -> str:
+    """The scorecard as a text table, one line a row, then the misses a goal set."""
+    lines = [f'{"row":28s} {"set":8s} {"delay":7s} {"measured":>15s} {"target":>12s} '
+             f'{"unit":12s} result']
+    for r in card.rows:
+        result = 'PASS' if r.passed else f'FAIL {r.failing}/{r.count}'
+        unit = r.unit if len(r.unit) <= 12 else r.unit[:11] + '~'
+        lines.append(f'{r.name:28s} {r.goal_set:8s} {r.delay:7s} {_measured(r.measured):>15s} '
+                     f'{r.target:>12s} {unit:12s} {result}')
+    for level, d in card.delays.items():
+        lines.append(f'delays {level}: afferent {d["afferent"] * 1e3:g} ms, internal '
+                     f'{d["internal"] * 1e3:g} ms, efferent {d["efferent"] * 1e3:g} ms '
+                     f'(loop {d["loop"] * 1e3:g} ms)')
+    by_set = card.to_dict()['misses_by_set']
+    lines.append(f'rows failing: {misses(card)} of {len(card.rows)} ('
+                 + ', '.join(f'{s} {n}' for s, n in by_set.items()) + ')')
+    return '\n'.join(lines)
+
+
+def plot(card: Scorecard, path: str) -> None:
+    """Draw the scorecard's figures into ``path`` (PNG): four panels of the first goal set.
+
+    Speed profiles of the vertical reaches up vs down; relative time to peak speed against
+    amplitude; movement time against amplitude (up, down, forward) with the 30 cm target;
+    the hand paths of the thesis reaches, intact and ablated.
+    """
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+
+    bat, run = card.battery, card.runs['default']
+    name = card.goal_sets[0]
+    labels = bat.held_labels
+    vertical = [(lab, b) for b, lab in enumerate(labels)
+                if lab.goal_set == name and lab.kind == 'vertical']
+    amps = sorted({lab.amplitude for lab, _ in vertical})
+    colours = plt.cm.viridis(np.linspace(0.0, 0.85, len(amps)))
+    rows = {r.name: r for r in card.rows if r.goal_set == name and r.delay == 'default'}
+    fig, axes = plt.subplots(2, 2, figsize=(12, 9.5))
+    d = card.delays['default']
+    fig.suptitle(f'neuroarm fidelity: goal set {name}, loop delay {d["loop"] * 1e3:g} ms '
+                 f'(afferent {d["afferent"] * 1e3:g}, internal {d["internal"] * 1e3:g}, '
+                 f'efferent {d["efferent"] * 1e3:g} ms)', fontsize=12)
+
+    ax = axes[0, 0]
+    t = run.held.t
+    for lab, b in vertical:
+        c = colours[amps.index(lab.amplitude)]
+        speed = tangential_speed(t, run.held.hand[:, b])
+        ax.plot(t, speed, color=c, ls='-' if lab.direction == 'up' else '--',
+                label=f'{lab.amplitude * 100:.0f} cm' if lab.direction == 'up' else None)
+    ax.plot([], [], color='k', ls='-', label='up')
+    ax.plot([], [], color='k', ls='--', label='down')
+    ax.set(xlabel='time since the goal was set (s)', ylabel='hand speed (m/s)',
+           title='Speed profiles, up (solid) vs down (dashed)')
+    ax.legend(fontsize=8, ncol=2)
+    ax.grid(alpha=0.3)
+
+    ax = axes[0, 1]
+    asym = rows['asymmetry.peak_time'].detail
+    ax.plot(np.array(asym['amplitudes_m']) * 100, asym['up'], 'o-', label='up (model)')
+    ax.plot(np.array(asym['amplitudes_m']) * 100, asym['down'], 's--', label='down (model)')
+    up = rows['asymmetry.upward_peak_time']
+    ax.axhspan(up.low, up.high, color='C0', alpha=0.15,
+               label=f'target up {up.low:g}-{up.high:g}')
+    gap = rows['asymmetry.peak_time'].low
+    ax.plot(np.array(asym['amplitudes_m']) * 100, np.array(asym['up'], dtype=float) + gap,
+            ':', color='C1', label=f'target: down above up + {gap:g}')
+    ax.set(xlabel='amplitude (cm)', ylabel='relative time to peak speed',
+           title='Direction asymmetry', ylim=(0.0, 1.0))
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+
+    ax = axes[1, 0]
+    growth = rows['amplitude.growth'].detail
+    mts = growth['movement_time_s']
+    ax.plot(np.array(growth['vertical_amplitudes_m']) * 100, mts['up'], 'o-', label='up')
+    ax.plot(np.array(growth['vertical_amplitudes_m']) * 100, mts['down'], 's--', label='down')
+    ax.plot(np.array(growth['forward_amplitudes_m']) * 100, mts['forward'], '^:',
+            label='forward')
+    mt30 = rows['amplitude.mt_30cm']
+    target = [mt30.low, mt30.high]
+    ax.errorbar([30], [np.mean(target)], yerr=[[np.mean(target) - target[0]],
+                                               [target[1] - np.mean(target)]],
+                fmt='none', ecolor='k', capsize=6, lw=2, label='human, 30 cm')
+    ax.set(xlabel='amplitude (cm)', ylabel='movement time (s)',
+           title='Movement time against amplitude', ylim=(0.0, None))
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+
+    ax = axes[1, 1]
+    thesis = [(k, b) for k, b in enumerate(bat.thesis) if labels[b].goal_set == name]
+    styles = (('intact', run.held, None, '-'), ('gravity ablated', run.ablated['gravity'],
+                                                 'gravity', '--'),
+              ('passive ablated', run.ablated['passive'], 'passive', ':'))
+    for i, (k, b) in enumerate(thesis):
+        for _, traj, _, ls in styles:
+            lane = b if traj is run.held else k
+            hand = traj.hand[:, lane]
+            ax.plot(hand[:, 0], hand[:, 1], color=f'C{i}', ls=ls, lw=1.6)
+        ax.plot(*run.held.hand[0, b], 'o', color=f'C{i}')
+        ax.plot(*run.held.goal[b], 'x', color=f'C{i}', ms=10, mew=2)
+    handles = [ax.plot([], [], color=f'C{i}', lw=3)[0] for i in range(len(thesis))]
+    first = ax.legend(handles, [labels[b].direction for _, b in thesis], fontsize=8,
+                      loc='upper left', bbox_to_anchor=(1.02, 1.0), title='reach',
+                      title_fontsize=8)
+    ax.add_artist(first)
+    handles = [ax.plot([], [], color='k', ls=ls)[0] for _, _, _, ls in styles]
+    ax.legend(handles, [what for what, _, _, _ in styles], fontsize=8, loc='lower left',
+              bbox_to_anchor=(1.02, 0.0), title='arm', title_fontsize=8)
+    ax.set(xlabel='x forward (m)', ylabel='z up (m)', aspect='equal',
+           title='Hand paths from the same held postures (o start, x goal)')
+    ax.grid(alpha=0.3)
+    fig.tight_layout(rect=(0, 0, 1, 0.96))
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the verb; exit status 0, 1 (plot not written) or 2 (bad arguments)."""
+    try:
+        resolve_solver(args.solver)
+        arm = with_delays(load_arm(args.body, args.network), args)
+        cfg = load_fidelity(args.config)
+        with np.errstate(all='ignore'):
+            card = scorecard(arm, goal_set=args.goal_set, solver=args.solver, config=cfg)
+    except ModelError as exc:
+        print(f'neuroarm fidelity: error: {exc}', file=sys.stderr)
+        return 2
+    if args.json:
+        print(json.dumps(card.to_dict(), indent=1, allow_nan=False))
+    else:
+        print(format_rows(card))
+    if args.plot:
+        try:
+            plot(card, args.plot)
+        except OSError as exc:
+            print(f'neuroarm fidelity: cannot write {args.plot}: {exc.strerror or exc}',
+                  file=sys.stderr)
+            return 1
+    return 0
