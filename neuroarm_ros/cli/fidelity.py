@@ -18,7 +18,7 @@ import numpy as np
 
 from neuroarm_ros.cli.args import add_delay_arguments, one_line_errors, with_delays
 from neuroarm_ros.model import load_arm, ModelError
-from neuroarm_ros.model.fidelity import GOAL_SETS, load_fidelity, misses, scorecard, Scorecard
+from neuroarm_ros.model.fidelity import GOAL_SETS, load_fidelity, misses, Scorecard, scorecard
 from neuroarm_ros.model.metrics import tangential_speed
 from neuroarm_ros.model.reference import resolve_solver, SOLVERS
 
@@ -31,7 +31,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Declare the verb's options."""
     one_line_errors(parser)
     parser.add_argument('--set', dest='goal_set', choices=GOAL_SETS + ('all',), default='all',
-                        help="goal sets of config/fidelity.yaml to run (default: all)")
+                        help='goal sets of config/fidelity.yaml to run (default: all)')
     parser.add_argument('--json', action='store_true', help='print the scorecard as JSON')
     parser.add_argument('--plot', metavar='PNG',
                         help='draw speed profiles, movement time and ablation paths')
@@ -146,8 +146,8 @@ def plot(card: Scorecard, path: str) -> None:
 
     ax = axes[1, 1]
     thesis = [(k, b) for k, b in enumerate(bat.thesis) if labels[b].goal_set == name]
-    styles = (('intact', run.held, None, '-'), ('gravity ablated', run.ablated['gravity'],
-                                                 'gravity', '--'),
+    styles = (('intact', run.held, None, '-'),
+              ('gravity ablated', run.ablated['gravity'], 'gravity', '--'),
               ('passive ablated', run.ablated['passive'], 'passive', ':'))
     for i, (k, b) in enumerate(thesis):
         for _, traj, _, ls in styles:

@@ -247,12 +247,12 @@ def load_fidelity(path: str | os.PathLike | None = None) -> FidelityConfig:
 # --- geometry -----------------------------------------------------------------------------
 def posture_at(arm: Arm, point, margin: float = POSTURE_MARGIN, samples: int = 721
                ) -> np.ndarray:
-    """Joint angles (3,) rad that put the hand on ``point`` (2,) m, ``margin`` inside the
-    soft ranges, the wrist as near its neutral angle as that allows.
+    """Joint angles (3,) rad that put the hand on ``point`` (2,) m, inside the soft ranges.
 
-    The wrist angle is searched on ``samples`` points of its soft range; for each, the
-    shoulder and elbow follow in closed form (the elbow flexed, q[1] > 0). Raises
-    :class:`ModelError` (one line) when no posture qualifies.
+    Every joint stays ``margin`` rad inside its soft range, the wrist as near its neutral
+    angle as that allows. The wrist angle is searched on ``samples`` points of its soft
+    range; for each, the shoulder and elbow follow in closed form (the elbow flexed,
+    q[1] > 0). Raises :class:`ModelError` (one line) when no posture qualifies.
     """
     point = np.asarray(point, dtype=float)
     l1, l2, l3 = arm.skeleton.lengths
@@ -671,6 +671,7 @@ def _other_rows(arm: Arm, cfg: FidelityConfig, bat: _Battery, run: BatteryRun,
     rows.append(_row('amplitude.up_down', '|MT up - MT down| at equal amplitude', goal_set,
                      'default', tg['mt_up_down'],
                      [abs(mu[u].movement_time - mu[d].movement_time) for _, u, d in pairs]))
+
     # The paper's thesis, judged on reaches (a path that misses the goal or swings with
     # more than one speed peak counts as failing: it shows no mechanism of a reach).
     def curvature(m: ReachMetrics) -> float:
