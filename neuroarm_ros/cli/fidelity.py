@@ -5,13 +5,15 @@
 Prints one line a row (claim, goal set, delay level, measured, target, PASS/FAIL) or the
 scorecard as JSON; ``--plot`` draws the speed profiles up vs down, the movement time
 against amplitude and the ablation paths. Exit status 0 whether rows fail or not (the
-scorecard is a measurement), 2 for bad arguments, 1 when the plot cannot be written.
+scorecard is a measurement), 2 for bad arguments (a --plot directory that does not exist
+among them), 1 when the plot cannot be written.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+from pathlib import Path
 import sys
 
 import numpy as np
@@ -175,6 +177,8 @@ def plot(card: Scorecard, path: str) -> None:
 def run(args: argparse.Namespace) -> int:
     """Run the verb; exit status 0, 1 (plot not written) or 2 (bad arguments)."""
     try:
+        if args.plot and not Path(args.plot).resolve().parent.is_dir():
+            raise ModelError(f'--plot {args.plot}: no such directory')
         resolve_solver(args.solver)
         arm = with_delays(load_arm(args.body, args.network), args)
         cfg = load_fidelity(args.config)

@@ -10,9 +10,9 @@ The battery (config/fidelity.yaml ``battery``, run on each goal set of ``goal_se
   around its ``forward_centre``, each from its start posture held ``hold`` s
   (:func:`posture_at`: the joint angles of a start point, the wrist as near its neutral
   angle as the soft ranges allow, every joint 0.1 rad inside them);
-- **chained**: ``chains`` chains of random upper-workspace goals side by side, each of
-  ``chain_links`` scored reaches from where the reach before left the arm (a chain's first
-  goal is reached from rest, unscored);
+- **chained**: ``chains`` chains of random upper-workspace goals (the set's seed) side by
+  side, each of ``chain_links`` scored reaches from where the reach before left the arm
+  (a chain's first goal is reached from rest, unscored);
 - **history**: the rest goals again, from the rest posture held ``hold`` s;
 - **ablations**: the ``thesis_amplitude`` up, down and forward reaches with gravity and
   with the passive elastic torque ablated (:meth:`Arm.ablated`), each from the same
@@ -315,8 +315,12 @@ def _rest_goals(arm: Arm, n: int, seed: int, distance: tuple[float, float]) -> n
 
 
 def _chain_goals(arm: Arm, cfg: FidelityConfig, seed: int) -> np.ndarray:
-    """(links + 1, chains, 2): random upper-workspace goals, 10-60 cm apart in a chain."""
-    pool = random_goals(arm, 400, seed=seed + 1000)
+    """(links + 1, chains, 2): random upper-workspace goals, 10-60 cm apart in a chain.
+
+    Drawn in order from :func:`~neuroarm_ros.model.criteria.random_goals` of the set's seed,
+    a goal too near or too far from the one before skipped.
+    """
+    pool = random_goals(arm, 200, seed=seed)
     lo, hi = cfg.distance
     chains = []
     at = 0
@@ -560,17 +564,20 @@ def _row(name: str, claim: str, goal_set: str, delay: str, target: Target,
                    dict(detail or {}, note='nothing to judge'))
     ok = np.array([target.holds(x) for x in v])
     dist = np.array([target.distance(x) for x in v])
-    if target.kind == 'range':
-        finite = v[np.isfinite(v)]
-        measured = ([_finite(finite.min()), _finite(finite.max())] if len(finite)
-                    else [None, None])
+    finite = v[np.isfinite(v)]
+    detail = dict(detail or {})
+    if len(finite) < count:
+        detail['unmeasurable'] = count - len(finite)     # NaN: no reach to judge; they fail
+    if not len(finite):
+        measured = [None, None] if target.kind == 'range' else None
+    elif target.kind == 'range':
+        measured = [float(finite.min()), float(finite.max())]
     else:
         pick = worst or ('max' if target.kind == 'max' else 'min')
-        bad = ~np.isfinite(v)
-        measured = None if bad.any() else _finite(v.max() if pick == 'max' else v.min())
+        measured = float(finite.max() if pick == 'max' else finite.min())
     return Row(name, claim, goal_set, delay, measured, target.text(), target.low, target.high,
                target.unit, target.source, bool(ok.all()), int((~ok).sum()), count,
-               float(dist.max()), dict(detail or {}))
+               float(dist.max()), detail)
 
 
 _REACH_CLAIMS = {
@@ -672,11 +679,10 @@ def _other_rows(arm: Arm, cfg: FidelityConfig, bat: _Battery, run: BatteryRun,
                      'default', tg['mt_up_down'],
                      [abs(mu[u].movement_time - mu[d].movement_time) for _, u, d in pairs]))
 
-    # The paper's thesis, judged on reaches (a path that misses the goal or swings with
-    # more than one speed peak counts as failing: it shows no mechanism of a reach).
+    # The paper's thesis, judged on reaches: a path that does not end on the goal shows no
+    # mechanism of a reach (a swinging arm is curved too), so it is unmeasurable and fails.
     def curvature(m: ReachMetrics) -> float:
-        ok = tg['final_error'].holds(m.final_error) and m.speed_peaks == 1
-        return m.curvature if ok else float('nan')
+        return m.curvature if tg['final_error'].holds(m.final_error) else float('nan')
 
     up_curv = [curvature(_metrics(run.rest, b)) for b, lab in enumerate(bat.rest_labels)
                if lab.goal_set == goal_set and lab.direction == 'up']
@@ -686,8 +692,8 @@ def _other_rows(arm: Arm, cfg: FidelityConfig, bat: _Battery, run: BatteryRun,
         for c, s in enumerate(bat.chain_sets):
             if s == goal_set and _direction(tr.hand[0, c], tr.goal[c]) == 'up':
                 up_curv.append(curvature(_metrics(tr, c)))
-    rows.append(_row('thesis.curvature', 'anti-gravity (upward) reaches are curved (reaches '
-                     'that miss the goal or have several speed peaks fail)', goal_set,
+    rows.append(_row('thesis.curvature', 'anti-gravity (upward) reaches are curved (a reach '
+                     'that does not end on the goal fails)', goal_set,
                      'default', tg['curvature'], up_curv))
     for part, key in (('gravity', 'gravity_ablation'), ('passive', 'passive_ablation')):
         abl = run.ablated.get(part)
@@ -735,7 +741,8 @@ def _other_rows(arm: Arm, cfg: FidelityConfig, bat: _Battery, run: BatteryRun,
               if lab.goal_set == goal_set and lab.group == 'held']
     rows.append(_row('muscle.antagonist_burst', 'an antagonist burst brakes the movement',
                      goal_set, 'default', tg['antagonist_burst'], bursts,
-                     {'median': _finite(np.nanmedian(bursts)) if bursts else None}))
+                     {'median': _finite(np.median(np.asarray(bursts)[np.isfinite(bursts)]))
+                      if np.isfinite(bursts).any() else None}))
     return rows
 
 

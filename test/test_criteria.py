@@ -1,0 +1,78 @@
+# Copyright 2026 The neuroarm_ros authors
+# SPDX-License-Identifier: Apache-2.0
+"""model/criteria.py on a small held-out goal set, and the ablated arms running."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from neuroarm_ros.model import load_arm
+from neuroarm_ros.model.criteria import (
+    check_reach, DURATION, random_goals, SETTLED, tally_misses)
+from neuroarm_ros.model.fidelity import load_fidelity
+from neuroarm_ros.model.reference import simulate, simulate_batch
+
+__all__: list[str] = []
+
+ARM = load_arm()
+HELD_OUT = load_fidelity().sets['held-out'].seed
+
+
+@pytest.fixture(scope='module')
+def held_out():
+    """4 random goals of the held-out seed, reached for the criteria's duration."""
+    goals = random_goals(ARM, 4, seed=HELD_OUT)
+    return goals, simulate_batch(ARM, goals, DURATION)
+
+
+def test_random_goals_are_seeded_and_in_the_upper_workspace():
+    goals = random_goals(ARM, 6, seed=HELD_OUT)
+    assert goals.shape == (6, 2)
+    assert all(ARM.in_upper_workspace(g) for g in goals)
+    np.testing.assert_array_equal(goals, random_goals(ARM, 6, seed=HELD_OUT))
+    assert not np.array_equal(goals, random_goals(ARM, 6, seed=HELD_OUT + 1))
+
+
+def test_small_held_out_set_meets_the_criteria(held_out):
+    goals, traj = held_out
+    anti_gravity = goals[:, 1] > traj.hand[0, :, 1]
+    assert tally_misses(ARM, traj, anti_gravity) == {'reaches failing': 0}
+    for b, goal in enumerate(goals):
+        assert check_reach(ARM, traj.t, traj.q[:, b], traj.a[:, b], traj.y[:, b],
+                           traj.hand[:, b], goal, bool(anti_gravity[b])) == {}
+
+
+def test_criteria_name_what_a_reach_misses(held_out):
+    goals, traj = held_out
+    args = (traj.t, traj.q[:, 0], traj.a[:, 0], traj.y[:, 0], traj.hand[:, 0])
+    off = goals[0] + (0.05, 0.0)                                 # 5 cm beside the goal
+    assert 'error' in check_reach(ARM, *args, off, False)
+    q = traj.q[:, 0].copy()
+    q[len(q) // 2, 1] = ARM.soft_range[1, 1] + 0.5               # elbow far out of range
+    assert 'joints' in check_reach(ARM, traj.t, q, *args[2:], goals[0], False)
+    hand = traj.hand[:, 0].copy()
+    hand[5] = np.nan
+    assert check_reach(ARM, traj.t, traj.q[:, 0], traj.a[:, 0], traj.y[:, 0], hand,
+                       goals[0], False) == {'finite': 'NaN in the state'}
+    late = traj.t >= SETTLED
+    assert late.any() and not late.all()
+
+
+@pytest.mark.parametrize('part', ['gravity', 'passive'])
+def test_ablated_arms_run_from_the_intact_rest_posture(part):
+    ablated = ARM.ablated(part)
+    q = ARM.rest_posture()
+    if part == 'gravity':
+        assert np.abs(ablated.skeleton.gravity_torque(q)).max() == 0.0
+        assert np.abs(ARM.skeleton.gravity_torque(q)).max() > 1.0
+    else:
+        assert np.abs(ablated.passive.alpha(q)).max() == 0.0
+        assert np.abs(ARM.passive.alpha(q)).max() > 1.0
+    goal = (0.45, 0.20)
+    intact = simulate(ARM, goal, 0.5, start=q)
+    traj = simulate(ablated, goal, 0.5, start=q)
+    assert np.all(np.isfinite(traj.hand))
+    np.testing.assert_allclose(traj.hand[0], intact.hand[0], atol=1e-12)
+    # The networks compensate the ablated part too, so the paths differ but little.
+    assert np.linalg.norm(traj.hand - intact.hand, axis=-1).max() > 1e-4

@@ -1,0 +1,256 @@
+# Copyright 2026 The neuroarm_ros authors
+# SPDX-License-Identifier: Apache-2.0
+"""The fidelity benchmark (model/fidelity.py): battery, rows, JSON shape and the shipped pins.
+
+The pins record what the shipped configuration measures (not the targets): most rows fail
+today, and the pins say by how much. When the coefficients or the delays change, the pins
+are re-measured (``neuroarm fidelity --json --set all``) and changed with them.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+
+import numpy as np
+import pytest
+import yaml
+
+from neuroarm_ros.model import ConfigError, load_arm, ModelError
+from neuroarm_ros.model.config import config_dir
+from neuroarm_ros.model.delays import LoopDelays
+from neuroarm_ros.model.fidelity import (
+    bow, DELAY_LEVELS, GOAL_SETS, load_fidelity, misses, posture_at, REACH_METRICS,
+    scorecard, shortfall, Target)
+from neuroarm_ros.model.metrics import reach_metrics
+from neuroarm_ros.model.reference import held_state, simulate
+
+__all__: list[str] = []
+
+ARM = load_arm()
+CFG = load_fidelity()
+#: A small battery for the delayed runs (numpy path): one reach a kind, 0.3 s each.
+SMALL = dataclasses.replace(CFG, duration=0.3, hold=0.1, vertical_amplitudes=(0.3,),
+                            forward_amplitudes=(0.3,), rest_reaches=1, chains=1,
+                            chain_links=1)
+
+#: What the shipped config measures at its default delays (0): (measured, failing, count).
+PINS = {
+    ('fitted', 'reach.rest.final_error'): (0.0028, 0, 6),
+    ('fitted', 'reach.rest.speed_peaks'): ([1.0, 2.0], 1, 6),
+    ('fitted', 'reach.rest.movement_time'): ([1.28, 1.765], 6, 6),
+    ('fitted', 'reach.rest.peak_ratio'): ([2.1801, 3.2646], 6, 6),
+    ('fitted', 'reach.held.final_error'): (0.0025, 0, 13),
+    ('fitted', 'reach.held.speed_peaks'): ([1.0, 1.0], 0, 13),
+    ('fitted', 'reach.held.movement_time'): ([1.275, 2.13], 13, 13),
+    ('fitted', 'reach.held.peak_ratio'): ([2.3187, 3.3023], 13, 13),
+    ('fitted', 'reach.chained.final_error'): (0.0015, 0, 12),
+    ('fitted', 'reach.chained.speed_peaks'): ([1.0, 2.0], 3, 12),
+    ('fitted', 'reach.chained.movement_time'): ([1.055, 1.95], 12, 12),
+    ('fitted', 'reach.chained.peak_ratio'): ([2.0521, 3.3517], 11, 12),
+    ('fitted', 'asymmetry.peak_time'): (-0.012, 5, 5),
+    ('fitted', 'asymmetry.upward_peak_time'): ([0.2364, 0.2943], 5, 5),
+    ('fitted', 'amplitude.growth'): (-0.31, 6, 10),
+    ('fitted', 'amplitude.mt_30cm'): ([1.29, 1.425], 2, 2),
+    ('fitted', 'amplitude.up_down'): (0.225, 5, 5),
+    ('fitted', 'thesis.curvature'): (0.0206, 2, 13),
+    ('fitted', 'thesis.gravity'): (0.0342, 0, 1),
+    ('fitted', 'thesis.passive'): (0.013, 1, 1),
+    ('fitted', 'history.rms_path'): (0.0894, 6, 6),
+    ('fitted', 'equilibrium.early_speed'): (0.1609, 19, 19),
+    ('fitted', 'muscle.antagonist_burst'): (0.0, 8, 13),
+    ('held-out', 'reach.rest.final_error'): (0.0027, 0, 6),
+    ('held-out', 'reach.rest.speed_peaks'): ([1.0, 1.0], 0, 6),
+    ('held-out', 'reach.rest.movement_time'): ([1.215, 1.45], 6, 6),
+    ('held-out', 'reach.rest.peak_ratio'): ([2.1592, 3.0801], 6, 6),
+    ('held-out', 'reach.held.final_error'): (0.0024, 0, 13),
+    ('held-out', 'reach.held.speed_peaks'): ([1.0, 2.0], 1, 13),
+    ('held-out', 'reach.held.movement_time'): ([1.3, 2.19], 13, 13),
+    ('held-out', 'reach.held.peak_ratio'): ([2.359, 3.2644], 13, 13),
+    ('held-out', 'reach.chained.final_error'): (0.0014, 0, 12),
+    ('held-out', 'reach.chained.speed_peaks'): ([1.0, 2.0], 1, 12),
+    ('held-out', 'reach.chained.movement_time'): ([0.94, 1.815], 11, 12),
+    ('held-out', 'reach.chained.peak_ratio'): ([1.8712, 3.1923], 10, 12),
+    ('held-out', 'asymmetry.peak_time'): (-0.0143, 5, 5),
+    ('held-out', 'asymmetry.upward_peak_time'): ([0.2281, 0.2778], 5, 5),
+    ('held-out', 'amplitude.growth'): (-0.055, 5, 10),
+    ('held-out', 'amplitude.mt_30cm'): ([1.31, 1.49], 2, 2),
+    ('held-out', 'amplitude.up_down'): (0.195, 5, 5),
+    ('held-out', 'thesis.curvature'): (0.0387, 0, 13),
+    ('held-out', 'thesis.gravity'): (0.0318, 0, 1),
+    ('held-out', 'thesis.passive'): (0.0092, 1, 1),
+    ('held-out', 'history.rms_path'): (0.0903, 6, 6),
+    ('held-out', 'equilibrium.early_speed'): (0.1414, 18, 19),
+    ('held-out', 'muscle.antagonist_burst'): (0.0, 8, 13),
+}
+#: Absolute tolerance of a pin, by the measurement's last name part.
+TOLERANCE = {
+    'final_error': 5e-4, 'speed_peaks': 0.0, 'movement_time': 0.011, 'peak_ratio': 0.03,
+    'peak_time': 0.01, 'upward_peak_time': 0.01, 'growth': 0.011, 'mt_30cm': 0.011,
+    'up_down': 0.011, 'curvature': 0.003, 'gravity': 0.003, 'passive': 0.003,
+    'rms_path': 0.002, 'early_speed': 0.005, 'antagonist_burst': 0.01,
+}
+ROW_FIELDS = {'name', 'claim', 'goal_set', 'delay', 'measured', 'target', 'low', 'high',
+              'unit', 'source', 'passed', 'failing', 'count', 'shortfall', 'detail'}
+
+
+@pytest.fixture(scope='module')
+def shipped():
+    """The scorecard of the shipped configuration on both goal sets."""
+    return scorecard(ARM, goal_set='all')
+
+
+def test_shipped_scorecard_is_pinned(shipped):
+    rows = {(r.goal_set, r.name): r for r in shipped.rows if r.delay == 'default'}
+    assert set(rows) == set(PINS)
+    for key, (measured, failing, count) in PINS.items():
+        row = rows[key]
+        tol = TOLERANCE[key[1].rsplit('.', 1)[1]]
+        assert row.measured == pytest.approx(measured, abs=tol), key
+        assert (row.failing, row.count) == (failing, count), key
+        assert row.passed == (failing == 0), key
+    assert misses(shipped) == 67          # of 94 rows: 23 + 12 x 2 delay levels a set
+
+
+def test_every_claim_has_a_row_on_each_set_and_delay_level(shipped):
+    names = {r.name for r in shipped.rows}
+    for start in ('rest', 'held', 'chained'):
+        for metric in REACH_METRICS:
+            name = f'reach.{start}.{metric}'
+            for goal_set in GOAL_SETS:
+                levels = [r.delay for r in shipped.rows
+                          if r.name == name and r.goal_set == goal_set]
+                assert levels == list(DELAY_LEVELS), name
+    assert {'asymmetry.peak_time', 'asymmetry.upward_peak_time', 'amplitude.growth',
+            'amplitude.mt_30cm', 'amplitude.up_down', 'thesis.curvature', 'thesis.gravity',
+            'thesis.passive', 'history.rms_path', 'equilibrium.early_speed',
+            'muscle.antagonist_burst'} <= names
+    # With the shipped delays (0) the three levels are one run: equal rows.
+    by = {}
+    for r in shipped.rows:
+        by.setdefault((r.goal_set, r.name), []).append(r.measured)
+    assert all(len({json.dumps(m) for m in ms}) == 1 for ms in by.values())
+
+
+def test_scorecard_json_shape(shipped):
+    data = json.loads(json.dumps(shipped.to_dict(), allow_nan=False))
+    assert set(data) == {'goal_sets', 'delays', 'solver', 'config', 'misses',
+                         'misses_by_set', 'rows'}
+    assert data['goal_sets'] == list(GOAL_SETS)
+    assert set(data['delays']) == set(DELAY_LEVELS)
+    assert set(data['delays']['scaled']) == {'afferent', 'internal', 'efferent', 'loop'}
+    assert data['misses'] == sum(not r['passed'] for r in data['rows'])
+    assert sum(data['misses_by_set'].values()) == data['misses']
+    for row in data['rows']:
+        assert set(row) == ROW_FIELDS
+        assert row['goal_set'] in GOAL_SETS and row['delay'] in DELAY_LEVELS
+        assert row['source'] and row['unit'] and row['claim']
+        assert 0.0 <= row['shortfall'] < 1.0
+        assert row['passed'] == (row['shortfall'] == 0.0)
+    thesis = next(r for r in data['rows'] if r['name'] == 'thesis.gravity')
+    assert set(thesis['detail']) == {'up', 'down', 'forward'}
+    assert thesis['detail']['up']['bow_intact'] in ('forward', 'backward', 'up', 'down')
+    assert 0.0 < shortfall(shipped) < misses(shipped)
+
+
+def test_rows_measure_what_they_claim(shipped):
+    # The 30 cm upward reach of the fitted set, again by hand: posture, hold, reach.
+    cfg, bat = CFG, shipped.battery
+    gs = cfg.sets['fitted']
+    start = np.array([gs.vertical_centre[0], gs.vertical_centre[1] - 0.15])
+    goal = start + (0.0, 0.30)
+    x = held_state(ARM, posture_at(ARM, start), duration=cfg.hold)
+    traj = simulate(ARM, goal, cfg.duration, start=x, elapsed=cfg.hold)
+    m = reach_metrics(traj.t, traj.hand, goal)
+    row = next(r for r in shipped.rows if r.name == 'asymmetry.peak_time'
+               and r.goal_set == 'fitted')
+    i = row.detail['amplitudes_m'].index(0.3)
+    assert row.detail['up'][i] == pytest.approx(m.peak_time_rel, abs=1e-9)
+    mt = next(r for r in shipped.rows if r.name == 'amplitude.mt_30cm'
+              and r.goal_set == 'fitted')
+    assert mt.measured[0] <= m.movement_time + 1e-9 <= mt.measured[1] + 2e-9
+    assert len(bat.held_labels) == 2 * 19                     # 13 held + 6 history a set
+
+
+def test_delay_levels_run_zero_default_and_scaled():
+    delays = LoopDelays(1, 1, 1)
+    card = scorecard(ARM, delays=delays, goal_set='held-out', config=SMALL)
+    assert card.delays['zero']['loop'] == 0.0
+    assert card.delays['default']['loop'] == pytest.approx(3 * ARM.dt)
+    assert card.delays['scaled']['loop'] == pytest.approx(
+        delays.scaled(CFG.delay_factor).total * ARM.dt)
+    assert card.runs['scaled'].delays == delays.scaled(CFG.delay_factor)
+    plain = scorecard(ARM, goal_set='held-out', config=SMALL)
+    zero = {r.name: r.measured for r in card.rows if r.delay == 'zero'}
+    assert zero == {r.name: r.measured for r in plain.rows if r.delay == 'zero'}
+    moved = card.runs['default'].held.hand - card.runs['zero'].held.hand
+    assert np.abs(moved).max() > 1e-4                          # the delays act
+
+
+def test_posture_at_puts_the_hand_on_the_point_inside_the_ranges():
+    for point in ((0.50, -0.30), (0.50, 0.30), (0.43, 0.05), (0.72, 0.05)):
+        q = posture_at(ARM, point)
+        np.testing.assert_allclose(ARM.skeleton.hand(q), point, atol=1e-12)
+        assert np.all(q >= ARM.soft_range[:, 0] + 0.1 - 1e-12)
+        assert np.all(q <= ARM.soft_range[:, 1] - 0.1 + 1e-12)
+    with pytest.raises(ModelError, match='no posture puts the hand on'):
+        posture_at(ARM, (0.30, 0.0))
+
+
+def test_bow_names_the_side_of_the_chord():
+    s = np.linspace(0.0, 1.0, 51)
+    path = np.stack((0.5 + 0.04 * np.sin(np.pi * s), -0.15 + 0.3 * s), axis=-1)
+    assert bow(path, path[0], path[-1]) == ('forward', pytest.approx(0.04))
+    path[:, 0] = 0.5 - (path[:, 0] - 0.5)
+    assert bow(path, path[0], path[-1])[0] == 'backward'
+
+
+def test_targets_compare_as_their_kind():
+    at_most = Target('max', None, 0.01, 'm', 'test')
+    assert at_most.holds(0.01) and not at_most.holds(0.011) and not at_most.holds(np.nan)
+    assert at_most.distance(0.005) == 0.0 and 0.0 < at_most.distance(0.02) < 1.0
+    band = Target('range', 0.5, 0.9, 's', 'test')
+    assert band.holds(0.7) and not band.holds(0.45) and band.text() == '0.5..0.9'
+    assert band.distance(1.3) > band.distance(1.0) > 0.0
+
+
+def _seed(d: dict) -> None:
+    d['goal_sets']['fitted']['seed']['value'] = 1.5
+
+
+def _amplitudes(d: dict) -> None:
+    d['battery']['vertical_amplitudes']['value'] = [0.3, 0.1]
+
+
+def _range(d: dict) -> None:
+    d['targets']['movement_time']['value'] = 'fast'
+
+
+def _source(d: dict) -> None:
+    d['targets']['history']['source'] = ''
+
+
+def _missing(d: dict) -> None:
+    del d['targets']['early_speed']
+
+
+@pytest.mark.parametrize('edit, message', [
+    (_seed, 'seed must be a whole number'),
+    (_amplitudes, 'increasing amplitudes'),
+    (_range, 'must be a list of 2 numbers'),
+    (_source, "needs a non-empty 'source'"),
+    (_missing, 'missing key targets.early_speed'),
+])
+def test_bad_fidelity_config_is_one_line(tmp_path, edit, message):
+    data = yaml.safe_load((config_dir() / 'fidelity.yaml').read_text())
+    edit(data)
+    path = tmp_path / 'fidelity.yaml'
+    path.write_text(yaml.safe_dump(data))
+    with pytest.raises(ConfigError, match=message) as info:
+        load_fidelity(path)
+    assert '\n' not in str(info.value)
+
+
+def test_unknown_goal_set_is_refused():
+    with pytest.raises(ModelError, match="unknown goal set 'sideways'"):
+        scorecard(ARM, goal_set='sideways')
