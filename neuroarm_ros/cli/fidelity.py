@@ -59,12 +59,11 @@ def _measured(value) -> str:
 def format_rows(card: Scorecard) -> str:
     """The scorecard as a text table, one line a row, then the misses a goal set."""
     lines = [f'{"row":28s} {"set":8s} {"delay":7s} {"measured":>15s} {"target":>12s} '
-             f'{"unit":12s} result']
+             f'{"result":11s} unit']
     for r in card.rows:
         result = 'PASS' if r.passed else f'FAIL {r.failing}/{r.count}'
-        unit = r.unit if len(r.unit) <= 12 else r.unit[:11] + '~'
         lines.append(f'{r.name:28s} {r.goal_set:8s} {r.delay:7s} {_measured(r.measured):>15s} '
-                     f'{r.target:>12s} {unit:12s} {result}')
+                     f'{r.target:>12s} {result:11s} {r.unit}')
     for level, d in card.delays.items():
         lines.append(f'delays {level}: afferent {d["afferent"] * 1e3:g} ms, internal '
                      f'{d["internal"] * 1e3:g} ms, efferent {d["efferent"] * 1e3:g} ms '
