@@ -37,7 +37,7 @@ def test_shipped_config_loads_with_si_values():
 
 
 def test_every_number_has_unit_and_source():
-    for name in ('body.yaml', 'network.yaml', 'scenarios.yaml'):
+    for name in ('body.yaml', 'network.yaml', 'scenarios.yaml', 'fidelity.yaml'):
         data = yaml.safe_load((CONFIG / name).read_text())
         found = []
 

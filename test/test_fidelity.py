@@ -185,6 +185,14 @@ def test_delay_levels_run_zero_default_and_scaled():
     assert zero == {r.name: r.measured for r in plain.rows if r.delay == 'zero'}
     moved = card.runs['default'].held.hand - card.runs['zero'].held.hand
     assert np.abs(moved).max() > 1e-4                          # the delays act
+    # A fit runs the default level only: the same rows, one battery.
+    only = scorecard(ARM, delays=delays, goal_set='held-out', config=SMALL,
+                     levels=('default',))
+    assert set(only.delays) == {'default'} and {r.delay for r in only.rows} == {'default'}
+    assert [r.measured for r in only.rows] == [r.measured for r in card.rows
+                                               if r.delay == 'default']
+    with pytest.raises(ModelError, match='delay levels must include default'):
+        scorecard(ARM, config=SMALL, levels=('zero',))
 
 
 def test_posture_at_puts_the_hand_on_the_point_inside_the_ranges():

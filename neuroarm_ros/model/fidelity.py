@@ -747,7 +747,8 @@ def _other_rows(arm: Arm, cfg: FidelityConfig, bat: _Battery, run: BatteryRun,
 
 
 def scorecard(arm: Arm, delays: LoopDelays | None = None, goal_set: str = 'fitted',
-              solver: str = 'auto', config: FidelityConfig | None = None) -> Scorecard:
+              solver: str = 'auto', config: FidelityConfig | None = None,
+              levels: tuple[str, ...] = DELAY_LEVELS) -> Scorecard:
     """Run the battery on ``arm`` and judge every claim.
 
     Args:
@@ -757,6 +758,8 @@ def scorecard(arm: Arm, delays: LoopDelays | None = None, goal_set: str = 'fitte
         goal_set: 'fitted', 'held-out' or 'all'.
         solver: one of model.reference.SOLVERS.
         config: the fidelity configuration (None: config/fidelity.yaml).
+        levels: the delay levels of the reach rows (:data:`DELAY_LEVELS`); a fit that
+            needs only the default delays passes ('default',) and runs one battery.
     """
     cfg = load_fidelity() if config is None else config
     if goal_set == 'all':
@@ -766,18 +769,23 @@ def scorecard(arm: Arm, delays: LoopDelays | None = None, goal_set: str = 'fitte
     else:
         raise ModelError(f'unknown goal set {goal_set!r}; accepted: '
                          f'{", ".join(GOAL_SETS)}, all')
+    unknown = [lv for lv in levels if lv not in DELAY_LEVELS]
+    if unknown or 'default' not in levels:
+        raise ModelError(f'delay levels must include default and be among '
+                         f'{", ".join(DELAY_LEVELS)}, got {", ".join(levels)}')
     default = arm.delays if delays is None else delays
-    levels = {'zero': LoopDelays(), 'default': default,
-              'scaled': default.scaled(cfg.delay_factor)}
+    every = {'zero': LoopDelays(), 'default': default,
+             'scaled': default.scaled(cfg.delay_factor)}
+    levels = {lv: every[lv] for lv in DELAY_LEVELS if lv in levels}
     bat = _battery(arm, cfg, sets)
     runs: dict[LoopDelays, BatteryRun] = {}
-    for level in ('default', 'zero', 'scaled'):
+    for level in sorted(levels, key=lambda lv: lv != 'default'):
         d = levels[level]
         if d not in runs:
             runs[d] = run_battery(arm, bat, cfg, d, solver, ablations=level == 'default')
     rows = []
     for name in sets:
-        for level in DELAY_LEVELS:
+        for level in levels:
             rows += _reach_rows(arm, cfg, bat, runs[levels[level]], level, name)
         rows += _other_rows(arm, cfg, bat, runs[default], name)
     delay_table = {}
