@@ -19,7 +19,7 @@ goal_sets:
 
 battery:
   duration: {value: 3.0, unit: s, source: "chosen: each reach simulated for 3 s, the time by which the hand must be on the goal (the behaviour tests)"}
-  hold: {value: 1.0, unit: s, source: "the claim: reaches from postures held >= 1 s (the networks settled with the plant clamped, model.reference.held_state)"}
+  hold: {value: 2.0, unit: s, source: "the claim: reaches from postures held >= 1 s; model.reference.held_state: clamped while the networks settle, then its last RELEASE = 1 s with the arm free"}
   vertical_amplitudes: {value: [0.10, 0.20, 0.30, 0.45, 0.60], unit: m, source: "the claim: 10-60 cm; 30 cm for the movement-time row (REFERENCE.md: 30-45 cm reaches)"}
   forward_amplitudes: {value: [0.10, 0.20, 0.30], unit: m, source: "chosen: as far forward as the soft joint ranges allow around forward_centre"}
   thesis_amplitude: {value: 0.30, unit: m, source: "chosen: the 30 cm up, down and forward reaches are run again with gravity and with the passive elastic torque ablated"}
@@ -47,4 +47,4 @@ targets:
   passive_ablation: {value: 0.03, unit: curvature index, source: "paper Sec. 3: as gravity_ablation, for the passive joint properties (alpha of Eq. 2)"}
   history: {value: 0.005, unit: m, source: "chosen: a reach does not depend on how long the arm waited before it; 5 mm RMS hand path difference"}
   early_speed: {value: 0.02, unit: fraction of peak speed, source: "chosen: a held posture is an equilibrium of the free arm: the hand still (< 2 % of the peak) before the response to the new goal"}
-  antagonist_burst: {value: 0.2, unit: fraction of the agonist peak activation, source: "Hallett, Shahani & Young 1975 (J Neurol Neurosurg Psychiatry 38:1154): agonist-antagonist-agonist bursts brake fast reaches; 20 % of the agonist's peak chosen"}
+  antagonist_burst: {value: 0.2, unit: fraction of the largest activation in the movement, source: "Hallett, Shahani & Young 1975 (J Neurol Neurosurg Psychiatry 38:1154): agonist-antagonist-agonist bursts brake fast reaches; a rise of 20 % of the largest activation chosen"}

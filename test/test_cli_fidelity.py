@@ -28,7 +28,7 @@ def small_config(tmp_path):
     """config/fidelity.yaml with a small battery: one reach a kind, 0.4 s."""
     data = yaml.safe_load((config_dir() / 'fidelity.yaml').read_text())
     battery = data['battery']
-    for key, value in (('duration', 0.4), ('hold', 0.1), ('vertical_amplitudes', [0.3]),
+    for key, value in (('duration', 0.4), ('hold', 0.2), ('vertical_amplitudes', [0.3]),
                        ('forward_amplitudes', [0.3]), ('rest_reaches', 1), ('chains', 1),
                        ('chain_links', 1)):
         battery[key]['value'] = value
@@ -66,8 +66,9 @@ def test_reference_with_delays_and_ablation(capsys):
     arm = ARM.ablated('gravity')
     traj = simulate(arm, (0.45, 0.2), 0.3, start=ARM.rest_posture(),
                     delays=LoopDelays(efferent=2))
-    np.testing.assert_allclose(got['start'], ARM.skeleton.hand(ARM.rest_posture()),
-                               atol=1e-12)
+    np.testing.assert_allclose(got['start'], traj.hand[0], atol=1e-12)
+    # The hold ends with the arm free: the hand within millimetres of the rest posture's.
+    assert np.linalg.norm(traj.hand[0] - ARM.skeleton.hand(ARM.rest_posture())) < 0.005
     assert got['final_error'] == pytest.approx(
         float(np.linalg.norm(traj.hand[-1] - (0.45, 0.2))), abs=1e-9)
     # Text output says which delays and ablation ran, and where the reach started.
@@ -83,8 +84,8 @@ def test_reference_start_is_kept_with_ablation(capsys):
                  '--duration', '0.1', '--json', '--ablate', 'passive']) == 0
     got = json.loads(capsys.readouterr().out)
     assert got['start_note'] == ''
-    np.testing.assert_allclose(got['start'], ARM.skeleton.hand(np.array([1.0, 1.2, 0.1])),
-                               atol=1e-9)
+    q = np.array([1.0, 1.2, 0.1])
+    assert np.linalg.norm(np.array(got['start']) - ARM.skeleton.hand(q)) < 0.005
 
 
 def test_fidelity_json_and_plot(small_config, tmp_path, capsys):

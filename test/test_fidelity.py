@@ -30,7 +30,7 @@ __all__: list[str] = []
 ARM = load_arm()
 CFG = load_fidelity()
 #: A small battery for the delayed runs (numpy path): one reach a kind, 0.3 s each.
-SMALL = dataclasses.replace(CFG, duration=0.3, hold=0.1, vertical_amplitudes=(0.3,),
+SMALL = dataclasses.replace(CFG, duration=0.3, hold=0.2, vertical_amplitudes=(0.3,),
                             forward_amplitudes=(0.3,), rest_reaches=1, chains=1,
                             chain_links=1)
 
@@ -40,48 +40,48 @@ PINS = {
     ('fitted', 'reach.rest.speed_peaks'): ([1.0, 2.0], 1, 6),
     ('fitted', 'reach.rest.movement_time'): ([1.28, 1.765], 6, 6),
     ('fitted', 'reach.rest.peak_ratio'): ([2.1801, 3.2646], 6, 6),
-    ('fitted', 'reach.held.final_error'): (0.0025, 0, 13),
+    ('fitted', 'reach.held.final_error'): (0.0015, 0, 13),
     ('fitted', 'reach.held.speed_peaks'): ([1.0, 1.0], 0, 13),
-    ('fitted', 'reach.held.movement_time'): ([1.275, 2.13], 13, 13),
-    ('fitted', 'reach.held.peak_ratio'): ([2.3187, 3.3023], 13, 13),
+    ('fitted', 'reach.held.movement_time'): ([1.175, 2.15], 13, 13),
+    ('fitted', 'reach.held.peak_ratio'): ([2.2299, 3.0196], 13, 13),
     ('fitted', 'reach.chained.final_error'): (0.0015, 0, 12),
     ('fitted', 'reach.chained.speed_peaks'): ([1.0, 2.0], 3, 12),
     ('fitted', 'reach.chained.movement_time'): ([1.055, 1.95], 12, 12),
     ('fitted', 'reach.chained.peak_ratio'): ([2.0521, 3.3517], 11, 12),
-    ('fitted', 'asymmetry.peak_time'): (-0.012, 5, 5),
-    ('fitted', 'asymmetry.upward_peak_time'): ([0.2364, 0.2943], 5, 5),
-    ('fitted', 'amplitude.growth'): (-0.31, 6, 10),
-    ('fitted', 'amplitude.mt_30cm'): ([1.29, 1.425], 2, 2),
-    ('fitted', 'amplitude.up_down'): (0.225, 5, 5),
-    ('fitted', 'thesis.curvature'): (0.0206, 2, 13),
-    ('fitted', 'thesis.gravity'): (0.0342, 0, 1),
-    ('fitted', 'thesis.passive'): (0.013, 1, 1),
-    ('fitted', 'history.rms_path'): (0.0894, 6, 6),
-    ('fitted', 'equilibrium.early_speed'): (0.1609, 19, 19),
-    ('fitted', 'muscle.antagonist_burst'): (0.0, 8, 13),
+    ('fitted', 'asymmetry.peak_time'): (-0.0121, 5, 5),
+    ('fitted', 'asymmetry.upward_peak_time'): ([0.2583, 0.2845], 5, 5),
+    ('fitted', 'amplitude.growth'): (-0.025, 3, 10),
+    ('fitted', 'amplitude.mt_30cm'): ([1.21, 1.34], 2, 2),
+    ('fitted', 'amplitude.up_down'): (0.195, 5, 5),
+    ('fitted', 'thesis.curvature'): (0.0258, 3, 13),
+    ('fitted', 'thesis.gravity'): (0.0093, 1, 1),
+    ('fitted', 'thesis.passive'): (0.0067, 1, 1),
+    ('fitted', 'history.rms_path'): (0.1063, 6, 6),
+    ('fitted', 'equilibrium.early_speed'): (0.0028, 0, 19),
+    ('fitted', 'muscle.antagonist_burst'): (0.0, 9, 13),
     ('held-out', 'reach.rest.final_error'): (0.0027, 0, 6),
     ('held-out', 'reach.rest.speed_peaks'): ([1.0, 1.0], 0, 6),
     ('held-out', 'reach.rest.movement_time'): ([1.215, 1.45], 6, 6),
     ('held-out', 'reach.rest.peak_ratio'): ([2.1592, 3.0801], 6, 6),
-    ('held-out', 'reach.held.final_error'): (0.0024, 0, 13),
-    ('held-out', 'reach.held.speed_peaks'): ([1.0, 2.0], 1, 13),
-    ('held-out', 'reach.held.movement_time'): ([1.3, 2.19], 13, 13),
-    ('held-out', 'reach.held.peak_ratio'): ([2.359, 3.2644], 13, 13),
+    ('held-out', 'reach.held.final_error'): (0.0015, 0, 13),
+    ('held-out', 'reach.held.speed_peaks'): ([1.0, 1.0], 0, 13),
+    ('held-out', 'reach.held.movement_time'): ([1.23, 2.14], 13, 13),
+    ('held-out', 'reach.held.peak_ratio'): ([2.2771, 3.1358], 13, 13),
     ('held-out', 'reach.chained.final_error'): (0.0014, 0, 12),
     ('held-out', 'reach.chained.speed_peaks'): ([1.0, 2.0], 1, 12),
     ('held-out', 'reach.chained.movement_time'): ([0.94, 1.815], 11, 12),
     ('held-out', 'reach.chained.peak_ratio'): ([1.8712, 3.1923], 10, 12),
-    ('held-out', 'asymmetry.peak_time'): (-0.0143, 5, 5),
-    ('held-out', 'asymmetry.upward_peak_time'): ([0.2281, 0.2778], 5, 5),
-    ('held-out', 'amplitude.growth'): (-0.055, 5, 10),
-    ('held-out', 'amplitude.mt_30cm'): ([1.31, 1.49], 2, 2),
-    ('held-out', 'amplitude.up_down'): (0.195, 5, 5),
-    ('held-out', 'thesis.curvature'): (0.0387, 0, 13),
-    ('held-out', 'thesis.gravity'): (0.0318, 0, 1),
-    ('held-out', 'thesis.passive'): (0.0092, 1, 1),
-    ('held-out', 'history.rms_path'): (0.0903, 6, 6),
-    ('held-out', 'equilibrium.early_speed'): (0.1414, 18, 19),
-    ('held-out', 'muscle.antagonist_burst'): (0.0, 8, 13),
+    ('held-out', 'asymmetry.peak_time'): (-0.0075, 5, 5),
+    ('held-out', 'asymmetry.upward_peak_time'): ([0.251, 0.2713], 5, 5),
+    ('held-out', 'amplitude.growth'): (-0.005, 4, 10),
+    ('held-out', 'amplitude.mt_30cm'): ([1.24, 1.375], 2, 2),
+    ('held-out', 'amplitude.up_down'): (0.225, 5, 5),
+    ('held-out', 'thesis.curvature'): (0.0288, 1, 13),
+    ('held-out', 'thesis.gravity'): (0.0084, 1, 1),
+    ('held-out', 'thesis.passive'): (0.0105, 1, 1),
+    ('held-out', 'history.rms_path'): (0.1069, 6, 6),
+    ('held-out', 'equilibrium.early_speed'): (0.0034, 0, 19),
+    ('held-out', 'muscle.antagonist_burst'): (0.0, 9, 13),
 }
 #: Absolute tolerance of a pin, by the measurement's last name part.
 TOLERANCE = {
@@ -109,7 +109,7 @@ def test_shipped_scorecard_is_pinned(shipped):
         assert row.measured == pytest.approx(measured, abs=tol), key
         assert (row.failing, row.count) == (failing, count), key
         assert row.passed == (failing == 0), key
-    assert misses(shipped) == 67          # of 94 rows: 23 + 12 x 2 delay levels a set
+    assert misses(shipped) == 65          # of 94 rows: 23 + 12 x 2 delay levels a set
 
 
 def test_every_claim_has_a_row_on_each_set_and_delay_level(shipped):

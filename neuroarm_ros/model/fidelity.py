@@ -35,12 +35,13 @@ Every reach runs ``duration`` s. The scorecard has one :class:`Row` a claim and 
   of each bow, intact and ablated, in ``detail``);
 - ``history.rms_path`` (the largest RMS distance between the hand of a reach from rest and
   of the same reach from the rest posture held);
-- ``equilibrium.early_speed`` (the largest hand speed of a held reach in the first
-  ``early_window`` s, over its peak speed);
+- ``equilibrium.early_speed`` (each held start posture with the goal left at its hand:
+  the largest hand speed in the first ``early_window`` s, over the peak speed of the reach
+  from that posture);
 - ``muscle.antagonist_burst`` (the least, over the held reaches, of the antagonists' rise of
-  activation while the hand decelerates, over the agonists' peak while it accelerates; the
-  agonists of a reach are the muscles whose torque turns its most-moving joint the way it
-  moves).
+  activation from peak speed on while the hand decelerates, over the largest activation of
+  any muscle during the movement; the antagonists of a reach are the muscles whose torque
+  turns its most-moving joint against the way it moves).
 
 Rows other than the reach rows are measured at the default delays. A row's ``measured`` is
 its worst case (a number, or [least, largest] for a range target); ``failing`` counts the
@@ -419,14 +420,20 @@ class BatteryRun:
     rest: Trajectory
     held: Trajectory
     chained: list[Trajectory]          # the scored links, each (n, C, ...)
+    still: Trajectory | None = None    # the held lanes with the goal left at the hand
     ablated: dict[str, Trajectory] = field(default_factory=dict)   # the thesis lanes
 
 
 def _held(arm: Arm, starts: np.ndarray, goals: np.ndarray, cfg: FidelityConfig,
-          solver: str, delays: LoopDelays) -> Trajectory:
+          solver: str, delays: LoopDelays, still: bool = False):
+    """Reaches from ``starts`` held ``cfg.hold`` s; ``still``: also (reaches, goal at hand)."""
     x = held_state(arm, starts, duration=cfg.hold, solver=solver, delays=delays)
-    return simulate_batch(arm, goals, cfg.duration, start=x, solver=solver,
+    traj = simulate_batch(arm, goals, cfg.duration, start=x, solver=solver,
                           elapsed=cfg.hold, delays=delays)
+    if not still:
+        return traj
+    return traj, simulate_batch(arm, arm.skeleton.hand(starts), cfg.early_window, start=x,
+                                solver=solver, elapsed=cfg.hold, delays=delays)
 
 
 def run_battery(arm: Arm, battery: _Battery, cfg: FidelityConfig, delays: LoopDelays,
@@ -435,7 +442,8 @@ def run_battery(arm: Arm, battery: _Battery, cfg: FidelityConfig, delays: LoopDe
     with np.errstate(all='ignore'):
         rest = simulate_batch(arm, battery.rest_goals, cfg.duration, solver=solver,
                               delays=delays)
-        held = _held(arm, battery.held_starts, battery.held_goals, cfg, solver, delays)
+        held, still = _held(arm, battery.held_starts, battery.held_goals, cfg, solver, delays,
+                            still=True)
         traj = simulate_batch(arm, battery.chain_goals[0], cfg.duration, solver=solver,
                               delays=delays)
         chained = []
@@ -443,7 +451,7 @@ def run_battery(arm: Arm, battery: _Battery, cfg: FidelityConfig, delays: LoopDe
             traj = simulate_batch(arm, goals, cfg.duration, start=traj, solver=solver,
                                   delays=delays)
             chained.append(traj)
-        run = BatteryRun(delays, rest, held, chained)
+        run = BatteryRun(delays, rest, held, chained, still)
         if ablations:
             i = battery.thesis
             for part in ('gravity', 'passive'):
@@ -621,7 +629,12 @@ def _vertical_pairs(bat: _Battery, goal_set: str) -> list[tuple[float, int, int]
 
 
 def _burst(arm: Arm, traj: Trajectory, b: int) -> float:
-    """Antagonists' rise while decelerating over the agonists' peak while accelerating."""
+    """The antagonists' rise of activation while decelerating, over the largest activation.
+
+    The largest activation is that of any muscle during the movement. The antagonists are the muscles whose torque turns the most-moving joint against its
+    motion; their rise is taken from their activation at peak speed. NaN for a lane that
+    did not move or diverged.
+    """
     t, hand = _lane(traj, b)
     q, a = traj.q[:, b], traj.a[:, b]
     if not (np.all(np.isfinite(hand)) and np.all(np.isfinite(a))):
@@ -631,17 +644,15 @@ def _burst(arm: Arm, traj: Trajectory, b: int) -> float:
         return float('nan')
     joint = int(np.argmax(np.abs(q[-1] - q[0])))
     sense = np.sign(q[-1, joint] - q[0, joint]) or 1.0
-    turn = -arm.muscles.G[:, joint] * sense         # torque -G^T F: > 0 turns the joint so
-    agonist, antagonist = turn > 0, turn < 0
-    speed = tangential_speed(t, hand)
-    accel = (t >= m.onset) & (t <= m.peak_time)
+    antagonist = arm.muscles.G[:, joint] * sense > 0     # torque -G^T F turns it back
+    moving = (t >= m.onset) & (t <= m.offset)
     decel = (t >= m.peak_time) & (t <= m.offset)
-    i0 = int(np.argmax(t >= m.onset))
-    peak_ag = float(a[accel][:, agonist].max()) if accel.any() else 0.0
-    if peak_ag <= 0.0 or not decel.any() or not antagonist.any() or speed.max() <= 0:
+    largest = float(a[moving].max()) if moving.any() else 0.0
+    if largest <= 0.0 or not decel.any() or not antagonist.any():
         return float('nan')
-    rise = float((a[decel][:, antagonist] - a[i0, antagonist]).max())
-    return max(rise, 0.0) / peak_ag
+    at_peak = a[int(np.argmax(t >= m.peak_time)), antagonist]
+    rise = float((a[decel][:, antagonist] - at_peak).max())
+    return max(rise, 0.0) / largest
 
 
 def _other_rows(arm: Arm, cfg: FidelityConfig, bat: _Battery, run: BatteryRun,
@@ -729,13 +740,14 @@ def _other_rows(arm: Arm, cfg: FidelityConfig, bat: _Battery, run: BatteryRun,
     early = []
     for b, lab in enumerate(bat.held_labels):
         if lab.goal_set == goal_set:
-            t, hand = _lane(held, b)
-            speed = tangential_speed(t, hand)
-            early.append(float(speed[t <= cfg.early_window + 1e-9].max() / speed.max())
-                         if np.all(np.isfinite(speed)) and speed.max() > 0 else float('nan'))
-    rows.append(_row('equilibrium.early_speed', 'a held posture is an equilibrium: hand speed '
-                     f'in the first {cfg.early_window * 1e3:g} ms over the peak', goal_set,
-                     'default', tg['early_speed'], early))
+            peak = tangential_speed(*_lane(held, b)).max()
+            drift = tangential_speed(*_lane(run.still, b)).max()
+            early.append(float(drift / peak) if np.isfinite(drift) and peak > 0
+                         else float('nan'))
+    rows.append(_row('equilibrium.early_speed', 'a held posture is an equilibrium: goal left '
+                     f'at the hand, hand speed in the first {cfg.early_window * 1e3:g} ms '
+                     'over the peak of the reach from it', goal_set, 'default',
+                     tg['early_speed'], early))
     # Muscle pattern.
     bursts = [_burst(arm, held, b) for b, lab in enumerate(bat.held_labels)
               if lab.goal_set == goal_set and lab.group == 'held']
