@@ -631,9 +631,9 @@ def _vertical_pairs(bat: _Battery, goal_set: str) -> list[tuple[float, int, int]
 def _burst(arm: Arm, traj: Trajectory, b: int) -> float:
     """The antagonists' rise of activation while decelerating, over the largest activation.
 
-    The largest activation is that of any muscle during the movement. The antagonists are the muscles whose torque turns the most-moving joint against its
-    motion; their rise is taken from their activation at peak speed. NaN for a lane that
-    did not move or diverged.
+    The largest activation is that of any muscle during the movement. The antagonists are
+    the muscles whose torque turns the most-moving joint against its motion; their rise is
+    taken from their activation at peak speed. NaN for a lane that did not move or diverged.
     """
     t, hand = _lane(traj, b)
     q, a = traj.q[:, b], traj.a[:, b]
