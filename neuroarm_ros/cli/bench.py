@@ -20,7 +20,7 @@ import numpy as np
 from neuroarm_ros.cli.args import nonnegative_float, positive_float, positive_int
 from neuroarm_ros.model.delays import PATHS
 
-__all__ = ['HELP', 'add_arguments', 'random_goals', 'run']
+__all__ = ['HELP', 'add_arguments', 'run']
 
 HELP = 'benchmarks: reference (the coupled solver) and graph (the ROS 2 node graph)'
 
@@ -56,16 +56,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         bench_graph.add_arguments(graph)
 
 
-def random_goals(arm, n: int, seed: int = 0) -> np.ndarray:
-    """``n`` goals drawn uniformly from the upper workspace (model.arm.Arm.upper_workspace)."""
-    rng = np.random.default_rng(seed)
-    goals = []
-    while len(goals) < n:
-        cand = rng.uniform([0.15, -0.35], [0.75, 0.45], size=(4 * n, 2))
-        goals.extend(g for g in cand if arm.in_upper_workspace(g))
-    return np.array(goals[:n])
-
-
 def bench_reference(duration: float, batch: int, repeat: int, solver: str | None = None,
                     threads: int | None = None, delays: dict | None = None) -> dict:
     """Measure the reference solver; return the figures as a dict.
@@ -75,6 +65,7 @@ def bench_reference(duration: float, batch: int, repeat: int, solver: str | None
     by path name (model.delays.PATHS); a path not given takes the config's.
     """
     from neuroarm_ros.model import compiled, load_arm
+    from neuroarm_ros.model.criteria import random_goals
     from neuroarm_ros.model.delays import LoopDelays
     from neuroarm_ros.model.reference import resolve_solver
     solver = resolve_solver(solver or 'auto')
