@@ -38,7 +38,7 @@ class PostureNetwork:
         return self.p.delta * (np.maximum(t, 0.0) + 1.0) ** self.p.delta_exponent
 
     def delta_time(self, t: np.ndarray | float, elapsed: np.ndarray | float) -> np.ndarray:
-        """The time delta is taken at, t s after the goal was set (docs/MODEL.md "The delta clock").
+        """The time delta is taken at, t s after the goal was set (MODEL.md "The delta clock").
 
         ``delta_clock`` 'goal': t, the clock of kappa (a reach does not depend on how long
         the arm waited); 'sequence': t + elapsed, from the first goal of the sequence.
