@@ -15,8 +15,9 @@ SHELL := /bin/bash
 .DEFAULT_GOAL := test
 .DELETE_ON_ERROR:
 
-# Every process started from here stays on this machine (see docs: network rule).
-export ROS_AUTOMATIC_DISCOVERY_RANGE := LOCALHOST
+# Every ROS process started from here stays on this machine: the recipes below take their
+# environment from neuroarm_ros.network (loopback and shared memory only; SECURITY.md).
+NETWORK_ENV = eval "$$($(PY) -m neuroarm_ros.network)"
 export PIP_DISABLE_PIP_VERSION_CHECK := 1
 
 VENV ?= .venv
@@ -72,22 +73,26 @@ $(STAMP): $(PY) setup.py setup.cfg package.xml Makefile
 
 test: $(STAMP)
 	@if [ -z "$${ROS_DOMAIN_ID:-}" ]; then export ROS_DOMAIN_ID=$$((100 + RANDOM % 132)); fi; \
+	$(NETWORK_ENV); \
 	echo "make test: ROS_AUTOMATIC_DISCOVERY_RANGE=$$ROS_AUTOMATIC_DISCOVERY_RANGE" \
+	     "FASTRTPS_DEFAULT_PROFILES_FILE=$${FASTRTPS_DEFAULT_PROFILES_FILE:-}" \
 	     "ROS_DOMAIN_ID=$$ROS_DOMAIN_ID $(PY) -m pytest test/ -q $(PYTEST_ARGS)"; \
 	rc=0; $(PY) -m pytest test/ -q $(PYTEST_ARGS) || rc=$$?; \
 	if [ "$$rc" -eq 5 ]; then echo 'make test: error: pytest ran no test' >&2; fi; \
 	exit "$$rc"
 
 lint: $(STAMP)
-	$(PY) -m pytest test/ -q -m linter $(PYTEST_ARGS)
+	@$(NETWORK_ENV); $(PY) -m pytest test/ -q -m linter $(PYTEST_ARGS)
 
 run: $(STAMP)
 	@if [ -z "$${ROS_DOMAIN_ID:-}" ]; then export ROS_DOMAIN_ID=$$((100 + RANDOM % 132)); fi; \
+	$(NETWORK_ENV); \
 	echo "make run: ROS_DOMAIN_ID=$$ROS_DOMAIN_ID $(VENV)/bin/neuroarm run $(ARGS)"; \
 	$(VENV)/bin/neuroarm run $(ARGS)
 
 bench: $(STAMP)
 	@if [ -z "$${ROS_DOMAIN_ID:-}" ]; then export ROS_DOMAIN_ID=$$((100 + RANDOM % 132)); fi; \
+	$(NETWORK_ENV); \
 	echo "make bench: ROS_DOMAIN_ID=$$ROS_DOMAIN_ID"; \
 	$(VENV)/bin/neuroarm bench reference $(ARGS); \
 	$(VENV)/bin/neuroarm bench graph $(ARGS)

@@ -3,8 +3,10 @@
 """Launch the arm graph with ``ros2 launch neuroarm_ros neuroarm.launch.py`` (full ROS install).
 
 Arguments: ``mode`` (realtime | lockstep), ``namespace``, ``params`` (a ros__parameters
-YAML; default the installed config/nodes.yaml), ``record`` (true | false: the bag recorder).
-Without a ROS install use ``neuroarm run``, which starts the same nodes.
+YAML; default the installed config/nodes.yaml), ``record`` (true | false: the bag recorder),
+``network`` (localhost | subnet, the boundary of :mod:`neuroarm_ros.network`; default
+localhost: loopback and shared memory only) and ``peers`` (comma-separated static peers,
+subnet only). Without a ROS install use ``neuroarm run``, which starts the same nodes.
 """
 
 from __future__ import annotations
@@ -13,14 +15,32 @@ import os
 
 from ament_index_python.packages import get_package_share_directory
 from launch import LaunchDescription
-from launch.actions import DeclareLaunchArgument
+from launch.actions import (DeclareLaunchArgument, OpaqueFunction, SetEnvironmentVariable,
+                            UnsetEnvironmentVariable)
 from launch.conditions import IfCondition
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
 
+from neuroarm_ros import network as net
+
 __all__ = ['generate_launch_description']
 
 NODES = ('posture_network', 'motoneuron_network', 'goal_publisher', 'plant')
+
+
+def _network_environment(context) -> list:
+    """The environment of the chosen network mode, for every process launched after it."""
+    mode = context.launch_configurations.get('network', 'localhost')
+    peers = context.launch_configurations.get('peers', '')
+    setting = net.Network(mode, net.parse_peers(peers) if peers else ())
+    result = net.environment(setting)
+    actions = []
+    for key, value in result.changes.items():
+        actions.append(UnsetEnvironmentVariable(key) if value is None
+                       else SetEnvironmentVariable(key, value))
+    for note in result.notes:
+        print(f'neuroarm.launch.py: note: {note}')
+    return actions
 
 
 def generate_launch_description() -> LaunchDescription:
@@ -39,6 +59,13 @@ def generate_launch_description() -> LaunchDescription:
                               description='ros__parameters YAML of the nodes'),
         DeclareLaunchArgument('record', default_value='true',
                               description='start the bag recorder'),
+        DeclareLaunchArgument('network', default_value='localhost',
+                              choices=list(net.MODES),
+                              description='localhost: nothing from another host gets in; '
+                              'subnet: reachable on the local network (SECURITY.md)'),
+        DeclareLaunchArgument('peers', default_value='',
+                              description='static peers ADDR,... (network:=subnet)'),
+        OpaqueFunction(function=_network_environment),
     ]
     for name in NODES:
         actions.append(Node(package='neuroarm_ros', executable=name, name=name,

@@ -15,8 +15,10 @@ Use in a test module or conftest.py::
 Fixtures:
 
 * ``ros_domain_id``: a ROS domain id reserved for the test (domain_coordinator); also put in
-  ``ROS_DOMAIN_ID`` for processes the test starts. ``ROS_AUTOMATIC_DISCOVERY_RANGE`` is set
-  to ``LOCALHOST`` unless already set.
+  ``ROS_DOMAIN_ID`` for processes the test starts, with the environment of the localhost
+  network boundary (:mod:`neuroarm_ros.network`: loopback and shared memory only). The
+  plugin also sets that environment when pytest starts, before any test creates a node:
+  Fast DDS reads its profiles file once a process, at the first participant.
 * ``ros_context``: a fresh, initialised :class:`rclpy.context.Context` on that domain.
 * ``ros``: a :class:`RosHarness` on that context: nodes added to it are spun by one
   SingleThreadedExecutor in a background thread; it makes probes, publishers and service
@@ -30,7 +32,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 import itertools
-import os
+import sys
 import threading
 import time
 from typing import Any
@@ -42,7 +44,10 @@ from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
 
-__all__ = ['RosHarness', 'TopicProbe', 'ros', 'ros_context', 'ros_domain_id', 'wait_for']
+from neuroarm_ros import network
+
+__all__ = ['RosHarness', 'TopicProbe', 'pytest_configure', 'ros', 'ros_context',
+           'ros_domain_id', 'wait_for']
 
 _names = itertools.count()
 
@@ -200,14 +205,23 @@ class RosHarness:
         self.context.try_shutdown()
 
 
+def pytest_configure(config) -> None:
+    """Put the test process on the localhost network boundary before any node exists."""
+    for note in network.apply():
+        print(f'neuroarm_ros.testing: note: {note}', file=sys.stderr)
+
+
 @pytest.fixture
 def ros_domain_id(monkeypatch):
     """A ROS domain id of the test's own, also exported as ROS_DOMAIN_ID."""
     from domain_coordinator import domain_id
     with domain_id() as value:
         monkeypatch.setenv('ROS_DOMAIN_ID', str(value))
-        if 'ROS_AUTOMATIC_DISCOVERY_RANGE' not in os.environ:
-            monkeypatch.setenv('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+        for key, setting in network.environment().changes.items():
+            if setting is None:
+                monkeypatch.delenv(key, raising=False)
+            else:
+                monkeypatch.setenv(key, setting)
         yield value
 
 

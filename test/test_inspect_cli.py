@@ -100,14 +100,10 @@ def test_qos_options_override_the_choice():
     assert qos_summary(choice.profile).startswith('BEST_EFFORT VOLATILE history=KEEP_LAST(3)')
 
 
-def test_discovery_range_defaults_to_localhost_only_when_unset():
-    """LOCALHOST is set only when the user chose no discovery range."""
-    env = {}
-    configure_environment(env)
-    assert env == {'ROS_AUTOMATIC_DISCOVERY_RANGE': 'LOCALHOST'}
-    env = {'ROS_AUTOMATIC_DISCOVERY_RANGE': 'SUBNET'}
-    configure_environment(env)
-    assert env['ROS_AUTOMATIC_DISCOVERY_RANGE'] == 'SUBNET'
-    env = {'ROS_LOCALHOST_ONLY': '0'}
-    configure_environment(env)
-    assert 'ROS_AUTOMATIC_DISCOVERY_RANGE' not in env
+def test_inspect_goes_on_the_network_boundary_of_neuroarm_ros_network():
+    """The session's environment is the network module's: this machine only by default."""
+    env = {'ROS_AUTOMATIC_DISCOVERY_RANGE': 'SUBNET', 'ROS_LOCALHOST_ONLY': '0'}
+    notes = configure_environment(env)
+    assert env['ROS_AUTOMATIC_DISCOVERY_RANGE'] == 'SYSTEM_DEFAULT'
+    assert env['FASTRTPS_DEFAULT_PROFILES_FILE'].endswith('fastdds_localhost.xml')
+    assert 'ROS_LOCALHOST_ONLY' not in env and 'this machine only' in notes[0]

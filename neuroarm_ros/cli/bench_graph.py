@@ -251,7 +251,9 @@ def _meets(result: dict) -> dict:
 
 def run(args: argparse.Namespace) -> int:
     """Measure; print a table or one JSON object; 0 (targets are reported, not enforced)."""
-    os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+    from neuroarm_ros import network
+    for note in network.apply():
+        print(f'neuroarm bench graph: note: {note}', file=sys.stderr)
 
     def log(text: str) -> None:
         if not args.json:

@@ -22,6 +22,7 @@ import signal
 import sys
 import time
 
+from neuroarm_ros import network as net
 from neuroarm_ros.cli.args import finite_float, nonnegative_int, positive_float, positive_int
 
 __all__ = ['HELP', 'add_arguments', 'run']
@@ -96,6 +97,7 @@ def _add_common(parser: argparse.ArgumentParser, default) -> None:
     group.add_argument('--timeout', type=positive_float, default=default(None), metavar='S',
                        help='give up after S seconds: a one-line error and exit status 1 '
                        'if what was asked for did not happen')
+    net.add_arguments(group, default)
 
 
 def _add_qos(parser: argparse.ArgumentParser) -> None:
@@ -105,8 +107,17 @@ def _add_qos(parser: argparse.ArgumentParser) -> None:
     group.add_argument('--qos-depth', type=positive_int, default=10, metavar='N')
 
 
+def _one_line_error(parser: argparse.ArgumentParser):
+    """``parser.error`` printing one line (no usage block) and exiting with status 2."""
+    def error(message: str):
+        print(f'{parser.prog}: error: {message} (see --help)', file=sys.stderr)
+        raise SystemExit(2)
+    return error
+
+
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the sub-commands and options of ``neuroarm inspect``."""
+    parser.error = _one_line_error(parser)
     _add_common(parser, lambda value: value)
 
     def suppress(_value):
@@ -170,6 +181,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     p.add_argument('--keep', action='store_true',
                    help='keep offering the goal to late subscribers until Ctrl-C')
     _add_common(p, suppress)
+    for subparser in sub.choices.values():
+        subparser.error = _one_line_error(subparser)
 
 
 # --- commands -------------------------------------------------------------------------------
@@ -428,9 +441,17 @@ def run(args: argparse.Namespace) -> int:
     except ImportError as exc:
         print(f'{prog}: error: rclpy is needed: {exc}', file=sys.stderr)
         return 1
+    try:
+        network = net.network_from_args(args)
+    except net.NetworkError as exc:
+        print(f'{prog}: error: {exc}', file=sys.stderr)
+        return 2
+    for note in net.apply(network):
+        print(f'{prog}: note: {note}', file=sys.stderr)
     previous = signal.signal(signal.SIGTERM, _on_sigterm)
     try:
-        with Session(namespace=args.namespace, domain_id=args.domain) as session:
+        with Session(namespace=args.namespace, domain_id=args.domain,
+                     network=network) as session:
             return _COMMANDS[args.inspect_command](session, args)
     except InspectError as exc:
         print(f'{prog}: error: {exc}', file=sys.stderr)

@@ -4,8 +4,10 @@
 
 Starts ``plant``, ``posture_network``, ``motoneuron_network`` and ``goal_publisher`` (and the
 ``bag_recorder`` unless ``--no-record``) as ``python -m neuroarm_ros.nodes.<name>``, each in a
-session (process group) of its own, with ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`` unless
-set. The run ends when ``--duration`` of simulation time has passed (the plant reports
+session (process group) of its own, in the environment of ``--network`` (localhost by
+default: loopback and shared memory only; see :mod:`neuroarm_ros.network`), set in this
+process too before rclpy starts. ``--nodes`` starts a part of the graph (the rest runs
+elsewhere, e.g. on another host with ``--network subnet``). The run ends when ``--duration`` of simulation time has passed (the plant reports
 ``finished``), or, without ``--duration``, when a finite goal sequence is done; otherwise it
 runs until Ctrl-C or SIGTERM. Stopping sends SIGINT to every child's process group, then
 SIGKILL to what is left after 1.5 s; a watchdog process kills the groups if this process
@@ -30,6 +32,7 @@ import threading
 import time
 from typing import NamedTuple, TextIO
 
+from neuroarm_ros import network as net
 from neuroarm_ros.cli.args import finite_float, positive_float
 
 __all__ = ['HELP', 'NODES', 'RunPlan', 'add_arguments', 'node_arguments', 'plan_from_args',
@@ -79,6 +82,8 @@ class RunPlan(NamedTuple):
     record: bool
     bag: str | None
     log_level: str
+    network: net.Network = net.DEFAULT_NETWORK
+    nodes: tuple[str, ...] = NODES
 
 
 def _namespace(text: str) -> str:
@@ -90,6 +95,16 @@ def _namespace(text: str) -> str:
         raise argparse.ArgumentTypeError(
             f'{text!r} is not a ROS namespace (names of letters, digits, _ separated by /)')
     return ns
+
+
+def _node_list(text: str) -> tuple[str, ...]:
+    """``plant,posture_network`` -> the nodes in start order."""
+    names = [n.strip() for n in text.split(',')]
+    unknown = [n for n in names if n not in NODES]
+    if unknown or not names:
+        raise argparse.ArgumentTypeError(
+            f'{text!r}: nodes are {", ".join(NODES)} (comma-separated)')
+    return tuple(n for n in NODES if n in names)
 
 
 def _existing_file(text: str) -> str:
@@ -128,6 +143,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--bag', metavar='PATH', help='bag directory (default: bags/<time>)')
     parser.add_argument('--log-level', choices=('debug', 'info', 'warn', 'error'),
                         default='warn', help='log level of the nodes (default: warn)')
+    parser.add_argument('--nodes', type=_node_list, default=NODES, metavar='NODE,...',
+                        help='start only these of ' + ', '.join(NODES) + ' (default: all; '
+                        'the others run elsewhere, e.g. another host with --network subnet)')
+    net.add_arguments(parser)
 
 
 def plan_from_args(args: argparse.Namespace) -> RunPlan:
@@ -152,8 +171,13 @@ def plan_from_args(args: argparse.Namespace) -> RunPlan:
             load_goals(args.goals, arm)
         except StartupError as exc:
             raise UsageError(f'--goals: {exc}') from None
+    try:
+        network = net.network_from_args(args)
+    except net.NetworkError as exc:
+        raise UsageError(str(exc)) from None
     return RunPlan(args.mode, args.namespace, args.params, goal, args.goals, args.duration,
-                   args.in_process, not args.no_record, args.bag, args.log_level)
+                   args.in_process, not args.no_record, args.bag, args.log_level, network,
+                   tuple(getattr(args, 'nodes', NODES)))
 
 
 def node_arguments(plan: RunPlan, name: str) -> list[str]:
@@ -312,9 +336,8 @@ class Child:
         self._thread.join(timeout=0.5)
 
 
-def _child_env() -> dict:
-    env = dict(os.environ)
-    env.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+def _child_env(network: net.Network = net.DEFAULT_NETWORK) -> dict:
+    env = net.environment(network).applied_to(os.environ)
     env['PYTHONUNBUFFERED'] = '1'
     root = str(Path(__file__).resolve().parents[2])
     env['PYTHONPATH'] = root + (os.pathsep + env['PYTHONPATH'] if env.get('PYTHONPATH') else '')
@@ -362,8 +385,8 @@ def _run_processes(plan: RunPlan, reporter: Reporter, stop: _Stop) -> int:
     from rclpy.node import Node
 
     from neuroarm_ros.nodes.common import make_executor
-    env = _child_env()
-    names = list(NODES)
+    env = _child_env(plan.network)
+    names = list(plan.nodes)
     if plan.record:
         if _recorder_available():
             names.insert(0, RECORDER)
@@ -449,7 +472,7 @@ def _run_in_process(plan: RunPlan, reporter: Reporter, stop: _Stop) -> int:
         if _recorder_available():
             argv = [sys.executable, '-m', f'neuroarm_ros.nodes.{RECORDER}',
                     *node_arguments(plan, RECORDER), '--log-level', plan.log_level]
-            recorder = Child(RECORDER, argv, _child_env(), reporter)
+            recorder = Child(RECORDER, argv, _child_env(plan.network), reporter)
         else:
             reporter.line('neuroarm run: recorder not installed; running without recording')
     context = _start_ros(plan.log_level)
@@ -460,7 +483,7 @@ def _run_in_process(plan: RunPlan, reporter: Reporter, stop: _Stop) -> int:
         node = Node('neuroarm_run', namespace=plan.namespace, context=context)
         nodes.append(node)
         monitor = Monitor(node, plan, reporter)
-        for name in NODES:
+        for name in plan.nodes:
             argv = ['--ros-args']
             if plan.params:
                 argv += ['--params-file', plan.params]
@@ -506,7 +529,8 @@ def run(args: argparse.Namespace) -> int:
     except UsageError as exc:
         print(f'neuroarm run: error: {exc}', file=sys.stderr)
         return 2
-    os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+    for note in net.apply(plan.network):
+        print(f'neuroarm run: note: {note}', file=sys.stderr)
     reporter = Reporter(sys.stdout)
     stop = _Stop()
     try:

@@ -25,6 +25,8 @@ from rclpy.qos import (DurabilityPolicy, HistoryPolicy, QoSProfile,
 from rclpy.signals import SignalHandlerOptions
 from rclpy.topic_or_service_is_hidden import topic_or_service_is_hidden
 
+from neuroarm_ros import network as net
+
 __all__ = [
     'DISCOVERY_RANGE_ENV',
     'Endpoint',
@@ -37,23 +39,25 @@ __all__ = [
 ]
 
 #: Environment variable that bounds DDS discovery (rcl, Jazzy).
-DISCOVERY_RANGE_ENV = 'ROS_AUTOMATIC_DISCOVERY_RANGE'
+DISCOVERY_RANGE_ENV = net.RANGE_ENV
 
 _INFINITE_NS = 0x7FFFFFFFFFFFFFFF
 
 
-def configure_environment(environ: dict | None = None) -> None:
-    """Limit discovery to this machine unless the user chose a range.
+def configure_environment(environ: dict | None = None,
+                          network: net.Network = net.DEFAULT_NETWORK) -> tuple[str, ...]:
+    """Put the environment on ``network`` (this machine only by default).
 
-    Sets ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`` when neither it nor the
-    deprecated ``ROS_LOCALHOST_ONLY`` is set. Must run before ``rclpy.init``.
+    See :mod:`neuroarm_ros.network`. Must run before ``rclpy.init``.
 
     Args:
         environ: The environment to change; ``os.environ`` by default.
+        network: The network mode and peers.
+
+    Returns:
+        Notes for the user (a Fast DDS configuration of theirs left in place, ...).
     """
-    env = os.environ if environ is None else environ
-    if DISCOVERY_RANGE_ENV not in env and 'ROS_LOCALHOST_ONLY' not in env:
-        env[DISCOVERY_RANGE_ENV] = 'LOCALHOST'
+    return net.apply(network, os.environ if environ is None else environ)
 
 
 class Endpoint(NamedTuple):
@@ -176,19 +180,22 @@ class Session:
     Args:
         namespace: Namespace of the node; relative topic names resolve under it.
         domain_id: ROS domain id, or None for ``ROS_DOMAIN_ID`` (default 0).
+        network: The network boundary to start rclpy in (:mod:`neuroarm_ros.network`).
     """
 
-    def __init__(self, namespace: str = '', domain_id: int | None = None) -> None:
+    def __init__(self, namespace: str = '', domain_id: int | None = None,
+                 network: net.Network = net.DEFAULT_NETWORK) -> None:
         """Remember the settings; rclpy starts in ``__enter__``."""
         self._namespace = namespace or '/'
         self._domain_id = domain_id
+        self._network = network
         self.context: Context | None = None
         self.node: Node | None = None
         self.executor: SingleThreadedExecutor | None = None
 
     def __enter__(self) -> Session:
         """Initialise rclpy, create the node and the executor."""
-        configure_environment()
+        configure_environment(network=self._network)
         self.context = Context()
         rclpy.init(context=self.context, domain_id=self._domain_id,
                    signal_handler_options=SignalHandlerOptions.NO)

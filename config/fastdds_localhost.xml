@@ -1,0 +1,63 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!--
+  Copyright 2026 The neuroarm_ros authors
+  SPDX-License-Identifier: Apache-2.0
+
+  Fast DDS profile of `neuroarm ... (network localhost)`: nothing from another host gets in.
+  Loaded by Fast DDS 2.14 (the PyPI wheel) from FASTRTPS_DEFAULT_PROFILES_FILE, with
+  ROS_AUTOMATIC_DISCOVERY_RANGE=SYSTEM_DEFAULT so that rmw_fastrtps adds no transport of its
+  own (with LOCALHOST it appends an unrestricted UDPv4 transport, whose sockets bind to
+  0.0.0.0 and to every interface address). neuroarm_ros.network sets both.
+
+  Transports: UDPv4 bound to the loopback interface only (interfaceWhiteList 127.0.0.1:
+  every input and output socket, discovery included, binds 127.0.0.1) and shared memory;
+  useBuiltinTransports false, so no default UDPv4 transport on all interfaces.
+  Discovery: one metatraffic unicast locator on 127.0.0.1 (which also stops Fast DDS from
+  adding the multicast locator 239.255.0.1, whose socket would bind 0.0.0.0) and 127.0.0.1
+  as the initial peer, tried for participant ids 0..31 (maxInitialPeersRange, as rmw_fastrtps
+  uses for LOCALHOST): up to 32 ROS processes a domain on this machine.
+  Measured with `ss -ulpn`: test/test_network_boundary.py.
+-->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>neuroarm_loopback_udpv4</transport_id>
+        <type>UDPv4</type>
+        <maxInitialPeersRange>32</maxInitialPeersRange>
+        <interfaceWhiteList>
+          <address>127.0.0.1</address>
+        </interfaceWhiteList>
+      </transport_descriptor>
+      <transport_descriptor>
+        <transport_id>neuroarm_shm</transport_id>
+        <type>SHM</type>
+      </transport_descriptor>
+    </transport_descriptors>
+    <participant profile_name="neuroarm_localhost" is_default_profile="true">
+      <rtps>
+        <userTransports>
+          <transport_id>neuroarm_loopback_udpv4</transport_id>
+          <transport_id>neuroarm_shm</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <metatrafficUnicastLocatorList>
+            <locator>
+              <udpv4>
+                <address>127.0.0.1</address>
+              </udpv4>
+            </locator>
+          </metatrafficUnicastLocatorList>
+          <initialPeersList>
+            <locator>
+              <udpv4>
+                <address>127.0.0.1</address>
+              </udpv4>
+            </locator>
+          </initialPeersList>
+        </builtin>
+      </rtps>
+    </participant>
+  </profiles>
+</dds>
