@@ -1,0 +1,406 @@
+# Copyright 2026 The neuroarm_ros authors
+# SPDX-License-Identifier: Apache-2.0
+"""The network boundary: nothing from another host gets in unless asked; across hosts if asked.
+
+* the environment of :mod:`neuroarm_ros.network` (modes, peers, a user's Fast DDS setup);
+* no socket of a node process (or of this test process) bound to a non-loopback address;
+* an intruder in a network namespace (a second "host" on a veth link) neither discovers the
+  graph nor changes its goal, unless the graph runs with ``--network subnet`` (the control);
+* the plant in one namespace and the networks in another, ``--network subnet --peers``:
+  lockstep across the link equals ``simulate_pipeline``;
+* two arms in one domain by namespace, and two graphs in two domains, do not cross.
+
+The namespace tests need root (``ip netns``) and skip with one line otherwise. Their graphs
+run inside namespaces the test creates and removes (addresses from 198.51.100.0/24 and
+203.0.113.0/24 only, no route out), so no DDS packet reaches any other host.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+import signal
+import subprocess
+import sys
+import time
+import uuid
+
+import numpy as np
+import pytest
+
+from neuroarm_ros import netns, network
+from neuroarm_ros.bag.reader import read_messages
+from neuroarm_ros.cli.main import main as neuroarm_main
+from neuroarm_ros.model import load_arm
+from neuroarm_ros.model.pipeline import simulate_pipeline
+from neuroarm_ros.testing import wait_for
+
+__all__: list[str] = []
+
+ROOT = Path(__file__).resolve().parents[1]
+GOAL = (0.45, 0.20)
+INTRUDER_GOAL = (0.30, 0.35)
+GRAPH_NODES = ('/plant', '/posture_network', '/motoneuron_network', '/goal_publisher')
+pytestmark = pytest.mark.slow
+
+# A plain rclpy node, as a second host would run it: publishes a goal on /goal (reliable,
+# transient local, as the arm expects) twice a second and writes what it discovered (node
+# names, topics, the most subscriptions its publisher matched) to argv[1] until SIGTERM.
+INTRUDER = r"""
+import json, os, signal, sys, time
+import rclpy
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from geometry_msgs.msg import PointStamped
+out, x, z = sys.argv[1], float(sys.argv[2]), float(sys.argv[3])
+stop = []
+signal.signal(signal.SIGTERM, lambda *_: stop.append(1))
+rclpy.init()
+node = Node('intruder')
+pub = node.create_publisher(PointStamped, '/goal', QoSProfile(
+    depth=1, reliability=ReliabilityPolicy.RELIABLE,
+    durability=DurabilityPolicy.TRANSIENT_LOCAL))
+nodes, topics, matched, sent = set(), set(), 0, 0
+deadline = time.monotonic() + 120
+while not stop and time.monotonic() < deadline:
+    msg = PointStamped()
+    msg.header.frame_id = 'shoulder'
+    msg.header.stamp = node.get_clock().now().to_msg()
+    msg.point.x, msg.point.z = x, z
+    pub.publish(msg)
+    sent += 1
+    t_end = time.monotonic() + 0.5
+    while time.monotonic() < t_end and not stop:
+        rclpy.spin_once(node, timeout_sec=0.05)
+    nodes |= {ns.rstrip('/') + '/' + n for n, ns in node.get_node_names_and_namespaces()}
+    nodes.discard('/intruder')
+    topics |= {t for t, _ in node.get_topic_names_and_types()}
+    matched = max(matched, pub.get_subscription_count())
+    with open(out + '.tmp', 'w') as f:
+        json.dump({'nodes': sorted(nodes), 'topics': sorted(topics), 'matched': matched,
+                   'sent': sent}, f)
+    os.replace(out + '.tmp', out)
+node.destroy_node()
+rclpy.shutdown()
+"""
+
+
+def _env(**extra: str | None) -> dict:
+    env = dict(os.environ)
+    env['PYTHONPATH'] = str(ROOT) + os.pathsep + env.get('PYTHONPATH', '')
+    env['PYTHONUNBUFFERED'] = '1'
+    for key, value in extra.items():
+        if value is None:
+            env.pop(key, None)
+        else:
+            env[key] = value
+    return env
+
+
+def _neuroarm(*args: str) -> list[str]:
+    return [sys.executable, '-m', 'neuroarm_ros.cli.main', *args]
+
+
+def _finish(proc: subprocess.Popen, timeout: float) -> str:
+    """Wait for ``proc`` (killing its group on timeout); return its output."""
+    try:
+        out, _ = proc.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        out, _ = proc.communicate(timeout=10)
+        raise AssertionError(f'timed out after {timeout} s:\n{out}') from None
+    return out or ''
+
+
+def _stop(proc: subprocess.Popen) -> None:
+    if proc.poll() is None:
+        try:
+            os.killpg(proc.pid, signal.SIGTERM)
+            proc.wait(timeout=5)
+        except (OSError, subprocess.TimeoutExpired):
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait(timeout=5)
+
+
+@pytest.fixture(scope='module')
+def arm():
+    return load_arm()
+
+
+@pytest.fixture
+def namespaces_available():
+    reason = netns.unavailable_reason()
+    if reason is not None:
+        pytest.skip(reason)
+
+
+# --- the environment ----------------------------------------------------------------------
+
+def test_localhost_environment_uses_the_loopback_profile_and_no_rmw_transport(tmp_path):
+    """Default: the shipped profile, SYSTEM_DEFAULT (LOCALHOST would add rmw's transport)."""
+    env = network.environment(environ={'ROS_STATIC_PEERS': '198.51.100.9'}, cwd=tmp_path)
+    got = env.applied_to({'ROS_STATIC_PEERS': '198.51.100.9', 'ROS_LOCALHOST_ONLY': '1'})
+    profile = Path(got['FASTRTPS_DEFAULT_PROFILES_FILE'])
+    assert profile.name == 'fastdds_localhost.xml' and profile.is_file()
+    assert got['ROS_AUTOMATIC_DISCOVERY_RANGE'] == 'SYSTEM_DEFAULT'
+    assert 'ROS_STATIC_PEERS' not in got and 'ROS_LOCALHOST_ONLY' not in got
+    assert 'ignoring ROS_STATIC_PEERS=198.51.100.9' in env.notes[0]
+    text = profile.read_text()
+    assert '<address>127.0.0.1</address>' in text
+    assert '<useBuiltinTransports>false</useBuiltinTransports>' in text
+
+
+def test_subnet_environment_sets_peers_and_replaces_an_inherited_localhost_profile(tmp_path):
+    inherited = network.environment(cwd=tmp_path).applied_to({})
+    got = network.environment(network.Network('subnet', ('203.0.113.2', 'arm-host')),
+                              inherited, tmp_path).applied_to(inherited)
+    assert got['ROS_AUTOMATIC_DISCOVERY_RANGE'] == 'SUBNET'
+    assert got['ROS_STATIC_PEERS'] == '203.0.113.2;arm-host'
+    assert Path(got['FASTRTPS_DEFAULT_PROFILES_FILE']).name == 'fastdds_subnet.xml'
+
+
+@pytest.mark.parametrize('user, where', [
+    ({'FASTDDS_BUILTIN_TRANSPORTS': 'UDPv4'}, 'FASTDDS_BUILTIN_TRANSPORTS=UDPv4'),
+    ({'FASTRTPS_DEFAULT_PROFILES_FILE': '/etc/mine.xml'}, '/etc/mine.xml'),
+    ({}, 'DEFAULT_FASTRTPS_PROFILES.xml in'),
+])
+def test_a_users_fast_dds_configuration_is_left_alone_and_said_so(tmp_path, user, where):
+    if not user:
+        (tmp_path / 'DEFAULT_FASTRTPS_PROFILES.xml').write_text('<dds/>')
+    env = network.environment(environ=user, cwd=tmp_path)
+    got = env.applied_to(user)
+    assert got.get('FASTRTPS_DEFAULT_PROFILES_FILE') == user.get(
+        'FASTRTPS_DEFAULT_PROFILES_FILE')
+    assert got['ROS_AUTOMATIC_DISCOVERY_RANGE'] == 'LOCALHOST'
+    assert len(env.notes) == 1 and where in env.notes[0]
+
+
+def test_another_rmw_keeps_localhost_discovery(tmp_path):
+    env = network.environment(environ={'RMW_IMPLEMENTATION': 'rmw_cyclonedds_cpp'},
+                              cwd=tmp_path)
+    assert env.changes['ROS_AUTOMATIC_DISCOVERY_RANGE'] == 'LOCALHOST'
+    assert 'FASTRTPS_DEFAULT_PROFILES_FILE' not in env.changes or \
+        env.changes['FASTRTPS_DEFAULT_PROFILES_FILE'] is None
+    assert 'does not apply' in env.notes[0]
+
+
+@pytest.mark.parametrize('args, message', [
+    (['run', '--peers', '203.0.113.2'], '--peers needs --network subnet'),
+    (['run', '--network', 'subnet', '--peers', '203.0.113.300'], 'not an IPv4 address'),
+    (['run', '--network', 'subnet', '--peers', '239.255.0.1'], 'not a host address'),
+    (['run', '--network', 'wide'], 'invalid choice'),
+    (['inspect', 'topics', '--network', 'subnet', '--peers', ','], 'ADDR[,ADDR...]'),
+    (['inspect', 'topics', '--peers', '203.0.113.2'], '--peers needs --network subnet'),
+])
+def test_bad_network_arguments_exit_2_with_one_line(capsys, args, message):
+    try:
+        status = neuroarm_main(args)
+    except SystemExit as exc:
+        status = exc.code
+    err = capsys.readouterr().err.strip().splitlines()
+    assert status == 2
+    assert len(err) == 1 and 'error:' in err[0] and message in err[0], err
+
+
+# --- sockets ------------------------------------------------------------------------------
+
+def _tagged(tag: str) -> list[int]:
+    """The neuroarm_ros processes (run and nodes, not the watchdog) started with ``tag``."""
+    found = []
+    for entry in Path('/proc').iterdir():
+        if entry.name.isdigit():
+            try:
+                if (f'NEUROARM_TEST_TAG={tag}'.encode() in (entry / 'environ').read_bytes()
+                        and b'neuroarm_ros' in (entry / 'cmdline').read_bytes()):
+                    found.append(int(entry.name))
+            except OSError:
+                continue
+    return found
+
+
+def test_no_socket_of_a_node_process_is_bound_to_a_non_loopback_address(ros, ros_domain_id,
+                                                                        tmp_path):
+    """The graph as processes, the recorder and this test's own nodes: loopback only.
+
+    Control: a node with ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST and no profile (the old
+    setting) does bind 0.0.0.0, so the measurement sees what it is meant to.
+    """
+    from sensor_msgs.msg import JointState
+    probe = ros.probe(JointState, 'joint_states')
+    ros.start()
+    tag = uuid.uuid4().hex
+    proc = subprocess.Popen(_neuroarm('run', '--goal', *map(str, GOAL), '--duration', '60',
+                                      '--bag', str(tmp_path / 'bag')),
+                            cwd=ROOT, env=_env(NEUROARM_TEST_TAG=tag),
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                            start_new_session=True)
+    old = None
+    try:
+        assert probe.wait(count=20, timeout=45.0), 'the graph did not start'
+        pids = _tagged(tag)
+        sockets = {pid: network.bound_sockets(pid) for pid in pids}
+        sockets[os.getpid()] = network.bound_sockets(os.getpid())
+        old = subprocess.run(
+            [sys.executable, '-c', 'import rclpy, time; rclpy.init(); '
+             'n = rclpy.create_node("old_setting"); time.sleep(1.0); '
+             'from neuroarm_ros.network import bound_sockets; import os, json; '
+             'print(json.dumps(bound_sockets(os.getpid())))'],
+            env=_env(ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST',
+                     FASTRTPS_DEFAULT_PROFILES_FILE=None),
+            capture_output=True, text=True, timeout=30)
+    finally:
+        _stop(proc)
+    assert len(pids) >= 6, f'run, recorder and 4 nodes expected, found {pids}'
+    assert all(any(s.proto == 'udp' for s in found) for found in sockets.values()), sockets
+    outside = {pid: network.non_loopback(found) for pid, found in sockets.items()}
+    assert not any(outside.values()), f'bound outside loopback: {outside}'
+    control = [network.BoundSocket(*s) for s in json.loads(old.stdout)]
+    assert any(s.address == '0.0.0.0' for s in control), control
+
+
+# --- the intruder ---------------------------------------------------------------------------
+
+def _bag_goals_and_hand(bag: Path) -> tuple[set, np.ndarray]:
+    topics = read_messages(bag, ['/goal', '/hand'])
+    goals = {(round(m.point.x, 3), round(m.point.z, 3)) for m in topics['/goal'].messages}
+    last = topics['/hand'].messages[-1].point
+    return goals, np.array([last.x, last.z])
+
+
+def _intrude(link: netns.Link, tmp_path: Path, domain: int, *graph_args: str) -> tuple:
+    """Run the graph in link.ns_a and the intruder in link.ns_b; return what each saw."""
+    report = tmp_path / 'intruder.json'
+    bag = tmp_path / 'bag'
+    intruder = netns.popen(
+        link.ns_b, [sys.executable, '-c', INTRUDER, str(report), *map(str, INTRUDER_GOAL)],
+        env=_env(ROS_DOMAIN_ID=str(domain), ROS_AUTOMATIC_DISCOVERY_RANGE='SUBNET',
+                 ROS_STATIC_PEERS=link.addr_a, FASTRTPS_DEFAULT_PROFILES_FILE=None,
+                 ROS_LOCALHOST_ONLY=None),
+        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        assert wait_for(report.exists, timeout=30.0), 'the intruder did not start'
+        graph = netns.popen(link.ns_a, _neuroarm(
+            'run', '--goal', *map(str, GOAL), '--duration', '6', '--bag', str(bag),
+            *graph_args), env=_env(ROS_DOMAIN_ID=str(domain)), cwd=ROOT,
+            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        out = _finish(graph, timeout=90)
+        assert graph.returncode == 0, out
+    finally:
+        _stop(intruder)
+    seen = json.loads(report.read_text())
+    assert seen['sent'] > 10, seen
+    goals, hand = _bag_goals_and_hand(bag)
+    return seen, goals, hand, out
+
+
+def test_the_intruder_neither_discovers_the_graph_nor_changes_its_goal(
+        namespaces_available, ros_domain_id, tmp_path):
+    """Default network: from the other "host" nothing of the graph is seen or reachable."""
+    with netns.linked_namespaces('198.51.100.1', '198.51.100.2') as link:
+        seen, goals, hand, out = _intrude(link, tmp_path, ros_domain_id)
+    assert not set(seen['nodes']) & set(GRAPH_NODES), seen['nodes']
+    assert not {'/joint_states', '/hand', '/motor_command'} & set(seen['topics']), seen
+    assert seen['matched'] == 0
+    assert goals == {GOAL}, goals
+    assert np.hypot(*(hand - GOAL)) < 0.015, hand
+    assert 'reach 1/1 (0.450, 0.200) m: reached' in out, out
+
+
+def test_control_with_network_subnet_the_same_intruder_gets_in(
+        namespaces_available, ros_domain_id, tmp_path):
+    """The control: the graph opened with --network subnet takes the intruder's goal."""
+    with netns.linked_namespaces('198.51.100.1', '198.51.100.2') as link:
+        seen, goals, hand, _ = _intrude(link, tmp_path, ros_domain_id, '--network', 'subnet',
+                                        '--peers', '198.51.100.2')
+    assert set(GRAPH_NODES) <= set(seen['nodes']), seen['nodes']
+    assert seen['matched'] >= 1, seen
+    assert INTRUDER_GOAL in goals, goals
+    assert np.hypot(*(hand - INTRUDER_GOAL)) < np.hypot(*(hand - GOAL)), hand
+
+
+# --- across hosts ---------------------------------------------------------------------------
+
+def test_across_hosts_when_asked_lockstep_equals_the_pipeline(
+        namespaces_available, ros_domain_id, tmp_path, arm):
+    """Plant on one "host", networks, goal publisher and recorder on the other."""
+    duration = 1.0
+    params = tmp_path / 'params.yaml'      # the two networks and the recorder, remote
+    params.write_text('plant:\n  ros__parameters:\n    start_subscribers: 3\n')
+    bag = tmp_path / 'bag'
+    common = ('--mode', 'lockstep', '--goal', *map(str, GOAL), '--duration', str(duration),
+              '--network', 'subnet')
+    with netns.linked_namespaces('203.0.113.1', '203.0.113.2') as link:
+        env = _env(ROS_DOMAIN_ID=str(ros_domain_id))
+        plant = netns.popen(link.ns_a, _neuroarm(
+            'run', *common, '--peers', link.addr_b, '--nodes', 'plant', '--no-record',
+            '--params', str(params)), env=env, cwd=ROOT, stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT, text=True)
+        networks = netns.popen(link.ns_b, _neuroarm(
+            'run', *common, '--peers', link.addr_a, '--nodes',
+            'posture_network,motoneuron_network,goal_publisher', '--bag', str(bag)),
+            env=env, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        try:
+            out_a = _finish(plant, timeout=120)
+            out_b = _finish(networks, timeout=30)
+        finally:
+            _stop(plant)
+            _stop(networks)
+    assert plant.returncode == 0, out_a
+    assert networks.returncode == 0, out_b
+    js = read_messages(bag, ['/joint_states'])['/joint_states'].messages
+    got = {m.header.stamp.sec * 10**9 + m.header.stamp.nanosec: np.array(m.position)
+           for m in js}
+    steps = int(round(duration / arm.dt))
+    dt_ns = int(round(arm.dt * 1e9))
+    ticks = [k for k in range(steps + 1) if k * dt_ns in got]
+    assert len(ticks) >= steps - 2 and ticks[0] == 0, f'{len(ticks)} of {steps + 1} ticks'
+    ref = simulate_pipeline(arm, np.array(GOAL), duration)
+    q = np.array([got[k * dt_ns] for k in ticks])
+    np.testing.assert_allclose(q, ref.q[ticks], rtol=0, atol=1e-9)
+    assert np.abs(q[-1] - q[0]).max() > 1e-3, 'the arm did not move'
+
+
+# --- namespaces and domains ---------------------------------------------------------------
+
+def test_two_arms_by_namespace_and_two_domains_do_not_cross(ros, ros_domain_id, arm):
+    """/arm1 and /arm2 in this domain, and an /arm1 in another: each equals its pipeline."""
+    from domain_coordinator import domain_id
+    from geometry_msgs.msg import PointStamped
+    from rclpy.qos import QoSProfile
+    duration = 0.5
+    goals = {'arm1': (0.45, 0.20), 'arm2': (0.40, -0.30)}
+    other_goal = (0.30, 0.35)
+    probes = {ns: ros.probe(PointStamped, f'/{ns}/hand', QoSProfile(depth=1000))
+              for ns in goals}
+    ros.start()
+
+    def start(ns, goal, domain):
+        return subprocess.Popen(
+            _neuroarm('run', '--in-process', '--mode', 'lockstep', '--no-record',
+                      '--namespace', ns, '--goal', *map(str, goal),
+                      '--duration', str(duration)),
+            cwd=ROOT, env=_env(ROS_DOMAIN_ID=str(domain)), stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT, text=True, start_new_session=True)
+
+    with domain_id() as other:
+        procs = [start(ns, goal, ros_domain_id) for ns, goal in goals.items()]
+        procs.append(start('arm1', other_goal, other))
+        try:
+            outs = [_finish(p, timeout=120) for p in procs]
+        finally:
+            for p in procs:
+                _stop(p)
+    assert all(p.returncode == 0 for p in procs), outs
+    end = int(round(duration * 1e9))
+    for ns, goal in goals.items():
+        assert probes[ns].wait(where=lambda m: m.header.stamp.sec * 10**9
+                               + m.header.stamp.nanosec == end, timeout=10.0), ns
+        last = [m for m in probes[ns].messages
+                if m.header.stamp.sec * 10**9 + m.header.stamp.nanosec == end]
+        ref = simulate_pipeline(arm, np.array(goal), duration)
+        np.testing.assert_allclose([last[0].point.x, last[0].point.z], ref.hand[-1],
+                                   rtol=0, atol=1e-9, err_msg=ns)
+        stamps = [m.header.stamp.sec * 10**9 + m.header.stamp.nanosec
+                  for m in probes[ns].messages]
+        assert len(stamps) == len(set(stamps)), f'{ns}: a second publisher on /{ns}/hand'
