@@ -91,6 +91,16 @@ def _kill_namespace_processes(ns: str) -> None:
         time.sleep(0.5)
 
 
+def _wait_carrier(link: Link, timeout: float = 10.0) -> None:
+    """Wait until both ends are operationally up (Fast DDS lists only running interfaces)."""
+    deadline = time.monotonic() + timeout
+    for ns, dev in ((link.ns_a, link.dev_a), (link.ns_b, link.dev_b)):
+        while 'LOWER_UP' not in _ip('-n', ns, '-o', 'link', 'show', 'dev', dev).stdout:
+            if time.monotonic() > deadline:
+                raise NetnsError(f'{dev} in {ns} did not come up within {timeout:g} s')
+            time.sleep(0.05)
+
+
 @contextmanager
 def linked_namespaces(addr_a: str = '198.51.100.1', addr_b: str = '198.51.100.2',
                       prefix_len: int = 24, delay_ms: float | None = None) -> Iterator[Link]:
@@ -132,6 +142,7 @@ def linked_namespaces(addr_a: str = '198.51.100.1', addr_b: str = '198.51.100.2'
                     capture_output=True, text=True, timeout=10)
                 if proc.returncode != 0:
                     raise NetnsError(f'tc netem on {dev}: {proc.stderr.strip()}')
+        _wait_carrier(link)
         yield link
     finally:
         for ns in made:

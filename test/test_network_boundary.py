@@ -41,6 +41,7 @@ __all__: list[str] = []
 ROOT = Path(__file__).resolve().parents[1]
 GOAL = (0.45, 0.20)
 INTRUDER_GOAL = (0.30, 0.35)
+INTRUDED_DURATION = 1.5    # s of simulation, lockstep
 GRAPH_NODES = ('/plant', '/posture_network', '/motoneuron_network', '/goal_publisher')
 pytestmark = pytest.mark.slow
 
@@ -261,15 +262,27 @@ def test_no_socket_of_a_node_process_is_bound_to_a_non_loopback_address(ros, ros
 
 # --- the intruder ---------------------------------------------------------------------------
 
-def _bag_goals_and_hand(bag: Path) -> tuple[set, np.ndarray]:
-    topics = read_messages(bag, ['/goal', '/hand'])
+def _stamp_ns(msg) -> int:
+    return msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec
+
+
+def _bag_goals_and_q(bag: Path, arm) -> tuple[set, list[int], np.ndarray]:
+    """The goals a bag recorded, and the joint angles of the ticks it holds."""
+    topics = read_messages(bag, ['/goal', '/joint_states'])
     goals = {(round(m.point.x, 3), round(m.point.z, 3)) for m in topics['/goal'].messages}
-    last = topics['/hand'].messages[-1].point
-    return goals, np.array([last.x, last.z])
+    got = {_stamp_ns(m): np.array(m.position) for m in topics['/joint_states'].messages}
+    dt_ns = int(round(arm.dt * 1e9))
+    ticks = sorted(t // dt_ns for t in got)
+    return goals, ticks, np.array([got[k * dt_ns] for k in ticks])
 
 
-def _intrude(link: netns.Link, tmp_path: Path, domain: int, *graph_args: str) -> tuple:
-    """Run the graph in link.ns_a and the intruder in link.ns_b; return what each saw."""
+def _equals_pipeline(arm, goal, duration, ticks, q) -> bool:
+    ref = simulate_pipeline(arm, np.array(goal), duration)
+    return bool(np.allclose(q, ref.q[ticks], rtol=0, atol=1e-9))
+
+
+def _intrude(link: netns.Link, tmp_path: Path, domain: int, arm, *graph_args: str) -> tuple:
+    """Run the graph (lockstep) in link.ns_a, the intruder in link.ns_b; what each saw."""
     report = tmp_path / 'intruder.json'
     bag = tmp_path / 'bag'
     intruder = netns.popen(
@@ -281,7 +294,8 @@ def _intrude(link: netns.Link, tmp_path: Path, domain: int, *graph_args: str) ->
     try:
         assert wait_for(report.exists, timeout=30.0), 'the intruder did not start'
         graph = netns.popen(link.ns_a, _neuroarm(
-            'run', '--goal', *map(str, GOAL), '--duration', '6', '--bag', str(bag),
+            'run', '--mode', 'lockstep', '--goal', *map(str, GOAL), '--duration',
+            str(INTRUDED_DURATION), '--bag', str(bag),
             *graph_args), env=_env(ROS_DOMAIN_ID=str(domain)), cwd=ROOT,
             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
         out = _finish(graph, timeout=90)
@@ -290,33 +304,37 @@ def _intrude(link: netns.Link, tmp_path: Path, domain: int, *graph_args: str) ->
         _stop(intruder)
     seen = json.loads(report.read_text())
     assert seen['sent'] > 10, seen
-    goals, hand = _bag_goals_and_hand(bag)
-    return seen, goals, hand, out
+    goals, ticks, q = _bag_goals_and_q(bag, arm)
+    steps = int(round(INTRUDED_DURATION / arm.dt))
+    assert len(ticks) >= 0.9 * steps and ticks[0] == 0, f'{len(ticks)} of {steps + 1} ticks'
+    return seen, goals, ticks, q
 
 
 def test_the_intruder_neither_discovers_the_graph_nor_changes_its_goal(
-        namespaces_available, ros_domain_id, tmp_path):
-    """Default network: from the other "host" nothing of the graph is seen or reachable."""
+        namespaces_available, ros_domain_id, tmp_path, arm):
+    """Default network: from the other "host" nothing of the graph is seen or reachable.
+
+    The arm moves on its own goal: every recorded tick equals simulate_pipeline of it.
+    """
     with netns.linked_namespaces('198.51.100.1', '198.51.100.2') as link:
-        seen, goals, hand, out = _intrude(link, tmp_path, ros_domain_id)
+        seen, goals, ticks, q = _intrude(link, tmp_path, ros_domain_id, arm)
     assert not set(seen['nodes']) & set(GRAPH_NODES), seen['nodes']
     assert not {'/joint_states', '/hand', '/motor_command'} & set(seen['topics']), seen
     assert seen['matched'] == 0
     assert goals == {GOAL}, goals
-    assert np.hypot(*(hand - GOAL)) < 0.015, hand
-    assert 'reach 1/1 (0.450, 0.200) m: reached' in out, out
+    assert _equals_pipeline(arm, GOAL, INTRUDED_DURATION, ticks, q)
 
 
 def test_control_with_network_subnet_the_same_intruder_gets_in(
-        namespaces_available, ros_domain_id, tmp_path):
+        namespaces_available, ros_domain_id, tmp_path, arm):
     """The control: the graph opened with --network subnet takes the intruder's goal."""
     with netns.linked_namespaces('198.51.100.1', '198.51.100.2') as link:
-        seen, goals, hand, _ = _intrude(link, tmp_path, ros_domain_id, '--network', 'subnet',
-                                        '--peers', '198.51.100.2')
+        seen, goals, ticks, q = _intrude(link, tmp_path, ros_domain_id, arm, '--network',
+                                         'subnet', '--peers', '198.51.100.2')
     assert set(GRAPH_NODES) <= set(seen['nodes']), seen['nodes']
     assert seen['matched'] >= 1, seen
     assert INTRUDER_GOAL in goals, goals
-    assert np.hypot(*(hand - INTRUDER_GOAL)) < np.hypot(*(hand - GOAL)), hand
+    assert not _equals_pipeline(arm, GOAL, INTRUDED_DURATION, ticks, q)
 
 
 # --- across hosts ---------------------------------------------------------------------------
