@@ -372,7 +372,7 @@ def test_across_hosts_when_asked_lockstep_equals_the_pipeline(
     steps = int(round(duration / arm.dt))
     dt_ns = int(round(arm.dt * 1e9))
     ticks = [k for k in range(steps + 1) if k * dt_ns in got]
-    assert len(ticks) >= steps - 2 and ticks[0] == 0, f'{len(ticks)} of {steps + 1} ticks'
+    assert len(ticks) == steps + 1, f'{len(ticks)} of {steps + 1} ticks recorded'
     ref = simulate_pipeline(arm, np.array(GOAL), duration)
     q = np.array([got[k * dt_ns] for k in ticks])
     np.testing.assert_allclose(q, ref.q[ticks], rtol=0, atol=1e-9)
@@ -381,44 +381,56 @@ def test_across_hosts_when_asked_lockstep_equals_the_pipeline(
 
 # --- namespaces and domains ---------------------------------------------------------------
 
-def test_two_arms_by_namespace_and_two_domains_do_not_cross(ros, ros_domain_id, arm):
-    """/arm1 and /arm2 in this domain, and an /arm1 in another: each equals its pipeline."""
+def test_two_arms_by_namespace_and_two_domains_do_not_cross(ros, ros_domain_id):
+    """/arm1 and /arm2 in this domain and an /arm1 in another, all running at once.
+
+    This domain sees one publisher of each arm's hand and only each arm's own goal; the
+    other domain sees its /arm1 alone.
+    """
+    import rclpy
     from domain_coordinator import domain_id
     from geometry_msgs.msg import PointStamped
-    from rclpy.qos import QoSProfile
-    duration = 0.5
+    from rclpy.context import Context
+    from rclpy.node import Node
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+    latched = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
     goals = {'arm1': (0.45, 0.20), 'arm2': (0.40, -0.30)}
     other_goal = (0.30, 0.35)
-    probes = {ns: ros.probe(PointStamped, f'/{ns}/hand', QoSProfile(depth=1000))
-              for ns in goals}
+    hands = {ns: ros.probe(PointStamped, f'/{ns}/hand') for ns in goals}
+    goal_probes = {ns: ros.probe(PointStamped, f'/{ns}/goal', latched) for ns in goals}
     ros.start()
 
     def start(ns, goal, domain):
         return subprocess.Popen(
-            _neuroarm('run', '--in-process', '--mode', 'lockstep', '--no-record',
-                      '--namespace', ns, '--goal', *map(str, goal),
-                      '--duration', str(duration)),
+            _neuroarm('run', '--in-process', '--no-record', '--namespace', ns, '--goal',
+                      *map(str, goal), '--duration', '30'),
             cwd=ROOT, env=_env(ROS_DOMAIN_ID=str(domain)), stdout=subprocess.PIPE,
             stderr=subprocess.STDOUT, text=True, start_new_session=True)
 
     with domain_id() as other:
+        context = Context()
+        rclpy.init(context=context, domain_id=other)
+        watcher = Node('other_domain_watcher', context=context)
         procs = [start(ns, goal, ros_domain_id) for ns, goal in goals.items()]
         procs.append(start('arm1', other_goal, other))
         try:
-            outs = [_finish(p, timeout=120) for p in procs]
+            assert all(hands[ns].wait(count=50, timeout=60.0) for ns in goals), \
+                [len(h) for h in hands.values()]
+            assert wait_for(lambda: watcher.count_publishers('/arm1/hand') == 1, 30.0)
+            time.sleep(1.0)       # every participant has announced itself by now
+            mine = {ns: ros.helper.count_publishers(f'/{ns}/hand') for ns in goals}
+            theirs = (watcher.count_publishers('/arm1/hand'),
+                      watcher.count_publishers('/arm2/hand'))
+            running = [p.poll() is None for p in procs]
         finally:
             for p in procs:
                 _stop(p)
-    assert all(p.returncode == 0 for p in procs), outs
-    end = int(round(duration * 1e9))
+            watcher.destroy_node()
+            context.try_shutdown()
+    assert all(running), [_finish(p, 5) for p in procs]
+    assert mine == {'arm1': 1, 'arm2': 1}, mine
+    assert theirs == (1, 0), theirs
     for ns, goal in goals.items():
-        assert probes[ns].wait(where=lambda m: m.header.stamp.sec * 10**9
-                               + m.header.stamp.nanosec == end, timeout=10.0), ns
-        last = [m for m in probes[ns].messages
-                if m.header.stamp.sec * 10**9 + m.header.stamp.nanosec == end]
-        ref = simulate_pipeline(arm, np.array(goal), duration)
-        np.testing.assert_allclose([last[0].point.x, last[0].point.z], ref.hand[-1],
-                                   rtol=0, atol=1e-9, err_msg=ns)
-        stamps = [m.header.stamp.sec * 10**9 + m.header.stamp.nanosec
-                  for m in probes[ns].messages]
-        assert len(stamps) == len(set(stamps)), f'{ns}: a second publisher on /{ns}/hand'
+        seen = {(round(m.point.x, 3), round(m.point.z, 3)) for m in goal_probes[ns].messages}
+        assert seen == {goal}, f'{ns}: goals {seen}'
