@@ -434,3 +434,26 @@ def test_two_arms_by_namespace_and_two_domains_do_not_cross(ros, ros_domain_id):
     for ns, goal in goals.items():
         seen = {(round(m.point.x, 3), round(m.point.z, 3)) for m in goal_probes[ns].messages}
         assert seen == {goal}, f'{ns}: goals {seen}'
+
+
+# --- what the wheels offer, and the across-host bench ---------------------------------------
+
+def test_the_wheels_have_no_dds_security(tmp_path):
+    """SECURITY.md's threat model: enabling ROS security fails, the plugins are missing."""
+    (tmp_path / 'keystore' / 'enclaves' / 'x').mkdir(parents=True)
+    proc = subprocess.run(
+        [sys.executable, '-c', 'import rclpy; rclpy.init(); rclpy.create_node("secure")'],
+        env=_env(ROS_SECURITY_ENABLE='true', ROS_SECURITY_STRATEGY='Enforce',
+                 ROS_SECURITY_KEYSTORE=str(tmp_path / 'keystore'),
+                 ROS_SECURITY_ENCLAVE_OVERRIDE='/x'),
+        capture_output=True, text=True, timeout=30)
+    assert proc.returncode != 0
+    assert "doesn't have the security libraries" in proc.stderr, proc.stderr
+
+
+def test_bench_across_hosts_refuses_with_one_line_without_namespaces(monkeypatch, capsys):
+    monkeypatch.setattr(netns, 'unavailable_reason', lambda: 'needs root for ip netns')
+    status = neuroarm_main(['bench', 'graph', '--across-hosts', '--seconds', '1'])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert status == 2
+    assert err[-1] == 'neuroarm bench graph: refused: --across-hosts needs root for ip netns'

@@ -12,6 +12,13 @@ and the CPU time of every process (/proc). Lockstep: the real-time factor of a
 
 Targets (issue 3): 200 Hz +- 0.5 %, jitter p99 <= 1 ms, latency p99 <= 5 ms, no late
 command, lockstep real-time factor >= 2 multi-process.
+
+``--across-hosts`` (root): the realtime measurement with the plant in one network namespace
+and the networks and goal publisher in another ("two hosts", :mod:`neuroarm_ros.netns`),
+``--network subnet`` between them, and ``--link-delay`` ms of ``tc netem`` delay each way
+on the veth link. Two of the loop's three hops (plant -> posture network, motoneuron
+network -> plant) cross the link; with each hop shorter than a tick (5 ms) no command is
+late, and realtime computes what lockstep does.
 """
 
 from __future__ import annotations
@@ -25,7 +32,7 @@ import tempfile
 import threading
 import time
 
-from neuroarm_ros.cli.args import positive_float
+from neuroarm_ros.cli.args import nonnegative_float, positive_float
 
 __all__ = ['add_arguments', 'HELP', 'run', 'TARGETS']
 
@@ -52,6 +59,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help='run the bag recorder too (into a temporary bag), to measure '
                              'what recording costs the loop')
     parser.add_argument('--skip-realtime', action='store_true', help=argparse.SUPPRESS)
+    parser.add_argument('--across-hosts', action='store_true',
+                        help='realtime only, the plant and the networks in two network '
+                             'namespaces joined by veth (needs root; --network subnet '
+                             'between them, 203.0.113.0/24)')
+    parser.add_argument('--link-delay', type=nonnegative_float, default=2.0, metavar='MS',
+                        help='with --across-hosts: tc netem delay of the link, each way '
+                             '(default 2 ms)')
+    parser.add_argument('--plant-side-of', metavar='ADDR', help=argparse.SUPPRESS)
 
 
 def _cpu_seconds(pid: int) -> float:
@@ -66,19 +81,22 @@ class _Graph:
     """The node processes plus a local node following the plant's diagnostics."""
 
     def __init__(self, mode: str, executor: str, duration: float | None, log,
-                 bag: str | None = None):
+                 bag: str | None = None, nodes: tuple[str, ...] | None = None, network=None):
         from rclpy.node import Node
 
+        from neuroarm_ros import network as net
         from neuroarm_ros.cli import run as runmod
         from neuroarm_ros.nodes.common import make_executor
         self._runmod = runmod
+        network = network or net.DEFAULT_NETWORK
         plan = runmod.RunPlan(mode, '/', None, None, None, duration, False, bag is not None,
-                              bag, 'error')
-        env = runmod._child_env()
+                              bag, 'error', network)
+        env = runmod._child_env(network)
         env['NEUROARM_EXECUTOR'] = executor
         self.children = []
         self.reporter = runmod.Reporter(open(os.devnull, 'w'))
-        names = ((runmod.RECORDER,) if bag is not None else ()) + runmod.NODES
+        names = ((runmod.RECORDER,) if bag is not None else ()) + tuple(
+            nodes if nodes is not None else runmod.NODES)
         for name in names:
             argv = [sys.executable, '-m', f'neuroarm_ros.nodes.{name}',
                     *runmod.node_arguments(plan, name), '--log-level', 'error']
@@ -144,8 +162,9 @@ class _Graph:
         self.context.try_shutdown()
 
 
-def _realtime(seconds: float, executor: str, log, bag: str | None = None) -> dict:
-    graph = _Graph('realtime', executor, None, log, bag)
+def _realtime(seconds: float, executor: str, log, bag: str | None = None,
+              nodes: tuple[str, ...] | None = None, network=None) -> dict:
+    graph = _Graph('realtime', executor, None, log, bag, nodes, network)
     try:
         graph.spin(30.0, until=lambda: int(graph.plant.get('tick', '0')) > 200)
         if not graph.plant:
@@ -236,6 +255,63 @@ def _lockstep_in_process(duration: float, executor: str) -> float:
         context.try_shutdown()
 
 
+#: The nodes on the second "host" of --across-hosts.
+_REMOTE_NODES = 'posture_network,motoneuron_network,goal_publisher'
+
+
+def _across_hosts(args, log) -> dict:
+    """The realtime measurement of the graph split over two namespaces; see the docstring."""
+    import subprocess
+    from neuroarm_ros import netns
+    reason = netns.unavailable_reason()
+    if reason is not None:
+        raise _Refused(f'--across-hosts {reason}')
+    params = tempfile.NamedTemporaryFile('w', suffix='.yaml', prefix='neuroarm-bench-')
+    params.write('goal_publisher:\n  ros__parameters:\n    loop: true\n')
+    params.flush()
+    env = dict(os.environ, NEUROARM_EXECUTOR=args.executor, PYTHONUNBUFFERED='1')
+    with params, netns.linked_namespaces('203.0.113.1', '203.0.113.2',
+                                         delay_ms=args.link_delay or None) as link:
+        log(f'across hosts: {link.ns_a} (plant, {link.addr_a}) <-> {link.ns_b} (networks, '
+            f'{link.addr_b}), netem delay {args.link_delay:g} ms each way')
+        remote = netns.popen(link.ns_b, [
+            sys.executable, '-m', 'neuroarm_ros.cli.main', 'run', '--network', 'subnet',
+            '--peers', link.addr_a, '--nodes', _REMOTE_NODES, '--no-record', '--params',
+            params.name, '--log-level', 'error'], env=env, stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL)
+        try:
+            inner = netns.popen(link.ns_a, [
+                sys.executable, '-m', 'neuroarm_ros.cli.bench_graph', '--json',
+                '--seconds', str(args.seconds), '--executor', args.executor,
+                '--plant-side-of', link.addr_b], env=env, stdout=subprocess.PIPE,
+                stderr=subprocess.PIPE, text=True)
+            try:
+                out, err = inner.communicate(timeout=args.seconds + 120)
+            except subprocess.TimeoutExpired:
+                inner.kill()
+                raise RuntimeError('the plant side did not finish') from None
+        finally:
+            remote.terminate()
+            try:
+                remote.wait(timeout=5)
+            except subprocess.TimeoutExpired:
+                remote.kill()
+    if inner.returncode != 0 or not out.strip():
+        last = (err.strip().splitlines() or ['no output'])[-1]
+        raise RuntimeError(f'plant side exited {inner.returncode}: {last}')
+    result = json.loads(out.strip().splitlines()[-1])
+    result['link_delay_ms'] = args.link_delay
+    result['hops_across_link'] = 2
+    # the loop latency is three hops, two of them across the link: what is left per hop
+    result['per_hop_latency_p99_ms'] = result['latency_p99_ms'] / 3
+    result['per_hop_processing_p50_ms'] = (result['latency_p50_ms'] - 2 * args.link_delay) / 3
+    return result
+
+
+class _Refused(RuntimeError):
+    """The measurement cannot run here (e.g. not root for network namespaces)."""
+
+
 def _meets(result: dict) -> dict:
     lo, hi = TARGETS['rate_hz']
     meets = {}
@@ -245,19 +321,32 @@ def _meets(result: dict) -> dict:
             jitter_p99_ms=result['jitter_p99_ms'] <= TARGETS['jitter_p99_ms'],
             latency_p99_ms=result['latency_p99_ms'] <= TARGETS['latency_p99_ms'],
             late_commands=result['late_commands'] <= TARGETS['late_commands'])
-    meets['lockstep_rtf'] = result['lockstep_rtf'] >= TARGETS['lockstep_rtf']
+    if 'lockstep_rtf' in result:
+        meets['lockstep_rtf'] = result['lockstep_rtf'] >= TARGETS['lockstep_rtf']
     return meets
 
 
 def run(args: argparse.Namespace) -> int:
     """Measure; print a table or one JSON object; 0 (targets are reported, not enforced)."""
     from neuroarm_ros import network
-    for note in network.apply():
+    plant_side = getattr(args, 'plant_side_of', None)
+    setting = (network.Network('subnet', (plant_side,)) if plant_side
+               else network.DEFAULT_NETWORK)
+    for note in network.apply(setting):
         print(f'neuroarm bench graph: note: {note}', file=sys.stderr)
 
     def log(text: str) -> None:
         if not args.json:
             print(text, file=sys.stderr, flush=True)
+
+    if plant_side:      # inside the plant's namespace of --across-hosts
+        try:
+            result = _realtime(args.seconds, args.executor, log, None, ('plant',), setting)
+        except RuntimeError as exc:
+            print(f'neuroarm bench graph: {exc}', file=sys.stderr)
+            return 1
+        print(json.dumps(result, sort_keys=True))
+        return 0
 
     result: dict = {'executor': args.executor, 'seconds': args.seconds,
                     'lockstep_duration': args.lockstep_duration, 'record': args.record,
@@ -266,6 +355,10 @@ def run(args: argparse.Namespace) -> int:
     bags = (os.path.join(scratch.name, 'realtime'), os.path.join(scratch.name, 'lockstep')) \
         if scratch else (None, None)
     try:
+        if getattr(args, 'across_hosts', False):
+            result.update(_across_hosts(args, log))
+            result.pop('lockstep_duration')
+            return _report(args, result)
         if not args.skip_realtime:
             result.update(_realtime(args.seconds, args.executor, log, bags[0]))
         log('lockstep: multi-process ...')
@@ -274,12 +367,20 @@ def run(args: argparse.Namespace) -> int:
         log('lockstep: in-process ...')
         result['lockstep_rtf_in_process'] = _lockstep_in_process(args.lockstep_duration,
                                                                  args.executor)
+    except _Refused as exc:
+        print(f'neuroarm bench graph: refused: {exc}', file=sys.stderr)
+        return 2
     except RuntimeError as exc:
         print(f'neuroarm bench graph: {exc}', file=sys.stderr)
         return 1
     finally:
         if scratch is not None:
             scratch.cleanup()
+    return _report(args, result)
+
+
+def _report(args, result: dict) -> int:
+    """Print the table (or JSON) of ``result``; 0."""
     result['meets_targets'] = _meets(result)
     if args.json:
         print(json.dumps(result, sort_keys=True))
