@@ -95,7 +95,7 @@ def check_peer(text: str) -> str:
 
 def parse_peers(text: str) -> tuple[str, ...]:
     """``'ADDR,ADDR'`` -> the peers, each checked by :func:`check_peer`."""
-    parts = [p for p in text.split(',')]
+    parts = text.split(',')
     if not text.strip() or any(not p.strip() for p in parts):
         raise NetworkError(f'{text!r}: give peers as ADDR[,ADDR...]')
     return tuple(check_peer(p) for p in parts)

@@ -7,9 +7,10 @@ Starts ``plant``, ``posture_network``, ``motoneuron_network`` and ``goal_publish
 session (process group) of its own, in the environment of ``--network`` (localhost by
 default: loopback and shared memory only; see :mod:`neuroarm_ros.network`), set in this
 process too before rclpy starts. ``--nodes`` starts a part of the graph (the rest runs
-elsewhere, e.g. on another host with ``--network subnet``). The run ends when ``--duration`` of simulation time has passed (the plant reports
-``finished``), or, without ``--duration``, when a finite goal sequence is done; otherwise it
-runs until Ctrl-C or SIGTERM. Stopping sends SIGINT to every child's process group, then
+elsewhere, e.g. on another host with ``--network subnet``). The run ends when
+``--duration`` of simulation time has passed (the plant reports ``finished``), or, without
+``--duration``, when a finite goal sequence is done; otherwise it runs until Ctrl-C or
+SIGTERM. Stopping sends SIGINT to every child's process group, then
 SIGKILL to what is left after 1.5 s; a watchdog process kills the groups if this process
 dies without cleaning up. A child that exits on its own is reported and the run exits 1
 (2 if it refused its parameters at start-up).
