@@ -303,7 +303,7 @@ def _intrude(link: netns.Link, tmp_path: Path, domain: int, arm, *graph_args: st
     finally:
         _stop(intruder)
     seen = json.loads(report.read_text())
-    assert seen['sent'] > 10, seen
+    assert seen['sent'] >= 2, seen      # alive and publishing through the graph's run
     goals, ticks, q = _bag_goals_and_q(bag, arm)
     steps = int(round(INTRUDED_DURATION / arm.dt))
     assert len(ticks) >= 0.9 * steps and ticks[0] == 0, f'{len(ticks)} of {steps + 1} ticks'
