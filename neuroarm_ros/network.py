@@ -213,8 +213,13 @@ def environment(network: Network = DEFAULT_NETWORK, environ: Mapping[str, str] |
         managed = False
     else:
         managed = True
+    profile = profile_path(network.mode)
+    if managed and not profile.is_file():
+        # Fast DDS would skip a missing file and run with its defaults: every interface.
+        notes.append(f'{profile} is missing: discovery range LOCALHOST only')
+        managed = False
     if managed:
-        changes[PROFILE_ENV] = str(profile_path(network.mode))
+        changes[PROFILE_ENV] = str(profile)
     elif _resolved(env.get(PROFILE_ENV, '')) in own:
         changes[PROFILE_ENV] = None
     if network.mode == 'localhost':

@@ -177,6 +177,15 @@ def test_a_users_fast_dds_configuration_is_left_alone_and_said_so(tmp_path, user
     assert len(env.notes) == 1 and where in env.notes[0]
 
 
+def test_a_missing_profile_falls_back_to_localhost_discovery(tmp_path, monkeypatch):
+    """Never SYSTEM_DEFAULT without the profile: Fast DDS would open every interface."""
+    monkeypatch.setenv('NEUROARM_CONFIG_DIR', str(tmp_path))
+    env = network.environment(environ={}, cwd=tmp_path)
+    assert env.changes['ROS_AUTOMATIC_DISCOVERY_RANGE'] == 'LOCALHOST'
+    assert env.changes.get('FASTRTPS_DEFAULT_PROFILES_FILE') is None
+    assert 'fastdds_localhost.xml is missing' in env.notes[0]
+
+
 def test_another_rmw_keeps_localhost_discovery(tmp_path):
     env = network.environment(environ={'RMW_IMPLEMENTATION': 'rmw_cyclonedds_cpp'},
                               cwd=tmp_path)
