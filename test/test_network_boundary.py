@@ -202,6 +202,7 @@ def test_another_rmw_keeps_localhost_discovery(tmp_path):
     (['run', '--network', 'wide'], 'invalid choice'),
     (['inspect', 'topics', '--network', 'subnet', '--peers', ','], 'ADDR[,ADDR...]'),
     (['inspect', 'topics', '--peers', '203.0.113.2'], '--peers needs --network subnet'),
+    (['run', '--nodes', 'plant,arm'], 'nodes are posture_network'),
 ])
 def test_bad_network_arguments_exit_2_with_one_line(capsys, args, message):
     try:
