@@ -262,12 +262,26 @@ def test_no_socket_of_a_node_process_is_bound_to_a_non_loopback_address(ros, ros
             capture_output=True, text=True, timeout=30)
     finally:
         _stop(proc)
+    out = proc.stdout.read()
+    assert 'beyond loopback' not in out, out
     assert len(pids) >= 6, f'run, recorder and 4 nodes expected, found {pids}'
     assert all(any(s.proto == 'udp' for s in found) for found in sockets.values()), sockets
     outside = {pid: network.non_loopback(found) for pid, found in sockets.items()}
     assert not any(outside.values()), f'bound outside loopback: {outside}'
     control = [network.BoundSocket(*s) for s in json.loads(old.stdout)]
     assert any(s.address == '0.0.0.0' for s in control), control
+
+
+def test_run_warns_when_its_sockets_reach_beyond_loopback(ros_domain_id):
+    """A Fast DDS setup of the user's own that opens every interface: said, not hidden."""
+    proc = subprocess.run(
+        _neuroarm('run', '--in-process', '--mode', 'lockstep', '--duration', '0.1',
+                  '--no-record', '--goal', *map(str, GOAL)),
+        cwd=ROOT, env=_env(FASTDDS_BUILTIN_TRANSPORTS='UDPv4'), capture_output=True,
+        text=True, timeout=60)
+    assert proc.returncode == 0, proc.stderr
+    assert 'note: Fast DDS configured by FASTDDS_BUILTIN_TRANSPORTS=UDPv4' in proc.stderr
+    assert 'warning: sockets bound beyond loopback (0.0.0.0:' in proc.stdout, proc.stdout
 
 
 # --- the intruder ---------------------------------------------------------------------------

@@ -345,6 +345,25 @@ def _child_env(network: net.Network = net.DEFAULT_NETWORK) -> dict:
     return env
 
 
+def _check_boundary(plan: RunPlan, reporter: Reporter) -> None:
+    """Warn if, in localhost mode, this process has a socket bound beyond loopback.
+
+    Checked once its first node exists. The children share its environment; a socket on
+    another address means the Fast DDS profile did not take (a user's configuration, a
+    damaged profile file).
+    """
+    if plan.network.mode != 'localhost':
+        return
+    try:
+        outside = net.non_loopback(net.bound_sockets(os.getpid()))
+    except OSError:
+        return
+    if outside:
+        shown = ', '.join(f'{s.address}:{s.port}' for s in outside[:3])
+        reporter.line(f'neuroarm run: warning: sockets bound beyond loopback ({shown}): '
+                      'the graph may be reachable from other hosts (see SECURITY.md)')
+
+
 def _recorder_available() -> bool:
     return importlib.util.find_spec(f'neuroarm_ros.nodes.{RECORDER}') is not None
 
@@ -399,6 +418,7 @@ def _run_processes(plan: RunPlan, reporter: Reporter, stop: _Stop) -> int:
     context = _start_ros(plan.log_level)
     node = Node('neuroarm_run', namespace=plan.namespace, context=context)
     monitor = Monitor(node, plan, reporter)
+    _check_boundary(plan, reporter)
     executor = make_executor(context)
     executor.add_node(node)
     status = 0
@@ -484,6 +504,7 @@ def _run_in_process(plan: RunPlan, reporter: Reporter, stop: _Stop) -> int:
         node = Node('neuroarm_run', namespace=plan.namespace, context=context)
         nodes.append(node)
         monitor = Monitor(node, plan, reporter)
+        _check_boundary(plan, reporter)
         for name in plan.nodes:
             argv = ['--ros-args']
             if plan.params:
