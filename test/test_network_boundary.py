@@ -281,7 +281,9 @@ def test_run_warns_when_its_sockets_reach_beyond_loopback(ros_domain_id):
         text=True, timeout=60)
     assert proc.returncode == 0, proc.stderr
     assert 'note: Fast DDS configured by FASTDDS_BUILTIN_TRANSPORTS=UDPv4' in proc.stderr
-    assert 'warning: sockets bound beyond loopback (0.0.0.0:' in proc.stdout, proc.stdout
+    warning = [line for line in proc.stdout.splitlines()
+               if 'warning: sockets bound beyond loopback (' in line]
+    assert len(warning) == 1 and '0.0.0.0:' in warning[0], proc.stdout
 
 
 # --- the intruder ---------------------------------------------------------------------------
