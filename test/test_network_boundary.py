@@ -332,7 +332,8 @@ def _intrude(link: netns.Link, tmp_path: Path, domain: int, arm, *graph_args: st
     assert seen['sent'] >= 2, seen      # alive and publishing through the graph's run
     goals, ticks, q = _bag_goals_and_q(bag, arm)
     steps = int(round(INTRUDED_DURATION / arm.dt))
-    assert len(ticks) >= 0.9 * steps and ticks[0] == 0, f'{len(ticks)} of {steps + 1} ticks'
+    assert ticks == list(range(len(ticks))) and len(ticks) >= steps, \
+        f'{len(ticks)} of {steps + 1} ticks recorded'     # the last may still be in flight
     return seen, goals, ticks, q
 
 
@@ -398,7 +399,11 @@ def test_across_hosts_when_asked_lockstep_equals_the_pipeline(
     steps = int(round(duration / arm.dt))
     dt_ns = int(round(arm.dt * 1e9))
     ticks = [k for k in range(steps + 1) if k * dt_ns in got]
-    assert len(ticks) == steps + 1, f'{len(ticks)} of {steps + 1} ticks recorded'
+    # every tick from the first, but the recorder stops when the plant's "finished" reaches
+    # it, so the last tick can still be on the link
+    assert ticks == list(range(len(ticks))) and len(ticks) >= steps, \
+        f'{len(ticks)} of {steps + 1} ticks recorded, missing ' \
+        f'{sorted(set(range(steps + 1)) - set(ticks))}'
     ref = simulate_pipeline(arm, np.array(GOAL), duration)
     q = np.array([got[k * dt_ns] for k in ticks])
     np.testing.assert_allclose(q, ref.q[ticks], rtol=0, atol=1e-9)
