@@ -32,6 +32,8 @@ setup(
     name=package_name,
     version='0.1.0',
     packages=find_packages(exclude=['test', 'test.*']),
+    # The page of `neuroarm view`.
+    package_data={'neuroarm_ros.view': ['static/*.html', 'static/*.js', 'static/*.css']},
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
@@ -39,14 +41,15 @@ setup(
         ('share/' + package_name + '/launch', _files('launch/*.py')),
     ],
     python_requires='>=3.12',
-    install_requires=['setuptools', 'numpy', 'numba', 'PyYAML', 'rosbags', 'matplotlib'],
-    zip_safe=True,
+    install_requires=['setuptools', 'numpy', 'numba', 'PyYAML', 'rosbags', 'matplotlib',
+                      'foxglove-sdk'],
+    zip_safe=False,
     maintainer='The neuroarm_ros authors',
     maintainer_email='maintainers@neuroarm-ros.invalid',
     description=(
         'The Ogihara and Yamazaki neuro-musculo-skeletal arm model as ROS 2 nodes.'),
     license='Apache-2.0',
-    extras_require={'test': ['pytest']},
+    extras_require={'test': ['pytest', 'selenium', 'websocket-client']},
     entry_points={
         'console_scripts': [
             'neuroarm = neuroarm_ros.cli.main:main',

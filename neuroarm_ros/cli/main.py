@@ -22,6 +22,7 @@ VERBS = {
     'reference': 'reference',
     'analyze': 'analyze',
     'inspect': 'inspect',
+    'view': 'view',
     'bag': 'bag',
     'bench': 'bench',
 }

@@ -1,0 +1,101 @@
+# Copyright 2026 The neuroarm_ros authors
+# SPDX-License-Identifier: Apache-2.0
+"""``neuroarm view``: watch and steer a running graph in the browser, and in Foxglove.
+
+Joins the graph of ``--domain`` (default ``ROS_DOMAIN_ID``) and serves the page on
+``http://127.0.0.1:PORT/`` (``--port``, default 8080) and the Foxglove WebSocket protocol on
+``ws://127.0.0.1:PORT`` (``--foxglove-port``, default 8765; ``--no-foxglove``), both on the
+loopback interface only. Runs until Ctrl-C or SIGTERM. A port in use is one line and exit
+status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import signal
+import sys
+import threading
+import time
+
+from neuroarm_ros.cli.args import nonnegative_int
+
+__all__ = ['HELP', 'add_arguments', 'run']
+
+HELP = 'the live view of a running graph: a browser page and a Foxglove server'
+
+#: Seconds after which an empty graph is pointed out.
+NO_ARM_HINT_S = 5.0
+
+
+def _port(text: str) -> int:
+    value = nonnegative_int(text)
+    if value > 65535:
+        raise argparse.ArgumentTypeError(f'a port is 0..65535, got {text!r}')
+    return value
+
+
+def _one_line_error(parser: argparse.ArgumentParser):
+    def error(message: str):
+        print(f'{parser.prog}: error: {message} (see --help)', file=sys.stderr)
+        raise SystemExit(2)
+    return error
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """The options of ``neuroarm view``."""
+    from neuroarm_ros.cli.inspect import _domain_id, _namespace
+    parser.error = _one_line_error(parser)
+    parser.add_argument('--namespace', '-n', type=_namespace, default='/', metavar='NS',
+                        help='the arm shown first (default /; the page lists every arm)')
+    parser.add_argument('--domain', type=_domain_id, metavar='ID',
+                        help='ROS domain id of the graph (default: $ROS_DOMAIN_ID or 0)')
+    parser.add_argument('--port', type=_port, default=8080,
+                        help='port of the page on 127.0.0.1 (default 8080; 0: any free)')
+    parser.add_argument('--foxglove-port', type=_port, default=8765, metavar='PORT',
+                        help='port of the Foxglove WebSocket server (default 8765)')
+    parser.add_argument('--no-foxglove', action='store_true',
+                        help='do not serve the Foxglove protocol')
+
+
+def run(args: argparse.Namespace) -> int:
+    """Serve until stopped; return the exit status (2: a port in use)."""
+    try:
+        from neuroarm_ros.view.server import PortInUseError, ViewServer
+    except ImportError as exc:
+        print(f'neuroarm view: error: cannot start: {exc}', file=sys.stderr)
+        return 1
+    stop = threading.Event()
+    signals = []
+
+    def on_signal(signum, _frame) -> None:
+        signals.append(signum)
+        stop.set()
+    previous = {sig: signal.signal(sig, on_signal) for sig in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        try:
+            server = ViewServer(namespace=args.namespace, http_port=args.port,
+                                foxglove_port=None if args.no_foxglove else args.foxglove_port,
+                                domain_id=args.domain)
+        except PortInUseError as exc:
+            print(f'neuroarm view: error: {exc} (choose another with --port / '
+                  '--foxglove-port)', file=sys.stderr)
+            return 2
+        domain = args.domain if args.domain is not None else os.environ.get('ROS_DOMAIN_ID', 0)
+        fox = f', Foxglove on {server.foxglove.url}' if server.foxglove else ''
+        print(f'neuroarm view: open {server.url} (arm {args.namespace}, ROS_DOMAIN_ID='
+              f'{domain}){fox}; Ctrl-C stops', flush=True)
+        with server:
+            started = time.monotonic()
+            hinted = False
+            while not stop.wait(0.2):
+                if not hinted and time.monotonic() - started > NO_ARM_HINT_S:
+                    hinted = True
+                    if not server.link.namespaces:
+                        print(f'neuroarm view: no arm found on ROS_DOMAIN_ID={domain} yet: is '
+                              'the graph running, and on this domain (export ROS_DOMAIN_ID=… '
+                              'as `neuroarm run` prints)?', file=sys.stderr, flush=True)
+        return 128 + signals[0] if signals else 0
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
