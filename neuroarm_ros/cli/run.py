@@ -79,6 +79,7 @@ class RunPlan(NamedTuple):
     record: bool
     bag: str | None
     log_level: str
+    view: bool = False
 
 
 def _namespace(text: str) -> str:
@@ -128,6 +129,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--bag', metavar='PATH', help='bag directory (default: bags/<time>)')
     parser.add_argument('--log-level', choices=('debug', 'info', 'warn', 'error'),
                         default='warn', help='log level of the nodes (default: warn)')
+    parser.add_argument('--view', action='store_true',
+                        help='also start `neuroarm view` (the page on http://127.0.0.1:8080/, '
+                        'Foxglove on ws://127.0.0.1:8765); without --duration the run then '
+                        'goes on after the goals, until Ctrl-C')
 
 
 def plan_from_args(args: argparse.Namespace) -> RunPlan:
@@ -152,8 +157,13 @@ def plan_from_args(args: argparse.Namespace) -> RunPlan:
             load_goals(args.goals, arm)
         except StartupError as exc:
             raise UsageError(f'--goals: {exc}') from None
+    bag = args.bag
+    if bag is None and not args.no_record:
+        from neuroarm_ros.nodes.bag_recorder import default_bag_path
+        bag = str(default_bag_path())    # chosen here, so the run can say where it is
     return RunPlan(args.mode, args.namespace, args.params, goal, args.goals, args.duration,
-                   args.in_process, not args.no_record, args.bag, args.log_level)
+                   args.in_process, not args.no_record, bag, args.log_level,
+                   bool(getattr(args, 'view', False)))
 
 
 def node_arguments(plan: RunPlan, name: str) -> list[str]:
@@ -164,8 +174,9 @@ def node_arguments(plan: RunPlan, name: str) -> list[str]:
     argv += ['-p', f'mode:={plan.mode}']
     if name == 'plant' and plan.duration is not None:
         argv += ['-p', f'duration:={float(plan.duration)!r}']
-    if name == 'plant' and plan.record:
-        argv += ['-p', 'start_subscribers:=3']    # the networks and the recorder
+    if name == 'plant' and (plan.record or plan.view):
+        # the networks, and the recorder and the view, each a joint_states subscriber
+        argv += ['-p', f'start_subscribers:={2 + plan.record + plan.view}']
     if name == 'goal_publisher':
         if plan.goal is not None:
             argv += ['-p', f'goal:=[{plan.goal[0]!r}, {plan.goal[1]!r}]']
@@ -268,10 +279,10 @@ class Monitor:
         return text
 
     def complete(self) -> bool:
-        """Whether the run is over: duration reached, or a finite sequence done."""
+        """Whether the run is over: duration reached, or a finite sequence done (no view)."""
         if self.plan.duration is not None:
             return self.finished
-        return self.done
+        return self.done and not self.plan.view
 
 
 # --- processes ----------------------------------------------------------------------------
@@ -508,11 +519,28 @@ def run(args: argparse.Namespace) -> int:
         return 2
     os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
     reporter = Reporter(sys.stdout)
+    domain = os.environ.get('ROS_DOMAIN_ID') or '0'
+    reporter.line(f'neuroarm run: ROS_DOMAIN_ID={domain}; to reach this graph from another '
+                  f'shell: export ROS_DOMAIN_ID={domain}')
+    reporter.line(f'neuroarm run: starting the graph ({plan.mode}'
+                  + (', recording' if plan.record else '') + '); the status follows when '
+                  'the plant steps')
     stop = _Stop()
+    view = None
+    status = 1
     try:
+        if plan.view:
+            view = Child('view', [sys.executable, '-m', 'neuroarm_ros.cli.main', 'view',
+                                  '--namespace', plan.namespace], _child_env(), reporter)
         if plan.in_process:
-            return _run_in_process(plan, reporter, stop)
-        return _run_processes(plan, reporter, stop)
+            status = _run_in_process(plan, reporter, stop)
+        else:
+            status = _run_processes(plan, reporter, stop)
+        return status
     finally:
+        if view is not None:
+            _stop_children([view])
         reporter.close()
         stop.restore()
+        if plan.record and plan.bag and Path(plan.bag).is_dir() and status != 2:
+            print(f'neuroarm run: bag {plan.bag} (neuroarm analyze {plan.bag})', flush=True)

@@ -5,8 +5,9 @@
 Joins the graph of ``--domain`` (default ``ROS_DOMAIN_ID``) and serves the page on
 ``http://127.0.0.1:PORT/`` (``--port``, default 8080) and the Foxglove WebSocket protocol on
 ``ws://127.0.0.1:PORT`` (``--foxglove-port``, default 8765; ``--no-foxglove``), both on the
-loopback interface only. Runs until Ctrl-C or SIGTERM. A port in use is one line and exit
-status 2.
+loopback interface only; ``NEUROARM_VIEW_PORT`` and ``NEUROARM_FOXGLOVE_PORT`` change the
+defaults, also for ``neuroarm run --view``. It runs at a lower CPU priority than the graph
+(nice 5), until Ctrl-C or SIGTERM. A port in use is one line and exit status 2.
 """
 
 from __future__ import annotations
@@ -24,6 +25,9 @@ __all__ = ['HELP', 'add_arguments', 'run']
 
 HELP = 'the live view of a running graph: a browser page and a Foxglove server'
 
+#: How much the view lowers its own CPU priority (nice), so that it never delays the loop.
+VIEW_NICE = 5
+
 #: Seconds after which an empty graph is pointed out.
 NO_ARM_HINT_S = 5.0
 
@@ -33,6 +37,17 @@ def _port(text: str) -> int:
     if value > 65535:
         raise argparse.ArgumentTypeError(f'a port is 0..65535, got {text!r}')
     return value
+
+
+def _env_port(name: str, default: int) -> int:
+    """The port in environment variable ``name``, or ``default`` (a bad value: one line)."""
+    text = os.environ.get(name)
+    if not text:
+        return default
+    try:
+        return _port(text)
+    except argparse.ArgumentTypeError as exc:
+        raise SystemExit(f'neuroarm view: error: {name}: {exc}') from None
 
 
 def _one_line_error(parser: argparse.ArgumentParser):
@@ -50,10 +65,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help='the arm shown first (default /; the page lists every arm)')
     parser.add_argument('--domain', type=_domain_id, metavar='ID',
                         help='ROS domain id of the graph (default: $ROS_DOMAIN_ID or 0)')
-    parser.add_argument('--port', type=_port, default=8080,
-                        help='port of the page on 127.0.0.1 (default 8080; 0: any free)')
-    parser.add_argument('--foxglove-port', type=_port, default=8765, metavar='PORT',
-                        help='port of the Foxglove WebSocket server (default 8765)')
+    parser.add_argument('--port', type=_port, default=_env_port('NEUROARM_VIEW_PORT', 8080),
+                        help='port of the page on 127.0.0.1 (default $NEUROARM_VIEW_PORT or '
+                        '8080; 0: any free)')
+    parser.add_argument('--foxglove-port', type=_port, metavar='PORT',
+                        default=_env_port('NEUROARM_FOXGLOVE_PORT', 8765),
+                        help='port of the Foxglove WebSocket server (default '
+                        '$NEUROARM_FOXGLOVE_PORT or 8765)')
     parser.add_argument('--no-foxglove', action='store_true',
                         help='do not serve the Foxglove protocol')
 
@@ -65,6 +83,10 @@ def run(args: argparse.Namespace) -> int:
     except ImportError as exc:
         print(f'neuroarm view: error: cannot start: {exc}', file=sys.stderr)
         return 1
+    try:
+        os.nice(VIEW_NICE)     # the graph's loop comes first when the cores are busy
+    except OSError:
+        pass
     stop = threading.Event()
     signals = []
 
