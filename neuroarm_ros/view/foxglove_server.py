@@ -8,6 +8,10 @@ the schema ``pkg/msg/Type`` in ``ros2msg`` encoding (:mod:`.schema`) and message
 they decode a ROS 2 bag. A topic is subscribed to in the graph only while a client
 subscribes to its channel. Clients may publish (the Publish panel) on topics whose type
 is installed; a message on ``goal`` then goes out with the goal's QoS.
+
+One channel is the view's own: ``/neuroarm_view/hand_speed`` (JSON: simulation time ``t`` s,
+hand ``x``, ``z`` m and tangential ``speed`` m/s of every ``joint_states`` sample of the arms
+the view follows, with their ``namespace``), since no topic of the graph carries the speed.
 """
 
 from __future__ import annotations
@@ -21,7 +25,18 @@ from foxglove.websocket import Capability, ChannelView, Client, ClientChannel
 from neuroarm_ros.view.link import GraphLink
 from neuroarm_ros.view.schema import ros2msg_schema, SchemaError
 
-__all__ = ['FoxgloveServer']
+__all__ = ['FoxgloveServer', 'HAND_SPEED_TOPIC']
+
+#: The view's own channel: the hand's speed, computed from ``joint_states``.
+HAND_SPEED_TOPIC = '/neuroarm_view/hand_speed'
+
+_HAND_SPEED_SCHEMA = {
+    'type': 'object', 'title': 'neuroarm hand speed',
+    'properties': {'namespace': {'type': 'string'},
+                   't': {'type': 'number', 'description': 'simulation time, s'},
+                   'x': {'type': 'number', 'description': 'hand forward, m (frame shoulder)'},
+                   'z': {'type': 'number', 'description': 'hand up, m (frame shoulder)'},
+                   'speed': {'type': 'number', 'description': 'tangential speed, m/s'}}}
 
 
 class FoxgloveServer:
@@ -48,6 +63,8 @@ class FoxgloveServer:
             raise OSError(f'cannot serve Foxglove on {host}:{port}: '
                           f'{str(exc).split(": ", 1)[-1]}') from None
         self.host = host
+        self._hand = foxglove.Channel(HAND_SPEED_TOPIC, schema=_HAND_SPEED_SCHEMA,
+                                      message_encoding='json', context=self._context)
 
     @property
     def port(self) -> int:
@@ -66,6 +83,8 @@ class FoxgloveServer:
                 self._channels.pop(topic).close()
             for topic, kind in topics.items():
                 current = self._channels.get(topic)
+                if topic == HAND_SPEED_TOPIC:
+                    continue
                 if current is not None and current.schema_name() == kind:
                     continue
                 if current is not None:
@@ -77,6 +96,16 @@ class FoxgloveServer:
                 schema = foxglove.Schema(name=kind, encoding='ros2msg', data=text.encode())
                 self._channels[topic] = foxglove.Channel(
                     topic, schema=schema, message_encoding='cdr', context=self._context)
+
+    def on_hand(self, namespace: str, view) -> None:
+        """Log the arm's newest hand sample on the hand speed channel (if anyone listens)."""
+        if not self._hand.has_sinks():
+            return
+        sample = view.last_sample()
+        if sample is not None:
+            _, t, x, z, speed = sample
+            self._hand.log({'namespace': namespace, 't': t, 'x': x, 'z': z, 'speed': speed},
+                           log_time=time.time_ns())
 
     # --- ServerListener ---------------------------------------------------------------------
     def on_subscribe(self, client: Client, channel: ChannelView) -> None:

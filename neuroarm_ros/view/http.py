@@ -8,8 +8,8 @@ Routes (JSON unless said otherwise):
 * ``GET /api/arms``: the arms found in the graph and the one shown by default;
 * ``GET /api/config?ns=NS``: names, segment lengths and the workspace raster of an arm;
 * ``GET /api/state?ns=NS&after=SEQ``: one snapshot (:meth:`ArmView.snapshot`);
-* ``GET /api/events?ns=NS``: the snapshots as server-sent events, about 50 a second, each
-  with the hand samples new since the previous one;
+* ``GET /api/events?ns=NS``: the snapshots as server-sent events, up to 50 a second (two
+  a second while nothing moves), each with the hand samples new since the previous one;
 * ``POST /api/goal`` ``{"ns", "x", "z"}``, ``POST /api/reset`` ``{"ns"}``,
   ``POST /api/pause`` ``{"ns", "pause"}``: steer the arm.
 
@@ -26,6 +26,7 @@ import json
 import math
 from pathlib import Path
 import threading
+import time
 from typing import Any, Protocol
 from urllib.parse import parse_qs, urlsplit
 
@@ -37,8 +38,10 @@ STATIC_DIR = Path(__file__).resolve().parent / 'static'
 _TYPES = {'.html': 'text/html; charset=utf-8', '.js': 'text/javascript; charset=utf-8',
           '.css': 'text/css; charset=utf-8', '.png': 'image/png', '.svg': 'image/svg+xml'}
 
-#: Seconds between two server-sent events.
+#: Seconds between two server-sent events while the arm moves.
 EVENT_PERIOD = 0.02
+#: Seconds between two events while nothing new comes (a paused or stalled graph).
+QUIET_PERIOD = 0.5
 
 
 class Backend(Protocol):
@@ -183,12 +186,15 @@ class _Handler(BaseHTTPRequestHandler):
         self.end_headers()
         self.close_connection = True
         after = 0
+        sent = 0.0
         self.wfile.write(b'retry: 1000\n\n')
         while not self.server.stopping.is_set():
             snap = self.server.backend.snapshot(namespace, after)
-            after = snap['seq']
-            self.wfile.write(b'data: ' + json.dumps(snap).encode() + b'\n\n')
-            self.wfile.flush()
+            now = time.monotonic()
+            if snap['seq'] != after or now - sent >= QUIET_PERIOD:
+                after, sent = snap['seq'], now
+                self.wfile.write(b'data: ' + json.dumps(snap).encode() + b'\n\n')
+                self.wfile.flush()
             self.server.stopping.wait(EVENT_PERIOD)
 
     # --- POST -------------------------------------------------------------------------------

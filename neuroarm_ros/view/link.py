@@ -63,6 +63,7 @@ class _Arm:
         self._js = JointStateReader(arm.joint_names, 'joint_states')
         self._ms = JointStateReader(arm.muscle_names, 'muscle_states')
         self._arm = arm
+        self._on_hand = link.on_hand
         name = topic_name(namespace, '')
         self.goal_pub = link.create_publisher(PointStamped, name + 'goal', GOAL_QOS)
         self.reset = link.create_client(Trigger, name + 'reset')
@@ -82,6 +83,8 @@ class _Arm:
         except MessageRejected:
             return
         self.view.on_joint_state(stamp_ns(msg.header.stamp), q, qd)
+        if self._on_hand is not None:
+            self._on_hand(self.namespace, self.view)
 
     def _on_muscles(self, msg: JointState) -> None:
         try:
@@ -111,7 +114,8 @@ class _Arm:
 class GraphLink(Node):
     """The view's node; see the module docstring."""
 
-    def __init__(self, arm, context=None, on_topics: Callable[[dict], None] | None = None):
+    def __init__(self, arm, context=None, on_topics: Callable[[dict], None] | None = None,
+                 on_hand: Callable[[str, ArmView], None] | None = None):
         """Join the graph of ``context``.
 
         Args:
@@ -119,6 +123,8 @@ class GraphLink(Node):
             context: the rclpy context (its domain is the graph's).
             on_topics: called in the executor thread with ``{topic: type}`` whenever the
                 graph's topics change (the Foxglove side advertises them).
+            on_hand: called in the executor thread with the namespace and the arm's picture
+                after each new ``joint_states`` sample (the Foxglove side's hand speed).
         """
         super().__init__(f'neuroarm_view_{os.getpid()}', context=context)
         self.arm = arm
@@ -127,6 +133,7 @@ class GraphLink(Node):
         self._namespaces: list[str] = []
         self._topics: dict[str, str] = {}
         self._on_topics = on_topics
+        self.on_hand = on_hand
         self._raw: dict[str, Any] = {}
         self._raw_users: dict[str, int] = {}
         self._todo: queue.SimpleQueue = queue.SimpleQueue()

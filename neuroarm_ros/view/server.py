@@ -78,7 +78,8 @@ class ViewServer:
                        signal_handler_options=SignalHandlerOptions.NO)
         self.context = context
         self.link = GraphLink(self.arm, context,
-                              on_topics=self.foxglove.on_topics if self.foxglove else None)
+                              on_topics=self.foxglove.on_topics if self.foxglove else None,
+                              on_hand=self.foxglove.on_hand if self.foxglove else None)
         if self.foxglove is not None:
             self.foxglove.link = self.link
         from neuroarm_ros.nodes.common import make_executor

@@ -144,6 +144,11 @@ class ArmView:
                               if k in values}
 
     # --- output -----------------------------------------------------------------------------
+    def last_sample(self) -> tuple | None:
+        """The newest hand sample ``(seq, t, x, z, speed)``, or None."""
+        with self._lock:
+            return self._samples[-1] if self._samples else None
+
     @property
     def messages(self) -> int:
         """How many distinct ``joint_states`` ticks were seen."""

@@ -46,12 +46,19 @@ view.toWorld = function (px, pz) {
   return [(px - ox) / s, (oz - pz) / s];
 };
 
-function drawPlane() {
-  const { ctx, w, h } = fitCanvas($('plane'));
+// The still part of the plane (workspace, grid, axes, trunk), drawn once per size.
+let background = null;
+
+function drawBackground(w, h, ratio) {
+  const key = `${w}x${h}@${ratio}:${view.config ? view.config.namespace : ''}`;
+  if (background && background.key === key) return background.canvas;
+  const canvas = document.createElement('canvas');
+  canvas.width = Math.round(w * ratio);
+  canvas.height = Math.round(h * ratio);
+  const ctx = canvas.getContext('2d');
+  ctx.setTransform(ratio, 0, 0, ratio, 0, 0);
   const P = (x, z) => view.toCanvas(x, z);
   const { s } = planeScale(w, h);
-  ctx.clearRect(0, 0, w, h);
-  // workspace raster
   const cfg = view.config;
   if (cfg && cfg.workspace) {
     const ws = cfg.workspace, cell = ws.cell;
@@ -65,8 +72,7 @@ function drawPlane() {
       }
     });
   }
-  // grid, 10 cm
-  ctx.strokeStyle = 'rgba(0,0,0,0.06)';
+  ctx.strokeStyle = 'rgba(0,0,0,0.06)';       // 10 cm grid
   ctx.lineWidth = 1;
   for (let x = -0.5; x <= 0.85; x += 0.1) {
     const [px] = P(x, 0); ctx.beginPath(); ctx.moveTo(px, 0); ctx.lineTo(px, h); ctx.stroke();
@@ -79,12 +85,24 @@ function drawPlane() {
   ctx.beginPath(); ctx.moveTo(...P(0, -0.85)); ctx.lineTo(...P(0, 0.7)); ctx.stroke();
   ctx.fillStyle = '#8a919c';
   ctx.font = '11px system-ui, sans-serif';
-  ctx.fillText('x forward', ...P(0.68, 0.015));
+  ctx.fillText('x forward', ...P(0.66, -0.035));
   ctx.fillText('z up', ...P(0.012, 0.66));
   ctx.fillText('10 cm grid', 8, h - 8);
-  // trunk
-  ctx.strokeStyle = '#c4c9d1'; ctx.lineWidth = 10; ctx.lineCap = 'round';
+  ctx.strokeStyle = '#c4c9d1'; ctx.lineWidth = 10; ctx.lineCap = 'round';   // the trunk
   ctx.beginPath(); ctx.moveTo(...P(-0.06, 0.02)); ctx.lineTo(...P(-0.06, -0.5)); ctx.stroke();
+  background = { key, canvas };
+  return canvas;
+}
+
+function drawPlane() {
+  const plane = $('plane');
+  const { ctx, w, h } = fitCanvas(plane);
+  const P = (x, z) => view.toCanvas(x, z);
+  ctx.setTransform(1, 0, 0, 1, 0, 0);
+  ctx.clearRect(0, 0, plane.width, plane.height);
+  ctx.drawImage(drawBackground(w, h, plane.width / w), 0, 0);
+  ctx.setTransform(plane.width / w, 0, 0, plane.height / h, 0, 0);
+  ctx.lineCap = 'round';
 
   const snap = view.snap;
   if (!snap) return;
@@ -205,12 +223,17 @@ function drawStatus() {
   $('reach').textContent = seq.last_reach ? `goal publisher: ${seq.last_reach}` : '';
 }
 
+// Draw at the display's frame rate, but only when something new came.
+let drawn = -1;
 function frame() {
-  view.frames += 1;
-  drawPlane();
-  drawSpeed();
-  drawActivations();
-  drawStatus();
+  if (view.events !== drawn) {
+    drawn = view.events;
+    view.frames += 1;
+    drawPlane();
+    drawSpeed();
+    drawActivations();
+    drawStatus();
+  }
   window.requestAnimationFrame(frame);
 }
 
