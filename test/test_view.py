@@ -122,7 +122,8 @@ def test_api_goal_reaches_and_refusal_is_named(graph, arm):
                  .get('confirmed'), 30.0)
     state = _get(server, '/api/state?after=999999999')
     assert state['refused']['goal'] == list(OUTSIDE)
-    assert 'outside the reachable workspace' in state['refused']['reason']
+    assert 'no posture with every joint in its range' in state['refused']['reason']
+    assert 'outside the reachable workspace' in state['refused']['network_reason']
     assert state['goal'] == list(FIRST_GOAL)      # the goal in force stays
 
 
@@ -290,7 +291,8 @@ def test_page_draws_moves_reaches_a_click_and_shows_a_refusal(graph):
 
         _click(driver, *OUTSIDE)
         refused = driver.find_element('id', 'refused')
-        assert _wait(lambda: 'outside the reachable workspace' in refused.text, 30.0)
+        assert _wait(lambda: 'refused by the posture network' in refused.text, 30.0)
+        assert 'no posture with every joint in its range' in refused.text
         assert '(0.10, 0.00)' in refused.text
         assert 'the arm will refuse it' in driver.find_element('id', 'message').text
     finally:

@@ -41,7 +41,7 @@ from neuroarm_ros.bag.writer import BagWriter, DEFAULT_FLUSH_INTERVAL, STORAGES
 __all__ = ['BagRecorder', 'GRAPH_TOPICS', 'default_bag_path', 'main']
 
 #: The graph's topics (relative names) and types, and whether the publisher latches
-#: (transient local) or is best effort; see the topic table of the README.
+#: (transient local) or is best effort; see the topic table of docs/INTERFACE.md.
 GRAPH_TOPICS: dict[str, tuple[str, str]] = {
     'goal': ('geometry_msgs/msg/PointStamped', 'latched'),
     'joint_states': ('sensor_msgs/msg/JointState', 'reliable'),

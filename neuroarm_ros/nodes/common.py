@@ -115,7 +115,7 @@ class ArmNode(Node):
 def make_executor(context=None):
     """The executor a neuroarm process spins: rclpy's EventsExecutor.
 
-    Measured with ``neuroarm bench graph`` (README, Modes): against the
+    Measured with ``neuroarm bench graph`` (docs/TIMING.md): against the
     SingleThreadedExecutor it halves the CPU per node and brings the 200 Hz loop from
     ~157 Hz with 75 ms latency p99 to 200 Hz with ~6 ms on a loaded 2-core machine.
     ``NEUROARM_EXECUTOR=single`` selects the SingleThreadedExecutor.

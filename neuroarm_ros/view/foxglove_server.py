@@ -60,8 +60,10 @@ class FoxgloveServer:
                 capabilities=[Capability.ClientPublish], supported_encodings=['cdr'],
                 server_listener=self)
         except RuntimeError as exc:
-            raise OSError(f'cannot serve Foxglove on {host}:{port}: '
-                          f'{str(exc).split(": ", 1)[-1]}') from None
+            reason = str(exc).split(': ', 1)[-1]
+            if 'in use' in reason:
+                reason = 'the port is in use'
+            raise OSError(f'cannot serve Foxglove on {host}:{port}: {reason}') from None
         self.host = host
         self._hand = foxglove.Channel(HAND_SPEED_TOPIC, schema=_HAND_SPEED_SCHEMA,
                                       message_encoding='json', context=self._context)

@@ -32,10 +32,12 @@ from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import JointState
 from std_srvs.srv import SetBool, Trigger
 
-from neuroarm_ros.nodes.convert import FRAME, goal_from_msg, JointStateReader, MessageRejected
+from neuroarm_ros.nodes.convert import (ACCEPTED_FRAMES, FRAME, goal_from_msg, JointStateReader,
+                                        MessageRejected)
 from neuroarm_ros.nodes.diagnostics import parse_status
 from neuroarm_ros.nodes.qos import DIAGNOSTICS_QOS, GOAL_QOS
 from neuroarm_ros.nodes.simtime import stamp_ns
+from neuroarm_ros.view.goals import goal_refusal
 from neuroarm_ros.view.state import ArmView
 
 __all__ = ['GraphLink', 'topic_name']
@@ -97,7 +99,9 @@ class _Arm:
         try:
             self.view.on_goal(goal_from_msg(msg, self._arm))
         except ValueError as exc:
-            self.view.on_goal(None, str(exc), point)
+            cause = None if msg.header.frame_id not in ACCEPTED_FRAMES else goal_refusal(
+                self._arm, *point)
+            self.view.on_goal(None, cause or str(exc), point)
 
     def _on_diagnostics(self, msg: DiagnosticArray) -> None:
         for status in msg.status:

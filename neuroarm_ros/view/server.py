@@ -10,6 +10,7 @@ process). It is the page server's :class:`~neuroarm_ros.view.http.Backend`.
 
 from __future__ import annotations
 
+import errno
 import threading
 from typing import Any
 
@@ -30,6 +31,12 @@ ANSWER_TIMEOUT = 3.0
 
 class PortInUseError(OSError):
     """A port of the view cannot be bound (one line)."""
+
+
+def _reason(exc: OSError) -> str:
+    if exc.errno == errno.EADDRINUSE:
+        return 'the port is in use'
+    return exc.strerror or str(exc)
 
 
 class ViewServer:
@@ -60,7 +67,7 @@ class ViewServer:
             self.page = PageServer(self, http_port, host)
         except OSError as exc:
             raise PortInUseError(f'cannot serve the page on {host}:{http_port}: '
-                                 f'{exc.strerror or exc}') from None
+                                 + _reason(exc)) from None
         self.foxglove = None
         if foxglove_port is not None:
             from neuroarm_ros.view.foxglove_server import FoxgloveServer

@@ -11,8 +11,9 @@
   ``|J(q) q̇|`` for every ``joint_states`` message, numbered so a page asks only for what is
   new; the samples from ``reach_seq`` on are the path of the current reach;
 * the goal in force, the hand point where its reach started (the minimum-jerk path of a
-  reach is the straight line from there to the goal) and the last refused goal with the
-  posture network's reason;
+  reach is the straight line from there to the goal) and the last refused goal: its reason
+  in words (:func:`~neuroarm_ros.view.goals.goal_refusal`), ``confirmed`` once the posture
+  network's diagnostics count the refusal, with the network's own ``network_reason``;
 * a status from the plant's diagnostics (simulation time, mode, rate, late and missed
   commands, stale, paused).
 
@@ -106,7 +107,8 @@ class ArmView:
         """
         with self._lock:
             if goal is None:
-                self._refused = {'goal': list(point) if point else None, 'reason': reason}
+                self._refused = {'goal': list(point) if point else None, 'reason': reason,
+                                 'confirmed': False}
                 return
             self._set_goal([float(goal[0]), float(goal[1])])
 
@@ -130,9 +132,10 @@ class ArmView:
             if count is not None:
                 count = int(float(count))
                 if self._rejected_goals is not None and count > self._rejected_goals:
-                    reason = values.get('last_rejected', '')
-                    goal = self._refused['goal'] if self._refused else None
-                    self._refused = {'goal': goal, 'reason': reason, 'confirmed': True}
+                    network = values.get('last_rejected', '')
+                    pending = self._refused if self._refused and not self._refused['confirmed'] \
+                        else {'goal': None, 'reason': network}
+                    self._refused = {**pending, 'network_reason': network, 'confirmed': True}
                 self._rejected_goals = count
             if self._goal is None and 'goal_x_m' in values and 'goal_z_m' in values:
                 self._set_goal([float(values['goal_x_m']), float(values['goal_z_m'])])

@@ -88,8 +88,7 @@ function drawBackground(w, h, ratio) {
   ctx.fillText('x forward', ...P(0.66, -0.035));
   ctx.fillText('z up', ...P(0.012, 0.66));
   ctx.fillText('10 cm grid', 8, h - 8);
-  ctx.strokeStyle = '#c4c9d1'; ctx.lineWidth = 10; ctx.lineCap = 'round';   // the trunk
-  ctx.beginPath(); ctx.moveTo(...P(-0.06, 0.02)); ctx.lineTo(...P(-0.06, -0.5)); ctx.stroke();
+  ctx.fillText('shoulder', ...P(-0.14, 0.03));
   background = { key, canvas };
   return canvas;
 }
@@ -218,7 +217,8 @@ function drawStatus() {
   $('status').innerHTML = html;
   $('pause').textContent = s.paused === 'True' ? 'Resume' : 'Pause';
   const r = snap.refused;
-  $('refused').textContent = r ? `refused goal${r.goal ? ` (${r.goal[0].toFixed(2)}, ${r.goal[1].toFixed(2)}) m` : ''}: ${r.reason}` : '';
+  $('refused').textContent = !r ? '' : `refused goal${r.goal ? ` (${r.goal[0].toFixed(2)}, ${r.goal[1].toFixed(2)}) m` : ''}: `
+    + `${r.reason}${r.confirmed ? ' (refused by the posture network)' : ''}`;
   const seq = snap.sequence || {};
   $('reach').textContent = seq.last_reach ? `goal publisher: ${seq.last_reach}` : '';
 }
@@ -308,4 +308,11 @@ async function start() {
   window.requestAnimationFrame(frame);
 }
 
-start();
+// The view may still be starting: try again until it answers.
+function boot() {
+  start().catch(() => {
+    $('status').textContent = 'waiting for neuroarm view…';
+    window.setTimeout(boot, 1000);
+  });
+}
+boot();
