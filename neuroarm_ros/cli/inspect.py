@@ -32,6 +32,8 @@ HELP = 'Inspect a live ROS 2 graph: list topics, echo messages, measure rates, s
 DISCOVERY_WAIT_S = 5.0
 #: Default wait of ``goal`` for a subscriber to take the goal, in seconds.
 GOAL_WAIT_S = 5.0
+#: ``goal`` exits when no new subscriber has matched for this long, in seconds.
+GOAL_QUIET_S = 1.0
 #: Default discovery wait of ``topics``, in seconds: a little more than Fast DDS's
 #: 3 s participant announcement period, so late-answering participants are listed.
 TOPICS_WAIT_S = 3.2
@@ -174,6 +176,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 # --- commands -------------------------------------------------------------------------------
 
+def _domain_hint(args) -> str:
+    """Which domain was looked at, for messages about an empty graph."""
+    domain = args.domain if args.domain is not None else os.environ.get('ROS_DOMAIN_ID', '0')
+    return (f'looked on ROS_DOMAIN_ID={domain}: is the graph on this domain? `neuroarm run` '
+            'prints the export line to use')
+
+
 def _deadline(timeout: float | None) -> float | None:
     return None if timeout is None else time.monotonic() + timeout
 
@@ -196,7 +205,7 @@ def _cmd_topics(session, args) -> int:
         print(json.dumps(doc, indent=2))
         return 0
     if not topics:
-        print('(no topics)', file=sys.stderr)
+        print(f'(no topics; {_domain_hint(args)})', file=sys.stderr)
         return 0
     name_w = max(5, *(len(t.name) for t in topics))
     type_w = max(4, *(len(', '.join(t.types)) for t in topics))
@@ -227,7 +236,8 @@ def _subscription_setup(session, args):
         if not types:
             raise UnknownTopicError(
                 f'unknown topic {topic}: not seen in the graph within {wait:g} s '
-                f'(`neuroarm inspect topics` lists the graph; give TYPE to wait anyway)')
+                f'(`neuroarm inspect topics` lists the graph; give TYPE to wait anyway; '
+                f'{_domain_hint(args)})')
         if len(types) > 1:
             raise UnknownTypeError(
                 f'topic {topic} has several types ({", ".join(types)}); give TYPE')
@@ -352,9 +362,15 @@ def _cmd_goal(session, args) -> int:
     from rclpy.duration import Duration
     from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-    from neuroarm_ros.inspect.errors import InspectTimeoutError
+    from neuroarm_ros.inspect.errors import InspectError, InspectTimeoutError
 
     topic = session.resolve(args.topic)
+    if args.frame == 'shoulder' and topic.rsplit('/', 1)[-1] == 'goal':
+        from neuroarm_ros.model import load_arm
+        from neuroarm_ros.view.goals import goal_refusal
+        refusal = goal_refusal(load_arm(), args.x, args.z)
+        if refusal is not None:     # the posture network would refuse it: say why, send none
+            raise InspectError(f'goal refused, not sent: {refusal}')
     qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                      reliability=ReliabilityPolicy.RELIABLE,
                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -378,17 +394,28 @@ def _cmd_goal(session, args) -> int:
     zero = Duration(seconds=0)
     state = {'count': 0, 'since': None, 'taken': 0}
 
+    def graph_ready() -> bool:
+        # Every subscription the graph lists is matched, and a posture network of this
+        # namespace, if the graph has one, is among them.
+        if pub.get_subscription_count() < session.node.count_subscribers(topic):
+            return False
+        ns = args.namespace or '/'
+        if ('posture_network', ns) not in session.node.get_node_names_and_namespaces():
+            return True
+        return any(i.node_name == 'posture_network' and i.node_namespace == ns
+                   for i in session.node.get_subscriptions_info_by_topic(topic))
+
     def delivered() -> bool:
-        # Every matched subscriber acknowledged and none new matched for 0.3 s, so
+        # Every matched subscriber acknowledged and none new matched for GOAL_QUIET_S, so
         # subscribers discovered at about the same time all get the goal before we exit.
         count = pub.get_subscription_count()
         now = time.monotonic()
-        if count > 0 and pub.wait_for_all_acked(zero):
+        if count > 0 and graph_ready() and pub.wait_for_all_acked(zero):
             if state['since'] is None or count != state['count']:
                 state['since'] = now
             state['count'] = count
             state['taken'] = max(state['taken'], count)
-            return now - state['since'] >= 0.3
+            return now - state['since'] >= GOAL_QUIET_S
         state['since'] = None
         return count == 0 and state['taken'] > 0  # it took the goal and left
 
@@ -398,7 +425,8 @@ def _cmd_goal(session, args) -> int:
         return 0
     count = pub.get_subscription_count()
     if count == 0:
-        raise InspectTimeoutError(f'timeout: no subscriber on {topic} within {wait:g} s')
+        raise InspectTimeoutError(f'timeout: no subscriber on {topic} within {wait:g} s '
+                                  f'({_domain_hint(args)})')
     raise InspectTimeoutError(
         f'timeout: {count} subscriber(s) on {topic} did not acknowledge the goal '
         f'within {wait:g} s')

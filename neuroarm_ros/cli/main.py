@@ -28,10 +28,31 @@ VERBS = {
 }
 
 
+def _version() -> str:
+    from importlib.metadata import PackageNotFoundError, version
+    try:
+        return version('neuroarm_ros')
+    except PackageNotFoundError:
+        return 'unknown (not installed)'
+
+
+def _one_line_errors(parser: argparse.ArgumentParser) -> None:
+    """Make ``parser`` and its sub-parsers report a bad argument in one line, status 2."""
+    def error(message: str, prog=parser.prog):
+        print(f'{prog}: error: {message} (see --help)', file=sys.stderr)
+        raise SystemExit(2)
+    parser.error = error
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            for child in action.choices.values():
+                _one_line_errors(child)
+
+
 def _build_parser(argv: list[str]) -> tuple[argparse.ArgumentParser, dict]:
     parser = argparse.ArgumentParser(
         prog='neuroarm',
         description='Simulate, record and analyse the Ogihara & Yamazaki arm model.')
+    parser.add_argument('--version', action='version', version=f'neuroarm {_version()}')
     sub = parser.add_subparsers(dest='verb', metavar='VERB')
     sub.required = True
     modules = {}
@@ -51,6 +72,7 @@ def _build_parser(argv: list[str]) -> tuple[argparse.ArgumentParser, dict]:
         verb_parser = sub.add_parser(verb, help=module.HELP, description=module.HELP)
         module.add_arguments(verb_parser)
         modules[verb] = module
+    _one_line_errors(parser)
     return parser, modules
 
 

@@ -80,8 +80,9 @@ def _jobs(args, arm) -> list[tuple[str, np.ndarray, np.ndarray | None, float]]:
         else:
             raise ModelError(f'unknown scenario {args.scenario!r} '
                              f'(known: {", ".join(scenarios)}, all)')
-        if args.goal is not None and len(chosen) > 1:
-            raise ModelError('--goal cannot be combined with --scenario all')
+        if args.goal is not None:
+            raise ModelError('--goal cannot be combined with --scenario (a scenario has its '
+                             'own goal; --start gives a start posture with --goal)')
         return [(s.name, np.array(args.goal) if args.goal else s.goal,
                  scenario_start(arm, s, scenarios, args.solver), args.duration or s.duration)
                 for s in chosen]
@@ -127,6 +128,8 @@ def run(args: argparse.Namespace) -> int:
                 print(f'neuroarm reference: cannot write {args.out}: {exc.strerror}',
                       file=sys.stderr)
                 return 1
+            print(f'wrote {args.out}: {len(traj.t)} rows of {len(csv_header(arm))} columns '
+                  f'({duration:g} s at {arm.dt * 1e3:g} ms)', file=sys.stderr)
     if args.json:
         print(json.dumps(results if len(results) > 1 else next(iter(results.values())),
                          indent=2))

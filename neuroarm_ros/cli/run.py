@@ -135,6 +135,32 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         'goes on after the goals, until Ctrl-C')
 
 
+def _check_params_file(path: str) -> None:
+    """Refuse a --params file that rcl could not parse (one line, before any node starts).
+
+    Raises:
+        UsageError: not YAML, or not ``node: {ros__parameters: {name: value}}`` sections.
+    """
+    import yaml
+    try:
+        doc = yaml.safe_load(Path(path).read_text())
+    except (OSError, UnicodeDecodeError) as exc:
+        raise UsageError(f'--params {path}: cannot read it: {exc}') from None
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, 'problem_mark', None)
+        where = f' (line {mark.line + 1})' if mark is not None else ''
+        raise UsageError(f'--params {path}: not valid YAML{where}: '
+                         f'{getattr(exc, "problem", None) or exc}') from None
+    if not isinstance(doc, dict) or not doc:
+        raise UsageError(f'--params {path}: expected node sections, e.g. '
+                         '"plant: {ros__parameters: {duration: 5.0}}"')
+    for node, section in doc.items():
+        params = section.get('ros__parameters') if isinstance(section, dict) else None
+        if not isinstance(params, dict):
+            raise UsageError(f'--params {path}: section {node!r} needs a ros__parameters '
+                             'mapping of parameter names to values')
+
+
 def plan_from_args(args: argparse.Namespace) -> RunPlan:
     """Check what argparse could not (goals against the workspace) and build the plan.
 
@@ -145,6 +171,8 @@ def plan_from_args(args: argparse.Namespace) -> RunPlan:
     from neuroarm_ros.nodes.common import StartupError
     from neuroarm_ros.nodes.goal_publisher import load_goals
     arm = load_arm()
+    if args.params is not None:
+        _check_params_file(args.params)
     goal = None
     if args.goal is not None:
         try:
