@@ -64,6 +64,12 @@ def test_run_refuses_a_malformed_params_file_before_starting(tmp_path, capsys):
     _check_params_file(str(ROOT / 'config' / 'nodes.yaml'))    # the shipped one passes
 
 
+def test_run_refuses_an_existing_bag_path_at_once(capsys):
+    assert main(['run', '--bag', str(ROOT / 'bags' / 'example')]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and 'exists already; a bag is never overwritten' in err[0], err
+
+
 def test_reference_out_says_what_it_wrote_and_goal_with_scenario_is_refused(tmp_path, capsys):
     out = tmp_path / 'reach.csv'
     assert main(['reference', '--goal', '0.5', '0.2', '--duration', '0.1',

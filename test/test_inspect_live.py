@@ -217,7 +217,7 @@ def test_hz_reports_the_published_rate(graph):
 def test_goal_reaches_a_subscriber_that_joins_later(graph):
     """A subscriber created after the publish still gets the goal."""
     topic = '/inspect_goal/goal'
-    proc = _start(graph.domain, 'goal', '0.3', '0.1', '--namespace', 'inspect_goal',
+    proc = _start(graph.domain, 'goal', '0.45', '0.25', '--namespace', 'inspect_goal',
                   '--timeout', '25')
     lines: queue.Queue = queue.Queue()
     reader = threading.Thread(target=lambda: [lines.put(line) for line in proc.stdout],
@@ -226,7 +226,7 @@ def test_goal_reaches_a_subscriber_that_joins_later(graph):
     received: queue.Queue = queue.Queue()
     try:
         first = lines.get(timeout=RUN_TIMEOUT_S)
-        assert first.startswith(f'published goal x=0.3 z=0.1 m (frame shoulder) on {topic}')
+        assert first.startswith(f'published goal x=0.45 z=0.25 m (frame shoulder) on {topic}')
         # The goal is out before this subscriber exists: transient local must deliver it.
         deadline = time.monotonic() + 15.0
         while not graph.node.count_publishers(topic) and time.monotonic() < deadline:
@@ -235,7 +235,7 @@ def test_goal_reaches_a_subscriber_that_joins_later(graph):
         sub = graph.node.create_subscription(PointStamped, topic, received.put, LATCHED)
         try:
             goal = received.get(timeout=15.0)
-            assert (goal.point.x, goal.point.y, goal.point.z) == (0.3, 0.0, 0.1)
+            assert (goal.point.x, goal.point.y, goal.point.z) == (0.45, 0.0, 0.25)
             assert goal.header.frame_id == 'shoulder'
             assert goal.header.stamp.sec > 0
             assert proc.wait(timeout=RUN_TIMEOUT_S) == 0

@@ -21,7 +21,7 @@ from geometry_msgs.msg import PointStamped
 import numpy as np
 import pytest
 from rclpy.parameter import Parameter
-from rclpy.serialization import deserialize_message
+from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import JointState
 
 from neuroarm_ros.model import load_arm
@@ -179,6 +179,15 @@ def test_foxglove_joint_states_equal_what_rclpy_receives(graph, ros):
                 assert sub_id == 3
                 received.append(deserialize_message(frame[13:], JointState))
         assert len(received) == 30
+        assert channels['/neuroarm_view/hand_speed']['encoding'] == 'json'
+        # A client publishes a goal (as Foxglove's Publish panel does): it reaches the graph.
+        goals = ros.probe(PointStamped, 'goal', GOAL_QOS)
+        ws.send(json.dumps({'op': 'advertise', 'channels': [
+            {'id': 9, 'topic': '/goal', 'encoding': 'cdr',
+             'schemaName': 'geometry_msgs/msg/PointStamped'}]}))
+        sent = PointStamped(header=_frame(), point=_point(0.35, 0.3))
+        ws.send_binary(struct.pack('<BI', 1, 9) + serialize_message(sent))
+        assert goals.wait(where=lambda m: (m.point.x, m.point.z) == (0.35, 0.3), timeout=20.0)
     finally:
         ws.close()
     assert _wait(lambda: {stamp_ns(m.header.stamp) for m in probe.messages}

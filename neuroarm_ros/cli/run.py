@@ -186,6 +186,9 @@ def plan_from_args(args: argparse.Namespace) -> RunPlan:
         except StartupError as exc:
             raise UsageError(f'--goals: {exc}') from None
     bag = args.bag
+    if bag is not None and not args.no_record and Path(bag).exists():
+        raise UsageError(f'--bag {bag}: exists already; a bag is never overwritten, give a new '
+                         'path')
     if bag is None and not args.no_record:
         from neuroarm_ros.nodes.bag_recorder import default_bag_path
         bag = str(default_bag_path())    # chosen here, so the run can say where it is
