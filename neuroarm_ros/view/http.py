@@ -8,7 +8,7 @@ Routes (JSON unless said otherwise):
 * ``GET /api/arms``: the arms found in the graph and the one shown by default;
 * ``GET /api/config?ns=NS``: names, segment lengths and the workspace raster of an arm;
 * ``GET /api/state?ns=NS&after=SEQ``: one snapshot (:meth:`ArmView.snapshot`);
-* ``GET /api/events?ns=NS``: the snapshots as server-sent events, up to 50 a second (two
+* ``GET /api/events?ns=NS``: the snapshots as server-sent events, up to 30 a second (two
   a second while nothing moves), each with the hand samples new since the previous one;
 * ``POST /api/goal`` ``{"ns", "x", "z"}``, ``POST /api/reset`` ``{"ns"}``,
   ``POST /api/pause`` ``{"ns", "pause"}``: steer the arm.
@@ -38,8 +38,9 @@ STATIC_DIR = Path(__file__).resolve().parent / 'static'
 _TYPES = {'.html': 'text/html; charset=utf-8', '.js': 'text/javascript; charset=utf-8',
           '.css': 'text/css; charset=utf-8', '.png': 'image/png', '.svg': 'image/svg+xml'}
 
-#: Seconds between two server-sent events while the arm moves.
-EVENT_PERIOD = 0.02
+#: Seconds between two server-sent events while the arm moves (30 a second: smooth, and
+#: cheap for the browser).
+EVENT_PERIOD = 1.0 / 30.0
 #: Seconds between two events while nothing new comes (a paused or stalled graph).
 QUIET_PERIOD = 0.5
 
