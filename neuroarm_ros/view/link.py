@@ -29,6 +29,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PointStamped
 from rclpy.node import Node
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 from std_srvs.srv import SetBool, Trigger
 
@@ -72,8 +73,11 @@ class _Arm:
         self.pause = link.create_client(SetBool, name + 'pause')
         link.create_subscription(JointState, name + 'joint_states', self._on_joint_states,
                                  DISPLAY_QOS)
+        # Only the newest activations are shown: keep the bytes, decode when asked.
+        self._muscle_bytes: bytes | None = None
+        self._muscle_lock = threading.Lock()
         link.create_subscription(JointState, name + 'muscle_states', self._on_muscles,
-                                 DISPLAY_QOS)
+                                 DISPLAY_QOS, raw=True)
         link.create_subscription(PointStamped, name + 'goal', self._on_goal, GOAL_QOS)
         link.create_subscription(DiagnosticArray, name + 'diagnostics', self._on_diagnostics,
                                  DIAGNOSTICS_QOS)
@@ -88,11 +92,20 @@ class _Arm:
         if self._on_hand is not None:
             self._on_hand(self.namespace, self.view)
 
-    def _on_muscles(self, msg: JointState) -> None:
-        try:
-            self.view.on_activations(self._ms.read(msg, 'position'))
-        except MessageRejected:
-            return
+    def _on_muscles(self, data: bytes) -> None:
+        self._muscle_bytes = data
+
+    def refresh(self) -> None:
+        """Decode the newest ``muscle_states`` into the picture (any thread)."""
+        with self._muscle_lock:
+            data, self._muscle_bytes = self._muscle_bytes, None
+            if data is None:
+                return
+            try:
+                self.view.on_activations(
+                    self._ms.read(deserialize_message(data, JointState), 'position'))
+            except MessageRejected:
+                return
 
     def _on_goal(self, msg: PointStamped) -> None:
         point = (float(msg.point.x), float(msg.point.z))
@@ -141,7 +154,7 @@ class GraphLink(Node):
         self._raw: dict[str, Any] = {}
         self._raw_users: dict[str, int] = {}
         self._todo: queue.SimpleQueue = queue.SimpleQueue()
-        self.create_timer(0.02, self._drain)
+        self.create_timer(0.05, self._drain)
         self.create_timer(DISCOVERY_PERIOD, self._discover)
 
     # --- work handed over from other threads -----------------------------------------------
@@ -202,7 +215,10 @@ class GraphLink(Node):
         """The picture of ``namespace`` if it is being followed, else None (any thread)."""
         with self._arms_lock:
             found = self._arms.get(namespace)
-            return found.view if found else None
+        if found is None:
+            return None
+        found.refresh()
+        return found.view
 
     # --- steering ---------------------------------------------------------------------------
     def publish_goal(self, namespace: str, x: float, z: float) -> str:

@@ -24,6 +24,7 @@ and the samples start again, as the networks do.
 from __future__ import annotations
 
 import collections
+import itertools
 import threading
 from typing import Any
 
@@ -64,17 +65,19 @@ class ArmView:
         self._status: dict[str, str] = {}
         self._sequence: dict[str, str] = {}
         self._messages = 0
+        self._pending: list[tuple[int, np.ndarray, np.ndarray]] = []
 
     # --- input ------------------------------------------------------------------------------
     def on_joint_state(self, stamp_ns: int, q: np.ndarray, qd: np.ndarray) -> None:
-        """A ``joint_states`` sample: angles q (rad) and velocities q̇ (rad/s) at a stamp."""
-        skeleton = self.arm.skeleton
-        joints = skeleton.joint_points(q)
-        speed = float(np.linalg.norm(skeleton.jacobian(q) @ qd))
-        t = stamp_ns * 1e-9
+        """A ``joint_states`` sample: angles q (rad) and velocities q̇ (rad/s) at a stamp.
+
+        Kept as it comes; the kinematics run for many samples at once when the picture is
+        asked for (at the page's rate), which costs a fraction of doing it per message.
+        """
         with self._lock:
             if self._last_ns is not None and stamp_ns < self._last_ns:
-                self._samples.clear()       # the plant was reset: start again
+                self._pending.clear()       # the plant was reset: start again
+                self._samples.clear()
                 self._reach += 1
                 self._reach_seq = self._seq + 1
                 self._start = None
@@ -82,16 +85,30 @@ class ArmView:
                 return                      # a tick published again (resend)
             self._last_ns = stamp_ns
             self._messages += 1
+            self._pending.append((stamp_ns, q, qd))
+            if len(self._pending) >= _KEEP:
+                self._process()
+
+    def _process(self) -> None:
+        """Turn the pending samples into hand samples and the figure (lock held)."""
+        if not self._pending:
+            return
+        skeleton = self.arm.skeleton
+        t = np.array([p[0] for p in self._pending], dtype=float) * 1e-9
+        q = np.array([p[1] for p in self._pending], dtype=float)
+        qd = np.array([p[2] for p in self._pending], dtype=float)
+        self._pending.clear()
+        hands = skeleton.hand(q)
+        speed = np.linalg.norm(np.einsum('nij,nj->ni', skeleton.jacobian(q), qd), axis=-1)
+        for ti, (x, z), v in zip(t.tolist(), hands.round(5).tolist(), speed.tolist()):
             self._seq += 1
-            hand = joints[-1]
-            self._samples.append((self._seq, round(t, 4), round(float(hand[0]), 5),
-                                  round(float(hand[1]), 5), round(speed, 4)))
-            self._t = t
-            self._q = [float(v) for v in q]
-            self._joints = [[round(float(x), 5), round(float(z), 5)] for x, z in joints]
-            self._hand = [float(hand[0]), float(hand[1])]
-            if self._goal is not None and self._start is None:
-                self._start = list(self._hand)
+            self._samples.append((self._seq, round(ti, 4), x, z, round(v, 4)))
+        self._t = float(t[-1])
+        self._q = q[-1].tolist()
+        self._joints = skeleton.joint_points(q[-1]).round(5).tolist()
+        self._hand = hands[-1].tolist()
+        if self._goal is not None and self._start is None:
+            self._start = list(self._hand)
 
     def on_activations(self, a: np.ndarray) -> None:
         """The eight activations (``muscle_states`` position, 0..1), in the arm's order."""
@@ -115,6 +132,7 @@ class ArmView:
     def _set_goal(self, g: list[float]) -> None:
         if self._goal == g:
             return
+        self._process()
         self._goal = g
         self._reach += 1
         self._reach_seq = self._seq + 1
@@ -150,6 +168,7 @@ class ArmView:
     def last_sample(self) -> tuple | None:
         """The newest hand sample ``(seq, t, x, z, speed)``, or None."""
         with self._lock:
+            self._process()
             return self._samples[-1] if self._samples else None
 
     @property
@@ -171,7 +190,10 @@ class ArmView:
     def snapshot(self, after: int = 0) -> dict[str, Any]:
         """The current picture, with the hand samples numbered above ``after``."""
         with self._lock:
-            samples = [list(s) for s in self._samples if s[0] > after]
+            self._process()
+            new = min(max(self._seq - after, 0), len(self._samples))   # seqs are contiguous
+            samples = [list(s) for s in itertools.islice(
+                self._samples, len(self._samples) - new, None)]
             return {'t': self._t, 'q': self._q, 'joints': self._joints, 'hand': self._hand,
                     'activations': self._activations, 'goal': self._goal,
                     'start': self._start, 'reach': self._reach, 'reach_seq': self._reach_seq,
