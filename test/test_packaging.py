@@ -173,3 +173,7 @@ def test_pip_install(source: Path, tmp_path: Path) -> None:
         source, 'config', '*.yaml')
     for script in SCRIPTS:
         assert (python.parent / script).is_file(), f'no script bin/{script}'
+    # The page of `neuroarm view` (package data).
+    static = next(prefix.glob(f'lib/python3*/site-packages/{PKG}/view/static'))
+    assert {p.name for p in static.iterdir()} == {
+        p.name for p in (source / PKG / 'view' / 'static').iterdir()}
