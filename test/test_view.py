@@ -139,6 +139,34 @@ def test_api_refuses_foreign_requests(graph):
         assert info.value.code == 400
 
 
+def test_a_second_arm_is_listed_and_shown(graph, ros, arm):
+    _, server = graph
+    js = ros.publisher(JointState, '/arm2/joint_states', SIGNAL_QOS)
+    ms = ros.publisher(JointState, '/arm2/muscle_states', SIGNAL_QOS)
+    assert _wait(lambda: _get(server, '/api/arms')['arms'] == ['/', '/arm2'], 30.0)
+    q = [0.3, 1.2, 0.1]
+    shown = []
+
+    def arrived() -> bool:
+        msg = JointState(name=list(arm.joint_names), position=q, velocity=[0.0] * 3,
+                         effort=[0.0] * 3)
+        msg.header.stamp.sec = 1 + len(shown)
+        shown.append(msg)
+        js.publish(msg)
+        ms.publish(JointState(name=list(arm.muscle_names), position=[0.5] * 8,
+                              velocity=[], effort=[0.0] * 8))
+        snap = _get(server, '/api/state?ns=/arm2')
+        return snap['hand'] is not None and snap['activations'] is not None
+    assert _wait(arrived, 30.0, interval=0.2)
+    snap = _get(server, '/api/state?ns=/arm2')
+    np.testing.assert_allclose(snap['hand'], arm.skeleton.hand(np.array(q)), atol=1e-5)
+    assert snap['activations'] == [0.5] * 8
+    assert _get(server, '/api/state?ns=/')['activations'] != [0.5] * 8    # arms kept apart
+    with pytest.raises(urllib.error.HTTPError) as info:
+        _get(server, '/api/state?ns=/arm3')
+    assert info.value.code == 400
+
+
 def test_goal_refusal_names_the_cause(arm):
     assert goal_refusal(arm, *FIRST_GOAL) is None
     assert 'beyond the reach of the arm' in goal_refusal(arm, 0.9, 0.3)

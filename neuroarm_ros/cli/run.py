@@ -573,5 +573,7 @@ def run(args: argparse.Namespace) -> int:
             _stop_children([view])
         reporter.close()
         stop.restore()
+        if stop.signum:
+            print(f'neuroarm run: stopped ({signal.Signals(stop.signum).name})', flush=True)
         if plan.record and plan.bag and Path(plan.bag).is_dir() and status != 2:
             print(f'neuroarm run: bag {plan.bag} (neuroarm analyze {plan.bag})', flush=True)
