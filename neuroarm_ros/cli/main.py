@@ -25,6 +25,7 @@ VERBS = {
     'view': 'view',
     'bag': 'bag',
     'bench': 'bench',
+    'fidelity': 'fidelity',
 }
 
 
