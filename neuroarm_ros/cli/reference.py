@@ -120,8 +120,9 @@ def _jobs(args, arm, intact) -> list[tuple[str, np.ndarray, object, float, str]]
         else:
             raise ModelError(f'unknown scenario {args.scenario!r} '
                              f'(known: {", ".join(scenarios)}, all)')
-        if args.goal is not None and len(chosen) > 1:
-            raise ModelError('--goal cannot be combined with --scenario all')
+        if args.goal is not None:
+            raise ModelError('--goal cannot be combined with --scenario (a scenario has its '
+                             'own goal; --start gives a start posture with --goal)')
         return [(s.name, np.array(args.goal) if args.goal else s.goal,
                  _scenario_start(arm, intact, s, scenarios, args.solver),
                  args.duration or s.duration,
@@ -175,6 +176,8 @@ def run(args: argparse.Namespace) -> int:
                 print(f'neuroarm reference: cannot write {args.out}: {exc.strerror}',
                       file=sys.stderr)
                 return 1
+            print(f'wrote {args.out}: {len(traj.t)} rows of {len(csv_header(arm))} columns '
+                  f'({duration:g} s at {arm.dt * 1e3:g} ms)', file=sys.stderr)
     if args.json:
         print(json.dumps(results if len(results) > 1 else next(iter(results.values())),
                          indent=2))

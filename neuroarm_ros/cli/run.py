@@ -85,6 +85,7 @@ class RunPlan(NamedTuple):
     log_level: str
     network: net.Network = net.DEFAULT_NETWORK
     nodes: tuple[str, ...] = NODES
+    view: bool = False
 
 
 def _namespace(text: str) -> str:
@@ -148,6 +149,37 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help='start only these of ' + ', '.join(NODES) + ' (default: all; '
                         'the others run elsewhere, e.g. another host with --network subnet)')
     net.add_arguments(parser)
+    parser.add_argument('--view', action='store_true',
+                        help='also start `neuroarm view` (the page on http://127.0.0.1:8080/, '
+                        'Foxglove on ws://127.0.0.1:8765); without --duration the run then '
+                        'goes on after the goals, until Ctrl-C')
+
+
+
+def _check_params_file(path: str) -> None:
+    """Refuse a --params file that rcl could not parse (one line, before any node starts).
+
+    Raises:
+        UsageError: not YAML, or not ``node: {ros__parameters: {name: value}}`` sections.
+    """
+    import yaml
+    try:
+        doc = yaml.safe_load(Path(path).read_text())
+    except (OSError, UnicodeDecodeError) as exc:
+        raise UsageError(f'--params {path}: cannot read it: {exc}') from None
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, 'problem_mark', None)
+        where = f' (line {mark.line + 1})' if mark is not None else ''
+        raise UsageError(f'--params {path}: not valid YAML{where}: '
+                         f'{getattr(exc, "problem", None) or exc}') from None
+    if not isinstance(doc, dict) or not doc:
+        raise UsageError(f'--params {path}: expected node sections, e.g. '
+                         '"plant: {ros__parameters: {duration: 5.0}}"')
+    for node, section in doc.items():
+        params = section.get('ros__parameters') if isinstance(section, dict) else None
+        if not isinstance(params, dict):
+            raise UsageError(f'--params {path}: section {node!r} needs a ros__parameters '
+                             'mapping of parameter names to values')
 
 
 def plan_from_args(args: argparse.Namespace) -> RunPlan:
@@ -160,6 +192,8 @@ def plan_from_args(args: argparse.Namespace) -> RunPlan:
     from neuroarm_ros.nodes.common import StartupError
     from neuroarm_ros.nodes.goal_publisher import load_goals
     arm = load_arm()
+    if args.params is not None:
+        _check_params_file(args.params)
     goal = None
     if args.goal is not None:
         try:
@@ -176,9 +210,16 @@ def plan_from_args(args: argparse.Namespace) -> RunPlan:
         network = net.network_from_args(args)
     except net.NetworkError as exc:
         raise UsageError(str(exc)) from None
+    bag = args.bag
+    if bag is not None and not args.no_record and Path(bag).exists():
+        raise UsageError(f'--bag {bag}: exists already; a bag is never overwritten, give a new '
+                         'path')
+    if bag is None and not args.no_record:
+        from neuroarm_ros.nodes.bag_recorder import default_bag_path
+        bag = str(default_bag_path())    # chosen here, so the run can say where it is
     return RunPlan(args.mode, args.namespace, args.params, goal, args.goals, args.duration,
-                   args.in_process, not args.no_record, args.bag, args.log_level, network,
-                   tuple(getattr(args, 'nodes', NODES)))
+                   args.in_process, not args.no_record, bag, args.log_level, network,
+                   tuple(getattr(args, 'nodes', NODES)), bool(getattr(args, 'view', False)))
 
 
 def node_arguments(plan: RunPlan, name: str) -> list[str]:
@@ -189,8 +230,9 @@ def node_arguments(plan: RunPlan, name: str) -> list[str]:
     argv += ['-p', f'mode:={plan.mode}']
     if name == 'plant' and plan.duration is not None:
         argv += ['-p', f'duration:={float(plan.duration)!r}']
-    if name == 'plant' and plan.record:
-        argv += ['-p', 'start_subscribers:=3']    # the networks and the recorder
+    if name == 'plant' and (plan.record or plan.view):
+        # the networks, and the recorder and the view, each a joint_states subscriber
+        argv += ['-p', f'start_subscribers:={2 + plan.record + plan.view}']
     if name == 'goal_publisher':
         if plan.goal is not None:
             argv += ['-p', f'goal:=[{plan.goal[0]!r}, {plan.goal[1]!r}]']
@@ -293,10 +335,10 @@ class Monitor:
         return text
 
     def complete(self) -> bool:
-        """Whether the run is over: duration reached, or a finite sequence done."""
+        """Whether the run is over: duration reached, or a finite sequence done (no view)."""
         if self.plan.duration is not None:
             return self.finished
-        return self.done
+        return self.done and not self.plan.view
 
 
 # --- processes ----------------------------------------------------------------------------
@@ -554,11 +596,30 @@ def run(args: argparse.Namespace) -> int:
     for note in net.apply(plan.network):
         print(f'neuroarm run: note: {note}', file=sys.stderr)
     reporter = Reporter(sys.stdout)
+    domain = os.environ.get('ROS_DOMAIN_ID') or '0'
+    reporter.line(f'neuroarm run: ROS_DOMAIN_ID={domain}; to reach this graph from another '
+                  f'shell: export ROS_DOMAIN_ID={domain}')
+    reporter.line(f'neuroarm run: starting the graph ({plan.mode}'
+                  + (', recording' if plan.record else '') + '); the status follows when '
+                  'the plant steps')
     stop = _Stop()
+    view = None
+    status = 1
     try:
+        if plan.view:
+            view = Child('view', [sys.executable, '-m', 'neuroarm_ros.cli.main', 'view',
+                                  '--namespace', plan.namespace], _child_env(), reporter)
         if plan.in_process:
-            return _run_in_process(plan, reporter, stop)
-        return _run_processes(plan, reporter, stop)
+            status = _run_in_process(plan, reporter, stop)
+        else:
+            status = _run_processes(plan, reporter, stop)
+        return status
     finally:
+        if view is not None:
+            _stop_children([view])
         reporter.close()
         stop.restore()
+        if stop.signum:
+            print(f'neuroarm run: stopped ({signal.Signals(stop.signum).name})', flush=True)
+        if plan.record and plan.bag and Path(plan.bag).is_dir() and status != 2:
+            print(f'neuroarm run: bag {plan.bag} (neuroarm analyze {plan.bag})', flush=True)
