@@ -20,14 +20,18 @@ Fixtures:
 * ``ros_context``: a fresh, initialised :class:`rclpy.context.Context` on that domain.
 * ``ros``: a :class:`RosHarness` on that context: nodes added to it are spun by one
   SingleThreadedExecutor in a background thread; it makes probes, publishers and service
-  calls. Teardown order: executor.shutdown -> join the thread -> destroy nodes -> shut the
-  context down.
+  calls. Nodes removed and clients destroyed while it spins are removed by the spin thread
+  itself, between two ``spin_once`` calls, so the executor never waits on a destroyed
+  handle. Teardown: stop and join the spin thread -> executor.shutdown -> destroy nodes ->
+  shut the context down; it never raises (errors of the spin thread during the test are
+  raised by the fixture, those during teardown are dropped).
 
 Plain helpers: :func:`wait_for` (poll a predicate until a timeout) and :class:`TopicProbe`.
 """
 
 from __future__ import annotations
 
+from collections import deque
 from collections.abc import Callable
 import itertools
 import os
@@ -121,6 +125,7 @@ class RosHarness:
         self._helper: Node | None = None
         self.errors: list[BaseException] = []
         self._stop = threading.Event()
+        self._jobs: deque[Callable[[], None]] = deque()
 
     @property
     def helper(self) -> Node:
@@ -132,14 +137,43 @@ class RosHarness:
     def add(self, node: Node) -> Node:
         """Spin ``node`` (from now, or from :meth:`start`); return it."""
         self.nodes.append(node)
-        self.executor.add_node(node)
+        self._in_spin_thread(lambda: self.executor.add_node(node))
         return node
 
     def remove(self, node: Node) -> None:
         """Stop spinning ``node`` and destroy it (a node 'killed' mid-test)."""
-        self.executor.remove_node(node)
         self.nodes.remove(node)
-        node.destroy_node()
+
+        def remove() -> None:
+            self.executor.remove_node(node)
+            node.destroy_node()
+        self._in_spin_thread(remove)
+
+    def _in_spin_thread(self, job: Callable[[], Any], timeout: float = 10.0) -> Any:
+        """Run ``job`` in the spin thread between two ``spin_once`` (now if not spinning).
+
+        Raises:
+            TimeoutError: the spin thread did not run it within ``timeout`` s.
+        """
+        thread = self._thread
+        if thread is None or not thread.is_alive() or thread is threading.current_thread():
+            return job()
+        done = threading.Event()
+        box: dict[str, Any] = {}
+
+        def wrapped() -> None:
+            try:
+                box['value'] = job()
+            except BaseException as exc:   # noqa: B902 - handed to the caller
+                box['error'] = exc
+            finally:
+                done.set()
+        self._jobs.append(wrapped)
+        if not done.wait(timeout):
+            raise TimeoutError(f'the spin thread did not run {job!r} within {timeout} s')
+        if 'error' in box:
+            raise box['error']
+        return box.get('value')
 
     def probe(self, msg_type, topic: str, qos: QoSProfile | int = 10) -> TopicProbe:
         """A :class:`TopicProbe` on ``topic``."""
@@ -160,7 +194,7 @@ class RosHarness:
                 raise TimeoutError(f'service {name} did not answer within {timeout} s')
             return future.result()
         finally:
-            self.helper.destroy_client(client)
+            self._in_spin_thread(lambda: self.helper.destroy_client(client))
 
     def start(self) -> RosHarness:
         """Spin the executor in a background thread."""
@@ -173,31 +207,49 @@ class RosHarness:
         try:
             while self.context.ok() and not self._stop.is_set():
                 self.executor.spin_once(timeout_sec=0.05)
+                self._run_jobs()
         except (ExternalShutdownException, rclpy.executors.ShutdownException):
             pass
-        except BaseException as exc:   # noqa: B902 - reported to the test by close()
-            self.errors.append(exc)
+        except BaseException as exc:   # noqa: B902 - reported to the test by the fixture
+            if not self._stop.is_set():
+                self.errors.append(exc)
+        finally:
+            self._run_jobs()
+
+    def _run_jobs(self) -> None:
+        while self._jobs:
+            self._jobs.popleft()()
 
     def wait_for(self, predicate: Callable[[], Any], timeout: float = 5.0) -> bool:
         """:func:`wait_for`, failing early if the spin thread died."""
         return wait_for(lambda: self.errors or predicate(), timeout) and not self.errors
 
     def close(self) -> None:
-        """executor.shutdown -> join the spin thread -> destroy nodes -> context shutdown."""
+        """Stop and join the spin thread -> executor.shutdown -> destroy nodes -> shutdown.
+
+        Never raises. Nodes are destroyed only once no thread spins them (a spin thread
+        stuck in a callback for 10 s leaves them to the context shutdown).
+        """
         self._stop.set()
+        stopped = True
+        if self._thread is not None:
+            self._thread.join(timeout=10.0)
+            stopped = not self._thread.is_alive()
         try:
             self.executor.shutdown(timeout_sec=2.0)
         except Exception:   # noqa: B902 - teardown goes on
             pass
-        if self._thread is not None:
-            self._thread.join(timeout=5.0)
-        for node in reversed(self.nodes):
-            try:
-                node.destroy_node()
-            except Exception:   # noqa: B902
-                pass
+        if stopped:
+            for node in reversed(self.nodes):
+                try:
+                    node.destroy_node()
+                except Exception:   # noqa: B902
+                    pass
         self.nodes.clear()
-        self.context.try_shutdown()
+        try:
+            self.context.try_shutdown()
+        except Exception:   # noqa: B902
+            pass
 
 
 @pytest.fixture

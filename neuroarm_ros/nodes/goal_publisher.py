@@ -7,7 +7,8 @@ from the YAML file ``goals_file`` (default: the shipped ``config/goals.yaml``). 
 checked against the arm's workspace at start-up; a bad one refuses the start.
 
 The current goal is published on ``goal`` (reliable, transient local, depth 1, stamped with
-the simulation time of the last ``hand`` message). The node moves on when the hand has stayed
+the time of the tick after the last ``hand`` message, 0 before any: the tick it takes effect
+at in the posture network, docs/TIMING.md). The node moves on when the hand has stayed
 within ``tolerance`` of the goal for ``settle_time`` of simulation time (reached), or when
 ``timeout`` of simulation time has passed since the goal was published (timed out), and logs
 each reach's outcome. After the last goal it starts again (``loop``) or stays at the last goal
@@ -136,7 +137,7 @@ class GoalPublisher(ArmNode):
         self._goal_ns: int | None = None if self._last_ns < 0 else self._last_ns
         self._settled_ns: int | None = None
         msg = self._msg
-        set_stamp(msg.header.stamp, max(self._last_ns, 0))
+        set_stamp(msg.header.stamp, 0 if self._last_ns < 0 else self._last_ns + self.dt_ns)
         msg.point.x = float(self.goal[0])
         msg.point.z = float(self.goal[1])
         self._pub.publish(msg)

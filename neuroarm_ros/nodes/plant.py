@@ -5,20 +5,28 @@
 Tick k: the plant holds state s_k at simulation time t_k = k dt and publishes, stamped t_k,
 ``joint_states`` (q, qd, effort = muscle torque T), ``hand``, ``muscle_states`` (a, F),
 ``clock`` and (at most ``marker_rate``) ``arm_markers``. It then steps to s_{k+1} with the
-motor command y held over the step (:meth:`Arm.plant_step`):
+motor command y stamped t_{command_tick(k)} held over the step (:meth:`Arm.plant_step`). When
+it steps is the business of its pacer (:mod:`neuroarm_ros.nodes.pacing`, docs/TIMING.md):
 
-* ``realtime``: a steady 200 Hz wall timer steps with the freshest command. A command stamped
-  t_j arriving after the plant stepped past tick j is counted late; no new command for
-  ``command_timeout`` (50 ms) makes the commands stale: y = 0 (a silent motoneuron pool, the
-  activations decay) until commands come back.
-* ``lockstep``: the plant steps to k+1 as soon as the command stamped t_k arrives. It
+* ``realtime``: a steady 200 Hz wall timer marks each tick's deadline. The plant steps at the
+  deadline if the tick's command is here; otherwise it counts a missed deadline (against the
+  posture or the motoneuron hop, told apart by the ``torque_command`` stamps it sees), waits
+  and steps as soon as the command arrives: the schedule slips, the real-time factor drops,
+  the numbers stay those of lockstep. No command for ``command_timeout`` (50 ms) after the
+  tick was published makes the commands stale: y = 0 (a silent motoneuron pool, the
+  activations decay) at the timer's pace until commands come back.
+* ``lockstep``: the plant steps to k+1 as soon as the command of tick k arrives. It
   re-publishes tick k every ``resend_period`` while waiting (a late-joining node gets it);
   after ``lockstep_timeout`` without the command, once commands had come, it treats commands
   as stale and steps on with y = 0 at the real-time pace until a command arrives again.
 
+The plant also watches the joint angles: a tick with a joint more than
+:data:`JOINT_RANGE_MARGIN` beyond its soft range (Table 1, k3..k6) counts as a joint-range
+breach in diagnostics (``neuroarm run`` fails such a run).
+
 Services: ``reset`` (std_srvs/Trigger) puts the arm back at rest and the simulation time back
 to 0; the networks see the time jump backwards and start again from the rest posture; the
-plant's timing statistics and late-command counts restart too.
+plant's timing statistics, missed deadlines and late-command counts restart too.
 ``pause`` (std_srvs/SetBool) stops and resumes stepping. A state that fails
 :meth:`Arm.plant_ok` is never published: the plant stops stepping, reports ERROR in
 diagnostics and holds the last good state until reset.
@@ -39,16 +47,22 @@ from neuroarm_ros.nodes.common import ArmNode, run_node, STEADY
 from neuroarm_ros.nodes.convert import (
     FRAME, goal_from_msg, JointStateReader, JointStateWriter, MarkerPicture, MessageRejected)
 from neuroarm_ros.nodes.diagnostics import ERROR, OK, RingStats, WARN
+from neuroarm_ros.nodes.pacing import (
+    Action, command_tick, HOPS, LockstepPacer, RealtimePacer)
 from neuroarm_ros.nodes.params import ParamSpec
 from neuroarm_ros.nodes.qos import CLOCK_QOS, GOAL_QOS, MARKER_QOS, SIGNAL_QOS
 from neuroarm_ros.nodes.simtime import set_stamp, stamp_ns, wall_ns
 
-__all__ = ['Plant', 'main']
+__all__ = ['JOINT_RANGE_MARGIN', 'Plant', 'main']
 
 #: Ticks whose publication wall time is kept, to measure the loop latency.
 _HISTORY = 1024
 #: Wall ns between the subscribers' arrival and the first step (discovery to settle).
 _START_GRACE = 200_000_000
+#: rad a joint may go beyond its soft range (k3..k6) before the tick counts as a joint-range
+#: breach. The shipped goal sequence in the pipeline goes at most 0.083 rad beyond (the
+#: elbow); an arm flailing under stale commands went 1.5 rad beyond (shoulder at 192 deg).
+JOINT_RANGE_MARGIN = 0.2
 
 
 class Plant(ArmNode):
@@ -57,13 +71,13 @@ class Plant(ArmNode):
     NAME = 'plant'
     PARAMS = (
         ParamSpec('command_timeout', 'double',
-                  '[s] wall time without a new motor command after which commands are '
-                  'stale and y = 0', low=0.001, high=10.0),
+                  '[s] realtime: wall time without the motor command of a tick after it was '
+                  'published, after which commands are stale and y = 0', low=0.001, high=10.0),
         ParamSpec('lockstep_timeout', 'double',
                   '[s] lockstep: wall time to wait for the command of a tick before stepping '
                   'on with y = 0', low=0.01, high=600.0),
         ParamSpec('resend_period', 'double',
-                  '[s] lockstep: re-publish the waiting tick after this wall time',
+                  '[s] re-publish the waiting tick after this wall time',
                   low=0.005, high=60.0),
         ParamSpec('real_time_factor', 'double',
                   '[1] realtime: simulation seconds per wall second (1 = 200 Hz)',
@@ -80,7 +94,7 @@ class Plant(ArmNode):
     )
 
     def __init__(self, arm=None, **kwargs):
-        """Set up publishers, subscriptions, services and the timing of the chosen mode."""
+        """Set up publishers, subscriptions, services and the pacer of the chosen mode."""
         super().__init__(arm, **kwargs)
         arm = self.arm
         self._cmd_reader = JointStateReader(arm.muscle_names, 'motor_command')
@@ -96,6 +110,8 @@ class Plant(ArmNode):
         self._pub_clock = self.create_publisher(ClockMsg, 'clock', CLOCK_QOS)
         self._pub_markers = self.create_publisher(MarkerArray, 'arm_markers', MARKER_QOS)
         self.create_subscription(JointState, 'motor_command', self._on_command, SIGNAL_QOS)
+        # only the stamps: which hop a missed deadline counts against
+        self.create_subscription(JointState, 'torque_command', self._on_torque, SIGNAL_QOS)
         self.create_subscription(PointStamped, 'goal', self._on_goal, GOAL_QOS)
         self.create_service(Trigger, 'reset', self._on_reset)
         self.create_service(SetBool, 'pause', self._on_pause)
@@ -106,10 +122,8 @@ class Plant(ArmNode):
         self.finished_sim = False
         # counters (since start)
         self.late_commands = 0
-        self.missed_commands = 0
         self.rejected_commands = 0
         self.rejected_goals = 0
-        self.stale_events = 0
         self.resends = 0
         self.resets = 0
         self.ticks_total = 0
@@ -119,25 +133,38 @@ class Plant(ArmNode):
         self.latency = RingStats(16384)      # joint_states k published -> command k arrived, s
         self._pub_wall = np.zeros(_HISTORY, dtype=np.int64)
         self._pub_tick = np.full(_HISTORY, -1, dtype=np.int64)
-        self._last_timer_ns = 0
         self._diag_ticks = 0
         self._diag_wall = wall_ns()
         self._diag_sim = 0
         self._marker_wall = 0
-        self._restart(first=True)
-
         self.period_ns = int(round(self.dt_ns / self.p['real_time_factor']))
-        if self.lockstep:
-            # the watchdog: resends, stale detection, stepping on while stale
-            self._tick_timer = self.create_timer(
-                self.period_ns * 1e-9, self._on_lockstep_watchdog, clock=STEADY)
-        else:
-            self._tick_timer = self.create_timer(
-                self.period_ns * 1e-9, self._on_timer, clock=STEADY)
+        pacer = LockstepPacer if self.lockstep else RealtimePacer
+        timeout = self.p['lockstep_timeout'] if self.lockstep else self.p['command_timeout']
+        self.pacer = pacer(self.period_ns, int(timeout * 1e9), int(self.p['resend_period'] * 1e9))
+        self._started = False
+        self._gate_since = 0
+        self._restart()
+        self._tick_timer = self.create_timer(self.period_ns * 1e-9, self._on_timer, clock=STEADY)
         self._publish_tick()
 
+    # --- counters other code reads --------------------------------------------------------
+    @property
+    def stale(self) -> bool:
+        """Whether the motor commands are stale (the plant steps with y = 0)."""
+        return self.pacer.stale
+
+    @property
+    def stale_events(self) -> int:
+        """How often the commands went stale since the start or the last reset."""
+        return self.pacer.stale_events
+
+    @property
+    def missed_deadlines(self) -> int:
+        """Realtime deadlines missed since the start or the last reset (all hops)."""
+        return self.pacer.missed_deadlines
+
     # --- state ------------------------------------------------------------------------------
-    def _restart(self, first: bool = False) -> None:
+    def _restart(self) -> None:
         """Back to rest at tick 0 (start-up and the reset service)."""
         self.k = 0
         self.t_ns = 0
@@ -146,20 +173,18 @@ class Plant(ArmNode):
         self.y = np.zeros(len(self.arm.muscle_names))
         self._cmd = self.y
         self._cmd_ns = -1            # stamp of the freshest accepted command
-        self._cmd_wall = wall_ns()   # its arrival (wall); start-up counts as fresh
-        self._pending_ns = -1        # lockstep: command for the current tick received (paused)
+        self._torque_ns = -1         # stamp of the freshest torque_command seen
         self._pre = None             # realtime: (k, y, s_{k+1}, outputs) prepared on arrival
-        self.stale = False
         self.diverged = False
         self.finished_sim = False
+        self.range_breaches = 0      # ticks with a joint beyond its soft range + margin
+        self.range_worst = 0.0       # rad, the largest excursion beyond a soft range
+        self.range_worst_joint = ''
         self._pub_tick[:] = -1
-        self._first_step_wall = 0
-        if first:
-            self._started = False
-            self._gate_since = 0
-            self.had_commands = False
+        self._stale_logged = 0       # stale events logged so far
+        self.pacer.restart(wall_ns())
 
-    def _publish_tick(self) -> None:
+    def _publish_tick(self, resend: bool = False) -> None:
         """Publish the current state s_k stamped t_k."""
         ns = self.t_ns
         state, out = self.state, self.outputs
@@ -174,10 +199,10 @@ class Plant(ArmNode):
         self._pub_clock.publish(self._clock_msg)
         now = wall_ns()
         slot = self.k % _HISTORY
-        self._pub_wall[slot] = now
-        self._pub_tick[slot] = self.k
-        self._wait_since = now
-        self._last_send = now
+        if not resend:
+            self._pub_wall[slot] = now
+            self._pub_tick[slot] = self.k
+        self.pacer.published(now, resend)
         rate = self.p['marker_rate']
         if rate > 0 and now - self._marker_wall >= 1e9 / rate:
             self._marker_wall = now
@@ -202,11 +227,22 @@ class Plant(ArmNode):
         self._publish_tick()          # tick 0 once more, for the subscribers just matched
         return True
 
-    def _step(self, y: np.ndarray) -> bool:
+    def _can_step(self) -> bool:
+        return self._started and not (self.paused or self.diverged or self.finished_sim)
+
+    def _have_command(self) -> bool:
+        """Whether the motor command of the current tick has arrived."""
+        return self._cmd_ns == command_tick(self.k) * self.dt_ns
+
+    def _late_hop(self) -> str:
+        """The hop a missed deadline of the current tick counts against."""
+        if self._torque_ns >= command_tick(self.k) * self.dt_ns:
+            return HOPS[1]      # torque_command of the tick was out: the motoneurons were late
+        return HOPS[0]
+
+    def _step(self, y: np.ndarray, stale: bool = False) -> bool:
         """Advance to s_{k+1} by Arm.plant_step with y held, publish tick k+1; False if stopped."""
-        if self.paused or self.diverged or self.finished_sim:
-            return False
-        if not self._started and not self._gate_open():
+        if not self._can_step():
             return False
         state, outputs = self._precomputed(y)
         if not self.arm.plant_ok(state):
@@ -219,12 +255,12 @@ class Plant(ArmNode):
         self.y = y
         self.state = state
         self.outputs = outputs
-        if self.k == 0:
-            self._first_step_wall = wall_ns()
         self.k += 1
         self.t_ns += self.dt_ns
         self.ticks_total += 1
         self._diag_ticks += 1
+        self._watch_ranges(state.q)
+        self.pacer.stepped(wall_ns(), self.t_ns, stale)
         duration = self.p['duration']
         if duration > 0 and self.t_ns >= round(duration * 1e9):
             self.finished_sim = True
@@ -232,6 +268,17 @@ class Plant(ArmNode):
         if self.finished_sim:
             self.publish_diagnostics()
         return True
+
+    def _watch_ranges(self, q: np.ndarray) -> None:
+        """Count a joint-range breach: a joint more than the margin beyond its soft range."""
+        lo, hi = self.arm.soft_range[:, 0], self.arm.soft_range[:, 1]
+        beyond = np.maximum(lo - q, q - hi)
+        worst = int(np.argmax(beyond))
+        if beyond[worst] > JOINT_RANGE_MARGIN:
+            self.range_breaches += 1
+        if beyond[worst] > self.range_worst:
+            self.range_worst = float(beyond[worst])
+            self.range_worst_joint = self.arm.joint_names[worst]
 
     def _precomputed(self, y: np.ndarray):
         """s_{k+1} and its outputs for command y: prepared on arrival (realtime) or now."""
@@ -244,8 +291,9 @@ class Plant(ArmNode):
     def _prepare(self, y: np.ndarray) -> None:
         """Realtime: step as soon as the command of tick k is here; the timer only publishes.
 
-        The same arithmetic as stepping at the timer (no newer command can come before it),
-        but the tick goes out at the timer instant, which gives the loop ~1 ms more slack.
+        The same arithmetic as stepping at the timer (the command of the tick is the only
+        one the plant steps with), but the tick goes out at the timer instant, which gives
+        the loop ~1 ms more slack.
         """
         state = self.arm.plant_step(self.state, y, self.dt)
         self._pre = (self.k, y, state, self.arm.plant_outputs(state))
@@ -260,29 +308,36 @@ class Plant(ArmNode):
             self._reject(str(exc))
             return
         if ns > self.t_ns or ns <= self._cmd_ns:
-            return     # from before a reset, or a duplicate (lockstep resend)
+            return     # from before a reset, or a duplicate (resend)
         k = ns // self.dt_ns
         slot = k % _HISTORY
         if self._pub_tick[slot] == k:
             self.latency.add((now - self._pub_wall[slot]) * 1e-9)
         self._cmd = np.clip(y, 0.0, 1.0)
         self._cmd_ns = ns
-        self._cmd_wall = now
-        self.had_commands = True
-        if self.stale:
-            self.stale = False
-            self.get_logger().info('motor commands are back')
-        if self.lockstep:
-            if ns == self.t_ns:
-                if not self._step(self._cmd):
-                    self._pending_ns = ns     # paused, or waiting for subscribers
-            else:
-                self.late_commands += 1
-        elif ns < self.t_ns:
-            # realtime: the plant already stepped past tick ns without this command
+        if not self._have_command():
+            # a command of a tick the plant stepped past while the commands were stale
             self.late_commands += 1
-        elif self._started and not (self.paused or self.diverged or self.finished_sim):
+            if self.pacer.commands_back(now):
+                self.get_logger().info('motor commands are back')
+            return
+        was_stale = self.pacer.stale
+        action = self.pacer.on_command(now)
+        if was_stale:
+            self.get_logger().info('motor commands are back')
+        if not self._can_step():
+            return     # held until the gate opens or the plant resumes
+        if action is Action.STEP or action is Action.STEP_LATE:
+            self._step(self._cmd)
+            if action is Action.STEP_LATE:
+                self._tick_timer.reset()     # the schedule slips: next deadline one period on
+        elif not self.lockstep:
             self._prepare(self._cmd)
+
+    def _on_torque(self, msg: JointState) -> None:
+        ns = stamp_ns(msg.header.stamp)
+        if ns <= self.t_ns:
+            self._torque_ns = max(self._torque_ns, ns)
 
     def _reject(self, reason: str) -> None:
         self.rejected_commands += 1
@@ -297,62 +352,33 @@ class Plant(ArmNode):
 
     # --- timing -----------------------------------------------------------------------------
     def _on_timer(self) -> None:
-        """Realtime: one tick on the steady wall timer."""
-        now = wall_ns()
-        if self._last_timer_ns:
-            self.jitter.add(abs(now - self._last_timer_ns - self.period_ns) * 1e-9)
-        self._last_timer_ns = now
+        """One firing of the steady timer: the pacer says what to do."""
         if self.paused or self.diverged or self.finished_sim:
             return
+        now = wall_ns()
         if not self._started:
-            if not self._gate_open():
-                if now - self._last_send > self.p['resend_period'] * 1e9:
-                    self._publish_tick()     # waiting for subscribers: tick 0 now and then
-                return
-            self._cmd_wall = now
-        if not self.had_commands:
-            y = self._cmd          # zeros: the networks have not started yet
-        elif now - self._cmd_wall > self.p['command_timeout'] * 1e9:
-            self._go_stale()
-            y = self._zero_command()
-        else:
-            y = self._cmd
-            if self.had_commands and self._cmd_ns < self.t_ns:
-                self.missed_commands += 1     # the command computed from tick k is not here
-        self._step(y)
-
-    def _on_lockstep_watchdog(self) -> None:
-        """Lockstep: resend the waiting tick, detect stale commands, step on while stale."""
-        if self.paused or self.diverged or self.finished_sim:
+            if self._gate_open():
+                self.pacer.resume(wall_ns())
+            elif self.pacer.resend_due(now):
+                self._publish_tick(resend=True)   # waiting for subscribers: tick 0 now and then
             return
-        now = wall_ns()
-        if not self._started and self._pending_ns == self.t_ns:
-            if self._step(self._cmd):
-                self._pending_ns = -1
-            return
-        if self.stale:
-            self._step(self._zero_command())
-            return
-        waited = now - self._wait_since
-        if self.had_commands and waited > self.p['lockstep_timeout'] * 1e9:
-            self._go_stale()
-            self._step(self._zero_command())
-        elif now - self._last_send > self.p['resend_period'] * 1e9:
+        action = self.pacer.on_timer(now, self._have_command(), self._late_hop())
+        interval = getattr(self.pacer, 'last_interval', 0)
+        if interval:
+            self.jitter.add(abs(interval - self.period_ns) * 1e-9)
+        if action is Action.STEP:
+            self._step(self._cmd)
+        elif action is Action.STEP_STALE:
+            if self.pacer.stale_events != self._stale_logged:
+                self._stale_logged = self.pacer.stale_events
+                self.get_logger().warning(
+                    f'motor commands stale at t = {self.t_ns * 1e-9:.3f} s: y = 0 until they '
+                    'return')
+                self.publish_diagnostics()
+            self._step(np.zeros(len(self.arm.muscle_names)), stale=True)
+        elif action is Action.RESEND:
             self.resends += 1
-            since = self._wait_since
-            self._publish_tick()
-            self._wait_since = since
-
-    def _go_stale(self) -> None:
-        if not self.stale:
-            self.stale = True
-            self.stale_events += 1
-            self.get_logger().warning(
-                f'motor commands stale at t = {self.t_ns * 1e-9:.3f} s: y = 0 until they return')
-            self.publish_diagnostics()
-
-    def _zero_command(self) -> np.ndarray:
-        return np.zeros(len(self.arm.muscle_names))
+            self._publish_tick(resend=True)
 
     # --- services ---------------------------------------------------------------------------
     def _on_reset(self, request: Trigger.Request, response: Trigger.Response):
@@ -361,8 +387,7 @@ class Plant(ArmNode):
         # timing statistics and late-command counts describe the run since the last reset
         self.jitter.clear()
         self.latency.clear()
-        self.late_commands = self.missed_commands = 0
-        self._last_timer_ns = 0
+        self.late_commands = 0
         self._publish_tick()
         self.publish_diagnostics()
         response.success = True
@@ -373,13 +398,11 @@ class Plant(ArmNode):
         was = self.paused
         self.paused = bool(request.data)
         if was and not self.paused:
-            self._cmd_wall = wall_ns()      # a paused loop is not a stale one
-            self._last_timer_ns = 0
-            if self.lockstep and self._pending_ns == self.t_ns:
-                self._pending_ns = -1
+            self.pacer.resume(wall_ns())     # a paused loop is not a stale one
+            if self.lockstep and self._have_command():
                 self._step(self._cmd)
             else:
-                self._publish_tick()
+                self._publish_tick(resend=True)
         response.success = True
         response.message = 'paused' if self.paused else 'running'
         self.publish_diagnostics()
@@ -391,16 +414,18 @@ class Plant(ArmNode):
         now = wall_ns()
         span = max(now - self._diag_wall, 1) * 1e-9
         sim_span = (self.t_ns - self._diag_sim) * 1e-9
+        pacer = self.pacer
         values: dict = {
             'mode': self.p['mode'],
             'sim_time_s': self.t_ns * 1e-9,
             'tick': self.k,
             'rate_hz': self._diag_ticks / span,
             'real_time_factor': max(sim_span, 0.0) / span,
+            'run_real_time_factor': pacer.real_time_factor(now, self.t_ns),
         }
-        if self._first_step_wall:
+        if pacer.first_step_wall:
             # wall time from the first step (after start or reset) to now: for the RTF of a run
-            values['wall_since_first_step_s'] = (now - self._first_step_wall) * 1e-9
+            values['wall_since_first_step_s'] = (now - pacer.first_step_wall) * 1e-9
         if not self.lockstep:
             p50, p99 = self.jitter.percentiles(50, 99)
             values.update(jitter_p50_ms=p50 * 1e3, jitter_p99_ms=p99 * 1e3,
@@ -408,13 +433,20 @@ class Plant(ArmNode):
         lat50, lat99 = self.latency.percentiles(50, 99)
         hand = self.outputs.hand
         values.update(latency_p50_ms=lat50 * 1e3, latency_p99_ms=lat99 * 1e3,
-                      late_commands=self.late_commands, missed_commands=self.missed_commands,
-                      stale=self.stale, stale_events=self.stale_events,
+                      missed_deadlines=pacer.missed_deadlines,
+                      **{f'missed_{hop}': n for hop, n in pacer.missed.items()},
+                      late_commands=self.late_commands,
+                      stale=pacer.stale, stale_events=pacer.stale_events,
+                      stale_steps=pacer.stale_steps,
+                      joint_range_breaches=self.range_breaches,
+                      joint_range_worst_rad=self.range_worst,
                       rejected_commands=self.rejected_commands,
                       rejected_goals=self.rejected_goals, resends=self.resends,
                       resets=self.resets, paused=self.paused, diverged=self.diverged,
                       finished=self.finished_sim, hand_x_m=float(hand[0]),
                       hand_z_m=float(hand[1]))
+        if self.range_worst_joint:
+            values['joint_range_worst_joint'] = self.range_worst_joint
         if self.goal is not None:
             values.update(goal_x_m=float(self.goal[0]), goal_z_m=float(self.goal[1]),
                           hand_error_m=float(np.hypot(*(hand - self.goal))))
@@ -422,7 +454,7 @@ class Plant(ArmNode):
             values['last_rejected'] = self._last_reject
         if self.diverged:
             return ERROR, 'state diverged: holding, call reset', values
-        if self.stale:
+        if pacer.stale:
             return WARN, 'motor commands stale: y = 0', values
         if self.finished_sim:
             return OK, 'finished', values

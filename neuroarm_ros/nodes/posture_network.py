@@ -5,8 +5,11 @@
 Tick k (the plant's ``joint_states`` and ``hand`` stamped t_k, matched by stamp):
 
 * T_fb = feedback_torque(T_k, y_k), y_k = the motor command the plant stepped with into
-  tick k: in lockstep the ``motor_command`` stamped t_{k-1} (waited for, up to
-  ``input_timeout``), in realtime the freshest one;
+  tick k, the ``motor_command`` stamped t_{command_tick(k - 1)} (:mod:`.pacing`). The network
+  waits for it, in both modes: it is released by the command, by a later ``joint_states``
+  tick (the plant stepped on without the loop: its commands were stale) or after
+  ``input_timeout`` of wall time; the last two use the freshest command and count
+  ``waited_out``. So realtime computes what lockstep computes (docs/TIMING.md);
 * publish ``posture_state`` = u_k stamped t_k (the state at that time);
 * u_{k+1} = posture_step(u_k, q_k, hand_k, T_fb, goal, t_k - t_goal_set, w, dt, origin,
   t_goal_set - t_sequence, qd_k);
@@ -14,20 +17,25 @@ Tick k (the plant's ``joint_states`` and ``hand`` stamped t_k, matched by stamp)
   (qd_k, the joint_states velocity, is read only when the network's ``damping`` is set).
 
 The network starts at u_0 = q_0. A goal (``goal``, PointStamped in frame ``shoulder``) takes
-effect at the first tick processed after it arrived: t_goal_set is that tick's time and
+effect at the first tick whose time is at or after its stamp (the goal publisher stamps a
+goal with the tick after the hand state it judged). A goal that arrives when that tick has
+already been computed (an unstamped goal, or a late one: counted ``late_goals``), or whose
+stamp lies more than 1 s of simulation ahead of the newest tick (a wall-clock stamp), takes
+effect at the next tick computed. The tick is recorded (``goal_tick`` in diagnostics,
+:attr:`PostureNetwork.goal_ticks`). t_goal_set is that tick's time and
 w = arm.weight(goal, hand at that tick) and origin = (g - alpha)(u at that tick), the delta
 term's origin (docs/MODEL.md "The delta term"). t_sequence, where the delta clock starts, is
 the time the first goal took effect: later goals continue its movement sequence (docs/MODEL.md
 "The delta clock"). Goals that are not finite, not reachable, in another frame, or that come
-faster than ``max_goal_rate`` are refused with a warning and counted; the last valid goal
-stays. In lockstep the network waits for its first goal before it computes.
+faster than ``max_goal_rate`` (wall time) are refused with a warning and counted; the last
+valid goal stays. In lockstep the network waits for its first goal before it computes.
 
-In realtime, a gap of more than ``outage_timeout`` between the stamps of motor commands
-(simulation time: a pause of the plant is no outage) is an outage of the motoneuron network
-(the plant has stepped with y = 0): when commands return, the goal is applied anew
-at the next tick, as a later goal of the same sequence (kappa(t) restarts, w and the origin
-are taken anew). Without this, an outage of more than about 0.4 s left the arm 10-22 cm off
-the goal, muscles saturated (docs/MODEL.md "Outages").
+A gap of more than ``outage_timeout`` between the stamps of motor commands (simulation time:
+a pause of the plant is no outage) is an outage of the motoneuron network (the plant has
+stepped with y = 0): when commands return, the goal is applied anew at the next tick, as a
+later goal of the same sequence (kappa(t) restarts, w and the origin are taken anew). Without
+this, an outage of more than about 0.4 s left the arm 10-22 cm off the goal, muscles
+saturated (docs/MODEL.md "Outages").
 
 A tick stamped earlier than the last one seen is a reset of the plant: u, the goal's time, its
 origin, the delta clock and the buffers start again (the goal is re-applied, its origin taken
@@ -46,6 +54,7 @@ from neuroarm_ros.nodes.common import ArmNode, run_node, STEADY
 from neuroarm_ros.nodes.convert import (
     goal_from_msg, JointStateReader, JointStateWriter, point_from_msg)
 from neuroarm_ros.nodes.diagnostics import InputCounters
+from neuroarm_ros.nodes.pacing import command_tick
 from neuroarm_ros.nodes.params import ParamSpec
 from neuroarm_ros.nodes.qos import GOAL_QOS, SIGNAL_QOS
 from neuroarm_ros.nodes.simtime import stamp_ns, wall_ns
@@ -54,6 +63,9 @@ __all__ = ['PostureNetwork', 'main']
 
 #: Ticks kept waiting for a matching partner message.
 _KEEP = 64
+#: ns of simulation: a goal stamped further ahead of the newest tick is not in simulation
+#: time (a wall-clock stamp) and takes effect at the next tick.
+_GOAL_LEAD_MAX = 1_000_000_000
 
 
 class PostureNetwork(ArmNode):
@@ -65,10 +77,10 @@ class PostureNetwork(ArmNode):
                   '[Hz] goals arriving faster than this (wall time) are refused',
                   low=0.01, high=1000.0),
         ParamSpec('input_timeout', 'double',
-                  '[s] lockstep: wall time to wait for the motor command of the previous '
-                  'tick before computing with the freshest one', low=0.001, high=600.0),
+                  '[s] wall time to wait for the motor command of the previous tick before '
+                  'computing with the freshest one', low=0.001, high=600.0),
         ParamSpec('outage_timeout', 'double',
-                  '[s] realtime: a gap in the stamps of the motor commands longer than this '
+                  '[s] a gap in the stamps of the motor commands longer than this '
                   '(simulation time, so a pause is none) is an outage of the motoneurons; when '
                   'they return the goal is applied anew', low=0.001, high=60.0),
     )
@@ -90,8 +102,12 @@ class PostureNetwork(ArmNode):
         self.create_timer(0.01, self._on_timer, clock=STEADY)
         self.goal: np.ndarray | None = None
         self._next_goal: np.ndarray | None = None
+        self._next_goal_ns = -1          # stamp from which it applies (-1: the next tick)
         self._goal_wall = 0
         self.accepted_goals = 0
+        self.late_goals = 0
+        #: (tick, goal) of every goal that took effect since start or reset
+        self.goal_ticks: list[tuple[int, tuple[float, float]]] = []
         self.inputs = InputCounters(('joint_states', 'hand', 'motor_command', 'goal'),
                                     self.get_logger())
         self.rejected = self.inputs.rejected
@@ -111,6 +127,8 @@ class PostureNetwork(ArmNode):
         self.origin: np.ndarray | None = None     # (g - alpha)(u) when the goal took effect
         if self.goal is not None and self._next_goal is None:
             self._next_goal = self.goal      # the goal applies anew from the rest posture
+            self._next_goal_ns = -1
+        self.goal_ticks = []
         self._js: dict[int, tuple[np.ndarray, np.ndarray, int]] = {}
         self._hands: dict[int, np.ndarray] = {}
         self._ys: dict[int, np.ndarray] = {}
@@ -134,7 +152,7 @@ class PostureNetwork(ArmNode):
             return
         self._latest_js = ns
         self._js[ns] = (q, qd, torque, wall_ns())
-        self._try(ns)
+        self._try_pending()
 
     def _read_joint_states(self, msg: JointState):
         """(q, qd, T) of a joint_states message; qd only with the damping term (else None)."""
@@ -149,7 +167,7 @@ class PostureNetwork(ArmNode):
         if ns > self._latest_js + 2 * self.dt_ns or ns <= self._done_ns:
             return      # from before a reset, or already used
         self._hands[ns] = hand
-        self._try(ns)
+        self._try_pending()
 
     def _on_command(self, msg: JointState) -> None:
         ns = stamp_ns(msg.header.stamp)
@@ -158,7 +176,7 @@ class PostureNetwork(ArmNode):
             return
         if ns > self._latest_js:
             return      # from before a reset
-        if (not self.lockstep and self._cmd_ns is not None and self.goal is not None
+        if (self._cmd_ns is not None and self.goal is not None
                 and ns - self._cmd_ns > self.p['outage_timeout'] * 1e9):
             self.outages += 1     # the plant stepped without the motoneurons: reach anew
             self.get_logger().warning(
@@ -166,12 +184,11 @@ class PostureNetwork(ArmNode):
                 'without them: the goal applies anew')
             if self._next_goal is None:
                 self._next_goal = self.goal
+                self._next_goal_ns = -1
         self._cmd_ns = max(ns, self._cmd_ns or 0)
         self._y = y
         self._ys[ns] = y
-        waiting = ns + self.dt_ns
-        if waiting in self._js:
-            self._try(waiting)
+        self._try_pending()
 
     def _on_goal(self, msg: PointStamped) -> None:
         now = wall_ns()
@@ -188,27 +205,50 @@ class PostureNetwork(ArmNode):
         if current is not None and np.array_equal(goal, current):
             return
         self._next_goal = goal
-        if self.lockstep and self._js:
-            self._try(max(self._js))
+        self._next_goal_ns = self._goal_stamp(stamp_ns(msg.header.stamp))
+        self._try_pending()
+
+    def _goal_stamp(self, ns: int) -> int:
+        """The time of the tick a goal stamped ``ns`` takes effect at (-1: the next tick)."""
+        tick_ns = -(-ns // self.dt_ns) * self.dt_ns        # the first tick at or after it
+        if tick_ns > max(self._latest_js, 0) + _GOAL_LEAD_MAX:
+            return -1                                      # not a simulation time
+        if tick_ns <= self._done_ns:
+            self.late_goals += 1                           # its tick is computed already
+            return -1
+        return tick_ns
 
     # --- one tick ---------------------------------------------------------------------------
-    def _try(self, ns: int, timed_out: bool = False) -> None:
-        """Compute tick ``ns`` if its inputs are complete."""
+    def _try_pending(self, timed_out: bool = False) -> None:
+        """Compute the buffered ticks in order, as far as their inputs allow.
+
+        ``timed_out``: waited ``input_timeout``; a tick still missing its hand is skipped.
+        """
+        for ns in sorted(self._js):
+            if ns <= self._done_ns:
+                continue
+            if self._try(ns, timed_out):
+                timed_out = False
+            elif not (timed_out and ns not in self._hands):
+                return
+
+    def _try(self, ns: int, timed_out: bool = False) -> bool:
+        """Compute tick ``ns`` if its inputs are complete; whether it was computed."""
         if ns <= self._done_ns or ns not in self._js or ns not in self._hands:
-            return
+            return False
+        if self.lockstep and self.goal is None and self._next_goal is None:
+            return False     # lockstep starts with the first goal
         y = self._y
-        if self.lockstep:
-            if self.goal is None and self._next_goal is None:
-                return       # lockstep starts with the first goal
-            if self._done_ns == ns - self.dt_ns:
-                prev = self._ys.get(self._done_ns)
-                if prev is None and not timed_out:
-                    return   # wait for the command the plant stepped with
-                if prev is not None:
-                    y = prev
-                else:
-                    self.waited_out += 1
+        if self._done_ns == ns - self.dt_ns:
+            prev = self._ys.get(command_tick(ns // self.dt_ns - 1) * self.dt_ns)
+            if prev is not None:
+                y = prev
+            elif timed_out or self._latest_js > ns:
+                self.waited_out += 1    # the plant stepped on without it, or it is not coming
+            else:
+                return False            # wait for the command the plant stepped with
         self._compute(ns, y)
+        return True
 
     def _compute(self, ns: int, y: np.ndarray) -> None:
         arm = self.arm
@@ -216,10 +256,11 @@ class PostureNetwork(ArmNode):
         hand = self._hands[ns]
         if self.u is None:
             self.u = q.copy()
-        if self._next_goal is not None:
+        if self._next_goal is not None and ns >= self._next_goal_ns:
             self.goal = self._next_goal
             self._next_goal = None
             self.t_goal_ns = ns
+            self.goal_ticks.append((ns // self.dt_ns, (float(self.goal[0]), float(self.goal[1]))))
             if self.t_sequence_ns is None:
                 self.t_sequence_ns = ns
             self.w = arm.weight(self.goal, hand)
@@ -255,13 +296,13 @@ class PostureNetwork(ArmNode):
             del self._ys[key]
 
     def _on_timer(self) -> None:
-        """Lockstep: give up waiting for a motor command after ``input_timeout``."""
-        if not self._js:
+        """Give up waiting for a motor command after ``input_timeout``."""
+        pending = [ns for ns in self._js if ns > self._done_ns]
+        if not pending:
             return
-        ns = max(self._js)
-        arrived = self._js[ns][-1]
+        arrived = self._js[min(pending)][-1]
         if wall_ns() - arrived > self.p['input_timeout'] * 1e9:
-            self._try(ns, timed_out=True)
+            self._try_pending(timed_out=True)
         if len(self._js) > _KEEP:
             for key in sorted(self._js)[:-_KEEP]:
                 del self._js[key]
@@ -276,10 +317,12 @@ class PostureNetwork(ArmNode):
         values.update({'mode': self.p['mode'], 'sim_time_s': self.t_ns * 1e-9,
                        'skipped_ticks': self.skipped, 'waited_out': self.waited_out,
                        'resets': self.resets, 'outages': self.outages,
-                       'accepted_goals': self.accepted_goals})
+                       'accepted_goals': self.accepted_goals, 'late_goals': self.late_goals})
         if self.goal is not None:
             values.update(goal_x_m=float(self.goal[0]), goal_z_m=float(self.goal[1]),
                           w=float(self.w))
+        if self.t_goal_ns is not None:
+            values['goal_tick'] = self.t_goal_ns // self.dt_ns
         self.diagnostics.publish(self.t_ns, level, message, values)
 
 

@@ -1,0 +1,226 @@
+# Copyright 2026 The neuroarm_ros authors
+# SPDX-License-Identifier: Apache-2.0
+"""When the plant steps: one pacer object for each timing mode (docs/TIMING.md).
+
+The plant has published tick k (state s_k) and steps to s_{k+1} with the motor command of
+tick :func:`command_tick` (k). Its pacer decides, from wall time and whether that command is
+here, what the plant does next (an :class:`Action`):
+
+* :class:`LockstepPacer`: step as soon as the command arrives; re-publish the waiting tick
+  every ``resend`` ns; after ``timeout`` ns without it (once commands had come) the commands
+  are stale and the plant steps on with y = 0 at the timer's pace until a command returns.
+* :class:`RealtimePacer`: the plant's steady timer marks each tick's deadline. At the
+  deadline the plant steps if the command has arrived. Otherwise the deadline is missed:
+  counted once, against the hop that was late, and the plant waits and steps the moment the
+  command arrives (:attr:`Action.STEP_LATE`: the plant re-phases its timer, the schedule
+  slips and the run falls behind real time; :meth:`Pacer.real_time_factor` reports by how
+  much). A command that does not come within ``timeout`` ns of the tick's publication is an
+  outage: the commands are stale and the plant steps on with y = 0 at the timer's pace until
+  one returns. So a realtime run never steps on a command of another tick, and computes what
+  lockstep computes, however many deadlines it misses.
+
+Pure Python, no rclpy: the plant feeds it ``time.monotonic_ns`` values.
+"""
+
+from __future__ import annotations
+
+import enum
+
+__all__ = ['Action', 'command_tick', 'HOPS', 'LockstepPacer', 'Pacer', 'RealtimePacer']
+
+#: The hops of the loop a missed deadline is counted against, named by the node whose output
+#: was late: the posture network had not sent ``torque_command`` of the tick by the deadline
+#: (the plant -> posture hop or its computation), or it had and the motoneuron network had not
+#: sent ``motor_command``.
+HOPS = ('posture_network', 'motoneuron_network')
+
+
+def command_tick(k: int) -> int:
+    """The tick whose motor command the plant steps with from tick k to k + 1.
+
+    The one place of the graph's tick bookkeeping: the plant waits for this tick's command,
+    the posture network uses ``command_tick(k - 1)`` as the y the plant stepped into tick k
+    with. With one tick per hop it is k itself (motor_command stamped t_k carries y_{k+1}).
+    """
+    return k
+
+
+class Action(enum.Enum):
+    """What the plant does after a pacer event."""
+
+    WAIT = 'wait'               #: nothing now
+    STEP = 'step'               #: step with the command of the tick
+    STEP_LATE = 'step_late'     #: step with it now, after its deadline: the schedule slips
+    STEP_STALE = 'step_stale'   #: commands are stale: step with y = 0
+    RESEND = 'resend'           #: re-publish the current tick
+
+
+class Pacer:
+    """What both modes share: the wait for a tick's command, staleness, counters, the RTF.
+
+    Args:
+        period_ns: wall ns per tick (realtime: the timer period; lockstep: the pace of
+            stale steps and of the watchdog).
+        timeout_ns: wall ns without the tick's command after which commands are stale.
+        resend_ns: wall ns after which a waiting tick is published again.
+    """
+
+    #: Whether staleness needs a command to have come before (lockstep waits for the first).
+    STALE_ONLY_AFTER_COMMANDS = False
+
+    def __init__(self, period_ns: int, timeout_ns: int, resend_ns: int):
+        """Start with nothing published and no command seen."""
+        self.period_ns = int(period_ns)
+        self.timeout_ns = int(timeout_ns)
+        self.resend_ns = int(resend_ns)
+        self.stale = False
+        self.stale_events = 0
+        self.stale_steps = 0
+        self.had_commands = False
+        self.missed = dict.fromkeys(HOPS, 0)
+        self._wait_since = 0
+        self._sent = 0
+        self._first = None          # (wall ns, sim ns) of the first step
+
+    @property
+    def missed_deadlines(self) -> int:
+        """Deadlines missed since the start or the last :meth:`restart`, all hops."""
+        return sum(self.missed.values())
+
+    def restart(self, now: int) -> None:
+        """Forget the counters and the run (start, reset of the plant)."""
+        self.stale = False
+        self.stale_events = self.stale_steps = 0
+        self.missed = dict.fromkeys(HOPS, 0)
+        self._first = None
+        self.published(now)
+
+    def published(self, now: int, resend: bool = False) -> None:
+        """The plant published its current tick at ``now`` (``resend``: the same tick again)."""
+        self._sent = now
+        if not resend:
+            self._wait_since = now
+
+    def resend_due(self, now: int) -> bool:
+        """Whether the current tick was published more than ``resend`` ns ago."""
+        return now - self._sent > self.resend_ns
+
+    def resume(self, now: int) -> None:
+        """The plant was paused or held: the wait for the tick's command starts anew."""
+        self._wait_since = self._sent = now
+
+    def stepped(self, now: int, sim_ns: int, stale: bool) -> None:
+        """The plant stepped to simulation time ``sim_ns`` at ``now``."""
+        if self._first is None:
+            self._first = (now, sim_ns)
+        if stale:
+            self.stale_steps += 1
+
+    def real_time_factor(self, now: int, sim_ns: int) -> float:
+        """Simulation time over wall time since the first step (NaN before the second)."""
+        if self._first is None:
+            return float('nan')
+        wall = now - self._first[0]
+        if wall <= 0:
+            return float('nan')
+        return (sim_ns - self._first[1]) / wall
+
+    @property
+    def first_step_wall(self) -> int:
+        """Wall ns of the first step since the start or reset (0: none yet)."""
+        return 0 if self._first is None else self._first[0]
+
+    def on_command(self, now: int) -> Action:
+        """The command of the current tick arrived at ``now``."""
+        self.had_commands = True
+        self.stale = False
+        return Action.STEP
+
+    def commands_back(self, now: int) -> bool:
+        """A command of an earlier tick arrived: leave the stale state; True if it was stale.
+
+        The plant waits for its tick's command again, with a fresh timeout.
+        """
+        self.had_commands = True
+        if not self.stale:
+            return False
+        self.stale = False
+        self._wait_since = now
+        return True
+
+    def on_timer(self, now: int, have_command: bool, late_hop: str) -> Action:
+        """The plant's timer fired at ``now``; ``late_hop`` is the hop a miss counts against."""
+        raise NotImplementedError
+
+    def _stale_or_resend(self, now: int) -> Action:
+        if self.stale:
+            return Action.STEP_STALE
+        if (now - self._wait_since > self.timeout_ns
+                and (self.had_commands or not self.STALE_ONLY_AFTER_COMMANDS)):
+            self.stale = True
+            self.stale_events += 1
+            return Action.STEP_STALE
+        if self.resend_due(now):
+            return Action.RESEND
+        return Action.WAIT
+
+
+class LockstepPacer(Pacer):
+    """Lockstep: each tick waits for its command; no deadlines, so none is missed."""
+
+    STALE_ONLY_AFTER_COMMANDS = True
+
+    def on_timer(self, now: int, have_command: bool, late_hop: str) -> Action:
+        """Step on a command held back (pause, start gate), else watch for staleness."""
+        if have_command:
+            return Action.STEP
+        return self._stale_or_resend(now)
+
+
+class RealtimePacer(Pacer):
+    """Realtime: a deadline each timer tick; a late command is waited for, never replaced."""
+
+    def __init__(self, period_ns: int, timeout_ns: int, resend_ns: int):
+        """As :class:`Pacer`; also the jitter of the timer (consecutive on-time firings)."""
+        super().__init__(period_ns, timeout_ns, resend_ns)
+        self._due = False           # the current tick's deadline has passed without command
+        self._last_timer = 0
+        #: ns between this timer firing and the previous on-time one (0: none), for jitter.
+        self.last_interval = 0
+
+    def restart(self, now: int) -> None:
+        """Forget counters, the run and the timer history."""
+        super().restart(now)
+        self._due = False
+        self._last_timer = 0
+
+    def resume(self, now: int) -> None:
+        """After a pause: no deadline is pending, the timer phase starts anew."""
+        super().resume(now)
+        self._due = False
+        self._last_timer = 0
+
+    def published(self, now: int, resend: bool = False) -> None:
+        """A new tick has no passed deadline."""
+        super().published(now, resend)
+        if not resend:
+            self._due = False
+
+    def on_command(self, now: int) -> Action:
+        """Step now if the deadline has passed (the schedule slips), else at the deadline."""
+        super().on_command(now)
+        if self._due:
+            self._last_timer = 0      # the timer is re-phased: no jitter sample across it
+            return Action.STEP_LATE
+        return Action.WAIT
+
+    def on_timer(self, now: int, have_command: bool, late_hop: str) -> Action:
+        """The deadline of the current tick: step, or count the miss once and wait."""
+        self.last_interval = now - self._last_timer if self._last_timer else 0
+        self._last_timer = now
+        if have_command:
+            return Action.STEP
+        if not self.stale and not self._due:
+            self._due = True
+            self.missed[late_hop] += 1
+        return self._stale_or_resend(now)
