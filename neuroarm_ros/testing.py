@@ -137,7 +137,7 @@ class RosHarness:
     def add(self, node: Node) -> Node:
         """Spin ``node`` (from now, or from :meth:`start`); return it."""
         self.nodes.append(node)
-        self._in_spin_thread(lambda: self.executor.add_node(node))
+        self.in_spin_thread(lambda: self.executor.add_node(node))
         return node
 
     def remove(self, node: Node) -> None:
@@ -147,10 +147,13 @@ class RosHarness:
         def remove() -> None:
             self.executor.remove_node(node)
             node.destroy_node()
-        self._in_spin_thread(remove)
+        self.in_spin_thread(remove)
 
-    def _in_spin_thread(self, job: Callable[[], Any], timeout: float = 10.0) -> Any:
-        """Run ``job`` in the spin thread between two ``spin_once`` (now if not spinning).
+    def in_spin_thread(self, job: Callable[[], Any], timeout: float = 10.0) -> Any:
+        """Run ``job`` in the spin thread between two ``spin_once``; return its result.
+
+        Now, in this thread, if the harness is not spinning. For what must not race with
+        the executor: destroying entities, adding subscriptions it waits on.
 
         Raises:
             TimeoutError: the spin thread did not run it within ``timeout`` s.
@@ -194,7 +197,7 @@ class RosHarness:
                 raise TimeoutError(f'service {name} did not answer within {timeout} s')
             return future.result()
         finally:
-            self._in_spin_thread(lambda: self.helper.destroy_client(client))
+            self.in_spin_thread(lambda: self.helper.destroy_client(client))
 
     def start(self) -> RosHarness:
         """Spin the executor in a background thread."""

@@ -151,6 +151,8 @@ def test_posture_second_goal_continues_the_delta_clock(ros, arm):
 
 def test_posture_matches_reordered_joint_states_by_name(ros, arm):
     rig = _PostureRig(ros, arm)
+    rig.goal.publish(_point(*GOAL))
+    assert ros.wait_for(lambda: rig.node._next_goal is not None, 5.0)
     rest = arm.rest_state()
     rig.tick(0, rest, names=('wrist', 'shoulder', 'elbow'))
     assert rig.state.wait(1, 5.0)

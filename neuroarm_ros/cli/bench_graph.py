@@ -6,12 +6,13 @@ Realtime: the four nodes as processes on the default goal sequence (looping). Af
 warm-up the plant is reset (its timing statistics restart with it), then for ``--seconds`` of
 wall time the plant's own measurements are taken from its diagnostics: achieved tick rate,
 timer period jitter p50/p99/max, loop latency p50/p99 (wall time from publishing
-joint_states k to the arrival of the motor command stamped t_k), late and missed commands;
-and the CPU time of every process (/proc). Lockstep: the real-time factor of a
+joint_states k to the arrival of the motor command stamped t_k), missed deadlines per hop
+(docs/TIMING.md "Realtime"), the run's real-time factor, stale events; and the CPU time of
+every process (/proc). Lockstep: the real-time factor of a
 ``--lockstep-duration`` reach as processes and with all nodes in this process.
 
-Targets (issue 3): 200 Hz +- 0.5 %, jitter p99 <= 1 ms, latency p99 <= 5 ms, no late
-command, lockstep real-time factor >= 2 multi-process.
+Targets: 200 Hz +- 0.5 %, jitter p99 <= 1 ms, latency p99 <= 5 ms, no missed deadline,
+lockstep real-time factor >= 2 multi-process.
 """
 
 from __future__ import annotations
@@ -26,13 +27,14 @@ import threading
 import time
 
 from neuroarm_ros.cli.args import positive_float
+from neuroarm_ros.cli.verdict import summary_from_plant
 
 __all__ = ['add_arguments', 'HELP', 'run', 'TARGETS']
 
 HELP = 'timing of the node graph: rate, jitter, loop latency, lockstep real-time factor'
 
 TARGETS = {'rate_hz': (199.0, 201.0), 'jitter_p99_ms': 1.0, 'latency_p99_ms': 5.0,
-           'late_commands': 0, 'lockstep_rtf': 2.0}
+           'missed_deadlines': 0, 'lockstep_rtf': 2.0}
 
 _CLK_TCK = os.sysconf('SC_CLK_TCK')
 
@@ -162,6 +164,7 @@ def _realtime(seconds: float, executor: str, log, bag: str | None = None) -> dic
         seen = graph.plant_wall
         graph.spin(2.0, until=lambda: graph.plant_wall > seen)
         p = graph.plant
+        summary = summary_from_plant(p)
         ticks = int(p['tick'])
         elapsed = wall + (graph.plant_wall - start_wall - wall)
         return {
@@ -172,8 +175,10 @@ def _realtime(seconds: float, executor: str, log, bag: str | None = None) -> dic
             'latency_p50_ms': float(p['latency_p50_ms']),
             'latency_p99_ms': float(p['latency_p99_ms']),
             'late_commands': int(p['late_commands']),
-            'missed_commands': int(p['missed_commands']),
-            'stale_events': int(p['stale_events']),
+            'missed_deadlines': summary.missed_deadlines,
+            'missed_deadlines_per_hop': summary.missed,
+            'real_time_factor': summary.real_time_factor,
+            'stale_events': summary.stale_events,
             'cpu_percent': {name: 100.0 * (cpu1[name] - cpu0[name]) / wall for name in cpu0},
         }
     finally:
@@ -244,7 +249,7 @@ def _meets(result: dict) -> dict:
             rate_hz=lo <= result['rate_hz'] <= hi,
             jitter_p99_ms=result['jitter_p99_ms'] <= TARGETS['jitter_p99_ms'],
             latency_p99_ms=result['latency_p99_ms'] <= TARGETS['latency_p99_ms'],
-            late_commands=result['late_commands'] <= TARGETS['late_commands'])
+            missed_deadlines=result['missed_deadlines'] <= TARGETS['missed_deadlines'])
     meets['lockstep_rtf'] = result['lockstep_rtf'] >= TARGETS['lockstep_rtf']
     return meets
 
@@ -282,9 +287,12 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(result, sort_keys=True))
         return 0
-    rows = [(k, v) for k, v in result.items() if k not in ('cpu_percent', 'meets_targets')]
+    rows = [(k, v) for k, v in result.items()
+            if k not in ('cpu_percent', 'meets_targets', 'missed_deadlines_per_hop')]
     for key, value in rows:
         print(f'{key:26s} {value:.4g}' if isinstance(value, float) else f'{key:26s} {value}')
+    for hop, count in result.get('missed_deadlines_per_hop', {}).items():
+        print(f'missed {hop:19s} {count}')
     for name, pct in result.get('cpu_percent', {}).items():
         print(f'cpu {name:22s} {pct:.1f} %')
     missed = [k for k, ok in result['meets_targets'].items() if not ok]

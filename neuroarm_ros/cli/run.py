@@ -13,7 +13,10 @@ dies without cleaning up. A child that exits on its own is reported and the run 
 (2 if it refused its parameters at start-up).
 
 On a terminal one status line is kept up to date (simulation time, goal, hand error, loop
-rate, late commands); otherwise a line is printed per reach.
+rate, missed deadlines); otherwise a line is printed per reach. At the end of every run, and
+on Ctrl-C, the verdict (:mod:`neuroarm_ros.cli.verdict`) is printed: the bag, missed
+deadlines per hop, stale events, the final error, joint-range breaches; a failed verdict
+exits 3 (the exit statuses: :data:`~neuroarm_ros.cli.verdict.EXIT_CODES`, docs/TIMING.md).
 """
 
 from __future__ import annotations
@@ -31,6 +34,7 @@ import time
 from typing import NamedTuple, TextIO
 
 from neuroarm_ros.cli.args import finite_float, positive_float
+from neuroarm_ros.cli.verdict import EXIT_STATUS_HELP, EXIT_VERDICT, summary_from_plant, verdict
 
 __all__ = ['HELP', 'NODES', 'RunPlan', 'add_arguments', 'node_arguments', 'plan_from_args',
            'run']
@@ -109,6 +113,8 @@ def _one_line_error(parser: argparse.ArgumentParser):
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """The options of ``neuroarm run``."""
     parser.error = _one_line_error(parser)
+    parser.epilog = EXIT_STATUS_HELP
+    parser.formatter_class = argparse.RawDescriptionHelpFormatter
     parser.add_argument('--params', type=_existing_file, metavar='FILE',
                         help='ros__parameters YAML overriding config/nodes.yaml')
     parser.add_argument('--mode', choices=('realtime', 'lockstep'), default='realtime',
@@ -260,7 +266,8 @@ class Monitor:
         if 'goal_x_m' in p:
             text += (f' | goal ({float(p["goal_x_m"]):.2f}, {float(p["goal_z_m"]):.2f})'
                      f' | error {float(p["hand_error_m"]) * 1e3:6.1f} mm')
-        text += f' | {float(p.get("rate_hz", "0")):6.1f} Hz | late {p.get("late_commands", 0)}'
+        text += (f' | {float(p.get("rate_hz", "0")):6.1f} Hz'
+                 f' | missed {p.get("missed_deadlines", 0)}')
         if p.get('stale') == 'True':
             text += ' | STALE'
         if p.get('paused') == 'True':
@@ -348,6 +355,20 @@ def _exit_status(stop: _Stop, monitor: Monitor) -> int:
     return 0
 
 
+def _report_verdict(monitor: Monitor | None, bag: str | None, reporter: Reporter,
+                    status: int) -> int:
+    """Print the verdict of the run from the plant's last diagnostics; the exit status."""
+    if monitor is None or not monitor.plant:
+        reporter.line('neuroarm run: no diagnostics from the plant: no verdict')
+        return status
+    result = verdict(summary_from_plant(monitor.plant), bag)
+    for line in result.lines:
+        reporter.line(f'neuroarm run: {line}')
+    if not result.ok and status == 0:
+        return EXIT_VERDICT
+    return status
+
+
 def _start_ros(log_level: str):
     import rclpy
     from rclpy.context import Context
@@ -410,7 +431,7 @@ def _run_processes(plan: RunPlan, reporter: Reporter, stop: _Stop) -> int:
     if not status and monitor.failed_reaches:
         reporter.line(f'neuroarm run: {monitor.failed_reaches} of {monitor.reaches} reaches '
                       'timed out')
-    return status
+    return _report_verdict(monitor, plan.bag if RECORDER in names else None, reporter, status)
 
 
 def _stop_children(children: list[Child]) -> None:
@@ -456,6 +477,7 @@ def _run_in_process(plan: RunPlan, reporter: Reporter, stop: _Stop) -> int:
     executor = make_executor(context)
     nodes = []
     status = 0
+    monitor = None
     try:
         node = Node('neuroarm_run', namespace=plan.namespace, context=context)
         nodes.append(node)
@@ -496,7 +518,8 @@ def _run_in_process(plan: RunPlan, reporter: Reporter, stop: _Stop) -> int:
         context.try_shutdown()
         if recorder is not None:
             _stop_children([recorder])
-    return status
+    return _report_verdict(monitor, plan.bag if recorder is not None else None, reporter,
+                           status)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -507,6 +530,9 @@ def run(args: argparse.Namespace) -> int:
         print(f'neuroarm run: error: {exc}', file=sys.stderr)
         return 2
     os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+    if plan.record and not plan.bag and _recorder_available():
+        from neuroarm_ros.nodes.bag_recorder import default_bag_path
+        plan = plan._replace(bag=str(default_bag_path()))    # to name it in the verdict
     reporter = Reporter(sys.stdout)
     stop = _Stop()
     try:

@@ -130,8 +130,12 @@ class Pacer:
         """Wall ns of the first step since the start or reset (0: none yet)."""
         return 0 if self._first is None else self._first[0]
 
-    def on_command(self, now: int) -> Action:
-        """The command of the current tick arrived at ``now``."""
+    def rephase(self, now: int) -> None:
+        """The schedule starts anew at ``now`` (start gate, resume, reset, late step)."""
+        self.resume(now)
+
+    def on_command(self, now: int, late_hop: str = HOPS[0]) -> Action:
+        """The command of the current tick arrived at ``now`` (a miss counts on ``late_hop``)."""
         self.had_commands = True
         self.stale = False
         return Action.STEP
@@ -178,40 +182,44 @@ class LockstepPacer(Pacer):
 
 
 class RealtimePacer(Pacer):
-    """Realtime: a deadline each timer tick; a late command is waited for, never replaced."""
+    """Realtime: a deadline each period; a late command is waited for, never replaced.
+
+    The deadline of the step from the current tick is one period after the timer firing (or
+    the late step, or the :meth:`rephase`) that published the tick. A command processed
+    after it is late whichever of the two the executor runs first; the miss is counted once.
+    """
 
     def __init__(self, period_ns: int, timeout_ns: int, resend_ns: int):
         """As :class:`Pacer`; also the jitter of the timer (consecutive on-time firings)."""
         super().__init__(period_ns, timeout_ns, resend_ns)
-        self._due = False           # the current tick's deadline has passed without command
+        self._due = False           # the current tick's deadline passed, its miss counted
+        self._deadline = _NEVER     # wall ns of the current tick's deadline
         self._last_timer = 0
         #: ns between this timer firing and the previous on-time one (0: none), for jitter.
         self.last_interval = 0
 
     def restart(self, now: int) -> None:
-        """Forget counters, the run and the timer history."""
+        """Forget counters, the run and the schedule (until :meth:`rephase`)."""
         super().restart(now)
         self._due = False
+        self._deadline = _NEVER
         self._last_timer = 0
 
-    def resume(self, now: int) -> None:
-        """After a pause: no deadline is pending, the timer phase starts anew."""
-        super().resume(now)
+    def rephase(self, now: int) -> None:
+        """The schedule starts at ``now`` (the plant reset its timer): deadline a period on."""
+        self.resume(now)
         self._due = False
+        self._deadline = now + self.period_ns
         self._last_timer = 0
 
-    def published(self, now: int, resend: bool = False) -> None:
-        """A new tick has no passed deadline."""
-        super().published(now, resend)
-        if not resend:
-            self._due = False
-
-    def on_command(self, now: int) -> Action:
+    def on_command(self, now: int, late_hop: str = HOPS[0]) -> Action:
         """Step now if the deadline has passed (the schedule slips), else at the deadline."""
-        super().on_command(now)
+        super().on_command(now, late_hop)
+        if not self._due and now > self._deadline:
+            self.missed[late_hop] += 1
+            self._due = True
         if self._due:
-            self._last_timer = 0      # the timer is re-phased: no jitter sample across it
-            return Action.STEP_LATE
+            return Action.STEP_LATE      # the plant steps and calls rephase
         return Action.WAIT
 
     def on_timer(self, now: int, have_command: bool, late_hop: str) -> Action:
@@ -219,8 +227,20 @@ class RealtimePacer(Pacer):
         self.last_interval = now - self._last_timer if self._last_timer else 0
         self._last_timer = now
         if have_command:
+            self._next_tick(now)
             return Action.STEP
         if not self.stale and not self._due:
             self._due = True
             self.missed[late_hop] += 1
-        return self._stale_or_resend(now)
+        action = self._stale_or_resend(now)
+        if action is Action.STEP_STALE:
+            self._next_tick(now)
+        return action
+
+    def _next_tick(self, now: int) -> None:
+        self._due = False
+        self._deadline = now + self.period_ns
+
+
+#: A deadline that never passes (before the schedule starts).
+_NEVER = 2 ** 62

@@ -321,18 +321,25 @@ class Plant(ArmNode):
             if self.pacer.commands_back(now):
                 self.get_logger().info('motor commands are back')
             return
+        if not self._can_step():
+            self.pacer.commands_back(now)
+            return     # held until the gate opens or the plant resumes
         was_stale = self.pacer.stale
-        action = self.pacer.on_command(now)
+        action = self.pacer.on_command(now, self._late_hop())
         if was_stale:
             self.get_logger().info('motor commands are back')
-        if not self._can_step():
-            return     # held until the gate opens or the plant resumes
-        if action is Action.STEP or action is Action.STEP_LATE:
+        if action is Action.STEP:
             self._step(self._cmd)
-            if action is Action.STEP_LATE:
-                self._tick_timer.reset()     # the schedule slips: next deadline one period on
+        elif action is Action.STEP_LATE:
+            if self._step(self._cmd):
+                self._rephase()     # the schedule slips: the next deadline a period from now
         elif not self.lockstep:
             self._prepare(self._cmd)
+
+    def _rephase(self) -> None:
+        """Start the timer's schedule now: the next deadline one period on."""
+        self._tick_timer.reset()
+        self.pacer.rephase(wall_ns())
 
     def _on_torque(self, msg: JointState) -> None:
         ns = stamp_ns(msg.header.stamp)
@@ -358,7 +365,7 @@ class Plant(ArmNode):
         now = wall_ns()
         if not self._started:
             if self._gate_open():
-                self.pacer.resume(wall_ns())
+                self._rephase()
             elif self.pacer.resend_due(now):
                 self._publish_tick(resend=True)   # waiting for subscribers: tick 0 now and then
             return
@@ -389,6 +396,8 @@ class Plant(ArmNode):
         self.latency.clear()
         self.late_commands = 0
         self._publish_tick()
+        if self._started:
+            self._rephase()
         self.publish_diagnostics()
         response.success = True
         response.message = 'arm at rest, simulation time 0'
@@ -398,7 +407,7 @@ class Plant(ArmNode):
         was = self.paused
         self.paused = bool(request.data)
         if was and not self.paused:
-            self.pacer.resume(wall_ns())     # a paused loop is not a stale one
+            self._rephase()     # a paused loop is not a stale one
             if self.lockstep and self._have_command():
                 self._step(self._cmd)
             else:

@@ -28,7 +28,9 @@ term's origin (docs/MODEL.md "The delta term"). t_sequence, where the delta cloc
 the time the first goal took effect: later goals continue its movement sequence (docs/MODEL.md
 "The delta clock"). Goals that are not finite, not reachable, in another frame, or that come
 faster than ``max_goal_rate`` (wall time) are refused with a warning and counted; the last
-valid goal stays. In lockstep the network waits for its first goal before it computes.
+valid goal stays. The network waits for its first goal before it computes its first tick
+(in both modes, so that a realtime run starts as a lockstep run does; the plant, without
+commands, goes stale and holds the rest posture with y = 0 meanwhile).
 
 A gap of more than ``outage_timeout`` between the stamps of motor commands (simulation time:
 a pause of the plant is no outage) is an outage of the motoneuron network (the plant has
@@ -236,8 +238,8 @@ class PostureNetwork(ArmNode):
         """Compute tick ``ns`` if its inputs are complete; whether it was computed."""
         if ns <= self._done_ns or ns not in self._js or ns not in self._hands:
             return False
-        if self.lockstep and self.goal is None and self._next_goal is None:
-            return False     # lockstep starts with the first goal
+        if self.goal is None and self._next_goal is None:
+            return False     # the network starts with the first goal
         y = self._y
         if self._done_ns == ns - self.dt_ns:
             prev = self._ys.get(command_tick(ns // self.dt_ns - 1) * self.dt_ns)
