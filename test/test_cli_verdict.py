@@ -45,3 +45,14 @@ def test_a_joint_range_breach_fails_and_names_the_joint():
 def test_exit_status_table_names_the_verdict_status():
     assert f'  {EXIT_VERDICT}   the verdict failed' in EXIT_STATUS_HELP
     assert EXIT_VERDICT not in (0, 1, 2)
+
+
+def test_docs_timing_lists_every_exit_status():
+    from pathlib import Path
+
+    from neuroarm_ros.cli.verdict import EXIT_CODES
+    text = (Path(__file__).resolve().parents[1] / 'docs' / 'TIMING.md').read_text()
+    rows = [line for line in text.splitlines() if line.startswith('| ')]
+    for code, _ in EXIT_CODES:
+        assert any(line.startswith(f'| {code} |') or line.startswith(f'| {code}, ')
+                   for line in rows), code

@@ -240,8 +240,10 @@ def test_bad_goal_is_rejected_counted_and_the_last_valid_goal_kept(ros, arm, bad
 
 
 def test_goal_flood_at_1khz_is_rate_limited_and_the_node_keeps_working(ros, arm):
-    """At max_goal_rate 10 Hz, accepted goals are >= 0.1 s apart (wall): at any speed, no
-    more than 1 + 10 per second of the flood's wall span are accepted."""
+    """At max_goal_rate 10 Hz accepted goals are >= 0.1 s apart (wall).
+
+    So at any speed no more than 1 + 10 per second of the flood's wall span are accepted.
+    """
     rig = _PostureRig(ros, arm)        # max_goal_rate 10 Hz (config/nodes.yaml)
     rate = rig.node.p['max_goal_rate']
     first = np.array([0.45, 0.20])

@@ -178,17 +178,43 @@ def test_in_process_lockstep_run_in_a_namespace(ros, tmp_path):
     assert ok, f'first ticks seen: {seen[:5]}'
     assert max(stamp_ns(m.header.stamp) for m in inside.messages) == 500_000_000
     assert len(outside) == 0
+    # the verdict at the end: lockstep has no deadlines to miss
+    assert 'neuroarm run: bag: none (not recorded)' in out, out
+    assert '100 ticks (lockstep' in out and 'missed deadlines 0 (0.00 % of ticks' in out, out
+    assert 'FAILED' not in out
 
 
-def test_realtime_processes_reach_the_goal(ros_domain_id, arm_model):
-    """The default realtime graph as processes reaches a goal the model can reach."""
+def test_help_documents_the_exit_statuses(ros_domain_id):
+    proc = subprocess.run([sys.executable, '-m', 'neuroarm_ros.cli.main', 'run', '--help'],
+                          cwd=ROOT, env=_env('help'), capture_output=True, text=True,
+                          timeout=60)
+    assert proc.returncode == 0
+    for code in ('0 ', '1 ', '2 ', '3 ', '130 '):
+        assert f'\n  {code}' in proc.stdout, proc.stdout
+    assert 'the verdict failed' in proc.stdout
+
+
+def test_realtime_processes_reach_the_goal(ros_domain_id, arm_model, tmp_path):
+    """The default realtime graph as processes reaches a goal the model can reach.
+
+    However many deadlines it misses (the plant waits for late commands; a patient
+    command_timeout keeps scheduling stalls from being outages): the verdict may fail the
+    run for them (exit 3) and says so, the reach is the lockstep reach.
+    """
+    from neuroarm_ros.cli.verdict import EXIT_VERDICT
     goal = np.array(GOAL)
     ref = simulate_pipeline(arm_model, goal, 4.0)
     error = np.hypot(*(ref.hand - goal).T)
     if not np.any(error[-60:] < 0.01):
         pytest.skip(f'the model itself does not reach {GOAL} in 4 s '
                     f'(pipeline error {error[-1] * 1e3:.0f} mm)')
-    proc = _run('--goal', *map(str, GOAL), '--no-record', '--log-level', 'info')
-    out, err = proc.communicate(timeout=60)
-    assert proc.returncode == 0, err
+    params = tmp_path / 'params.yaml'
+    params.write_text('plant:\n  ros__parameters:\n    command_timeout: 5.0\n')
+    proc = _run('--goal', *map(str, GOAL), '--no-record', '--log-level', 'info',
+                '--params', str(params))
+    out, err = proc.communicate(timeout=120)
+    assert proc.returncode in (0, EXIT_VERDICT), err
     assert 'reach 1/1 (0.450, 0.200) m: reached' in out, out
+    assert 'stale events 0' in out and 'joint-range breaches 0 ticks' in out, out
+    assert ('FAILED: ' in out and 'missed deadlines in' in out) is (
+        proc.returncode == EXIT_VERDICT), out

@@ -150,7 +150,7 @@ class Plant(ArmNode):
     # --- counters other code reads --------------------------------------------------------
     @property
     def stale(self) -> bool:
-        """Whether the motor commands are stale (the plant steps with y = 0)."""
+        """True while the motor commands are stale: the plant steps with y = 0."""
         return self.pacer.stale
 
     @property
