@@ -56,3 +56,22 @@ def test_docs_timing_lists_every_exit_status():
     for code, _ in EXIT_CODES:
         assert any(line.startswith(f'| {code} |') or line.startswith(f'| {code}, ')
                    for line in rows), code
+
+
+def test_run_prints_the_verdict_and_a_failed_one_exits_3():
+    import io
+
+    from neuroarm_ros.cli import run as runmod
+
+    class _Monitor:
+        plant = _values(posture=5)
+
+    out = io.StringIO()
+    reporter = runmod.Reporter(out)
+    assert runmod._report_verdict(_Monitor(), 'bags/x', reporter, 0) == EXIT_VERDICT
+    assert runmod._report_verdict(_Monitor(), 'bags/x', reporter, 130) == 130
+    _Monitor.plant = _values()
+    assert runmod._report_verdict(_Monitor(), None, reporter, 0) == 0
+    text = out.getvalue()
+    assert text.count('neuroarm run: bag: bags/x') == 2 and 'bag: none' in text
+    assert text.count('neuroarm run: FAILED: 5 missed deadlines in 2000 ticks') == 2

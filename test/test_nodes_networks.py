@@ -149,6 +149,37 @@ def test_posture_second_goal_continues_the_delta_clock(ros, arm):
     assert rig.node.t_sequence_ns == dt_ns         # a new movement sequence
 
 
+def test_posture_goal_takes_effect_at_the_tick_of_its_stamp(ros, arm):
+    """A goal stamped t_3 switches at tick 3 however early it came; an old stamp, next tick."""
+    rig = _PostureRig(ros, arm, max_goal_rate=1000.0)
+    cmd = ros.publisher(JointState, 'motor_command', SIGNAL_QOS)
+    assert ros.wait_for(lambda: cmd.get_subscription_count() > 0, 5.0)
+    rest, dt_ns = arm.rest_state(), int(round(arm.dt * 1e9))
+    second, third = np.array([0.40, -0.30]), np.array([0.50, 0.10])
+
+    def tick(k):
+        rig.tick(k * dt_ns, rest)
+        assert rig.torque.wait(k + 1, 5.0), k
+        cmd.publish(_js(arm.muscle_names, k * dt_ns, np.full(8, 0.1)))
+        assert ros.wait_for(lambda: rig.node._cmd_ns == k * dt_ns, 5.0)
+    rig.goal.publish(_point(*GOAL))
+    assert ros.wait_for(lambda: rig.node._next_goal is not None, 5.0)
+    tick(0)
+    rig.goal.publish(_point(*second, ns=3 * dt_ns))     # early: for tick 3
+    assert ros.wait_for(lambda: rig.node.accepted_goals == 2, 5.0)
+    tick(1)
+    tick(2)
+    np.testing.assert_array_equal(rig.node.goal, GOAL)
+    tick(3)
+    np.testing.assert_array_equal(rig.node.goal, second)
+    rig.goal.publish(_point(*third, ns=dt_ns))          # its tick is long computed: late
+    assert ros.wait_for(lambda: rig.node.late_goals == 1, 5.0)
+    tick(4)
+    assert [(k, tuple(g)) for k, g in rig.node.goal_ticks] == [
+        (0, tuple(GOAL)), (3, tuple(second)), (4, tuple(third))]
+    assert rig.node.waited_out == 0
+
+
 def test_posture_matches_reordered_joint_states_by_name(ros, arm):
     rig = _PostureRig(ros, arm)
     rig.goal.publish(_point(*GOAL))
