@@ -65,8 +65,12 @@ class Pacer:
         resend_ns: wall ns after which a waiting tick is published again.
     """
 
+    #: The plant parameter giving ``timeout_ns`` (seconds).
+    TIMEOUT_PARAM = 'command_timeout'
     #: Whether staleness needs a command to have come before (lockstep waits for the first).
     STALE_ONLY_AFTER_COMMANDS = False
+    #: Whether the pacer keeps deadlines (and so a timer jitter worth reporting).
+    HAS_DEADLINES = False
 
     def __init__(self, period_ns: int, timeout_ns: int, resend_ns: int):
         """Start with nothing published and no command seen."""
@@ -78,6 +82,8 @@ class Pacer:
         self.stale_steps = 0
         self.had_commands = False
         self.missed = dict.fromkeys(HOPS, 0)
+        #: ns between the latest timer firing and the previous on-time one (0: none), jitter
+        self.last_interval = 0
         self._wait_since = 0
         self._sent = 0
         self._first = None          # (wall ns, sim ns) of the first step
@@ -140,6 +146,11 @@ class Pacer:
         self.stale = False
         return Action.STEP
 
+    def on_resume(self, now: int, have_command: bool) -> Action:
+        """The plant resumes after a pause; step at once if the tick's command was held."""
+        self.rephase(now)
+        return Action.STEP if have_command else Action.RESEND
+
     def commands_back(self, now: int) -> bool:
         """A command of an earlier tick arrived: leave the stale state; True if it was stale.
 
@@ -172,6 +183,7 @@ class Pacer:
 class LockstepPacer(Pacer):
     """Lockstep: each tick waits for its command; no deadlines, so none is missed."""
 
+    TIMEOUT_PARAM = 'lockstep_timeout'
     STALE_ONLY_AFTER_COMMANDS = True
 
     def on_timer(self, now: int, have_command: bool, late_hop: str) -> Action:
@@ -189,14 +201,14 @@ class RealtimePacer(Pacer):
     after it is late whichever of the two the executor runs first; the miss is counted once.
     """
 
+    HAS_DEADLINES = True
+
     def __init__(self, period_ns: int, timeout_ns: int, resend_ns: int):
         """As :class:`Pacer`; also the jitter of the timer (consecutive on-time firings)."""
         super().__init__(period_ns, timeout_ns, resend_ns)
         self._due = False           # the current tick's deadline passed, its miss counted
         self._deadline = _NEVER     # wall ns of the current tick's deadline
         self._last_timer = 0
-        #: ns between this timer firing and the previous on-time one (0: none), for jitter.
-        self.last_interval = 0
 
     def restart(self, now: int) -> None:
         """Forget counters, the run and the schedule (until :meth:`rephase`)."""
@@ -211,6 +223,11 @@ class RealtimePacer(Pacer):
         self._due = False
         self._deadline = now + self.period_ns
         self._last_timer = 0
+
+    def on_resume(self, now: int, have_command: bool) -> Action:
+        """After a pause the next deadline is a period on: publish the tick again, wait."""
+        self.rephase(now)
+        return Action.RESEND
 
     def on_command(self, now: int, late_hop: str = HOPS[0]) -> Action:
         """Step now if the deadline has passed (the schedule slips), else at the deadline."""

@@ -139,8 +139,8 @@ class Plant(ArmNode):
         self._marker_wall = 0
         self.period_ns = int(round(self.dt_ns / self.p['real_time_factor']))
         pacer = LockstepPacer if self.lockstep else RealtimePacer
-        timeout = self.p['lockstep_timeout'] if self.lockstep else self.p['command_timeout']
-        self.pacer = pacer(self.period_ns, int(timeout * 1e9), int(self.p['resend_period'] * 1e9))
+        self.pacer = pacer(self.period_ns, int(self.p[pacer.TIMEOUT_PARAM] * 1e9),
+                           int(self.p['resend_period'] * 1e9))
         self._started = False
         self._gate_since = 0
         self._restart()
@@ -333,8 +333,8 @@ class Plant(ArmNode):
         elif action is Action.STEP_LATE:
             if self._step(self._cmd):
                 self._rephase()     # the schedule slips: the next deadline a period from now
-        elif not self.lockstep:
-            self._prepare(self._cmd)
+        else:
+            self._prepare(self._cmd)     # step at the deadline; the arithmetic done now
 
     def _rephase(self) -> None:
         """Start the timer's schedule now: the next deadline one period on."""
@@ -370,7 +370,7 @@ class Plant(ArmNode):
                 self._publish_tick(resend=True)   # waiting for subscribers: tick 0 now and then
             return
         action = self.pacer.on_timer(now, self._have_command(), self._late_hop())
-        interval = getattr(self.pacer, 'last_interval', 0)
+        interval = self.pacer.last_interval
         if interval:
             self.jitter.add(abs(interval - self.period_ns) * 1e-9)
         if action is Action.STEP:
@@ -407,8 +407,8 @@ class Plant(ArmNode):
         was = self.paused
         self.paused = bool(request.data)
         if was and not self.paused:
-            self._rephase()     # a paused loop is not a stale one
-            if self.lockstep and self._have_command():
+            self._tick_timer.reset()     # a paused loop is not a stale one
+            if self.pacer.on_resume(wall_ns(), self._have_command()) is Action.STEP:
                 self._step(self._cmd)
             else:
                 self._publish_tick(resend=True)
@@ -435,7 +435,7 @@ class Plant(ArmNode):
         if pacer.first_step_wall:
             # wall time from the first step (after start or reset) to now: for the RTF of a run
             values['wall_since_first_step_s'] = (now - pacer.first_step_wall) * 1e-9
-        if not self.lockstep:
+        if pacer.HAS_DEADLINES:
             p50, p99 = self.jitter.percentiles(50, 99)
             values.update(jitter_p50_ms=p50 * 1e3, jitter_p99_ms=p99 * 1e3,
                           jitter_max_ms=float(self.jitter.values().max(initial=0.0)) * 1e3)
