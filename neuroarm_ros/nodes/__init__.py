@@ -11,7 +11,8 @@
 and the pieces they share: :mod:`~neuroarm_ros.nodes.common` (base class, ``main``),
 :mod:`~neuroarm_ros.nodes.params`, :mod:`~neuroarm_ros.nodes.qos`,
 :mod:`~neuroarm_ros.nodes.convert`, :mod:`~neuroarm_ros.nodes.diagnostics`,
-:mod:`~neuroarm_ros.nodes.simtime`. Node modules are imported on use (they import rclpy).
+:mod:`~neuroarm_ros.nodes.simtime`, :mod:`~neuroarm_ros.nodes.pacing` (when the plant
+steps: the lockstep and realtime pacers). Node modules are imported on use (they import rclpy).
 """
 
 from __future__ import annotations
