@@ -15,6 +15,7 @@ posture:  # Eq. 9-11, 10*
   w_up: {value: 10.0, unit: N m/rad, source: paper Sec. 3}
   w_down: {value: 7.93, unit: N m/rad, source: "paper 4 (downward motion); changed: MODEL.md Coefficients (fit round 4); downward = goal below the hand when set"}
   lambda: {value: 100.0, unit: dimensionless, source: paper Sec. 3}
+  delta_clock: {value: sequence, unit: "goal | sequence", source: "paper Sec. 3 gives delta(t), kappa(t) for one reach from t = 0; MODEL.md 'The delta clock'"}
   damping: {value: 0.0, unit: N m s/rad, source: "paper: Eq. 11 has no velocity term (0); b of N = W (u - q) - alpha(q) + g(q) - b qd, an option for experiments: MODEL.md 'A velocity term in N'"}
 
 motoneuron:  # Eq. 12-14
@@ -27,3 +28,11 @@ feedback:
 
 integration:
   dt: {value: 0.005, unit: s, source: "paper Sec. 3 (RK4, 5 ms)"}
+
+# Loop delays (docs/MODEL.md "Loop delays"), s, each a whole multiple of integration.dt.
+# 0: the path is continuous (the paper's joint integration); d >= 1 tick: the consumer sees
+# the signal of t - d dt, held over each RK4 step (neuroarm_ros/model/delays.py).
+delays:
+  afferent: {value: 0.0, unit: s, source: "paper Sec. 3: Eq. 1, 6, 10*, 13 integrated jointly (no delay)"}
+  internal: {value: 0.0, unit: s, source: "paper Sec. 3: Eq. 1, 6, 10*, 13 integrated jointly (no delay)"}
+  efferent: {value: 0.0, unit: s, source: "paper Sec. 3: Eq. 1, 6, 10*, 13 integrated jointly (no delay)"}

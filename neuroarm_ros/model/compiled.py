@@ -36,6 +36,8 @@ __all__ = ['AVAILABLE', 'LANES', 'integrate', 'kernel_parameters', 'rates', 'set
 
 #: Whether the compiled path can be used.
 AVAILABLE = numba is not None
+#: Whether :func:`integrate` takes loop delays (neuroarm_ros.model.delays).
+SUPPORTS_DELAYS = False
 #: Reaches per block: the vector width the loops over lanes are compiled for (32 measured
 #: fastest of 16, 32 and 64 on AVX-512).
 LANES = 32
@@ -172,7 +174,8 @@ def stage_coefficients(arm, steps: int, elapsed: float = 0.0) -> np.ndarray:
     dt = arm.dt
     t = np.arange(steps) * dt
     times = np.stack((t, t + 0.5 * dt, t + dt), axis=-1)
-    return np.stack((arm.posture.delta(times + elapsed), arm.posture.kappa(times)), axis=-1)
+    return np.stack((arm.posture.delta(arm.posture.delta_time(times, elapsed)),
+                     arm.posture.kappa(times)), axis=-1)
 
 
 @_jit(inline='always', error_model='numpy')
