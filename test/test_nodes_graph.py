@@ -295,7 +295,10 @@ def test_realtime_graph_reaches_the_goal(ros, arm):
 
 
 def test_network_killed_mid_reach_plant_goes_stale_and_recovers(ros, arm):
-    nodes = _graph(ros, arm, 'realtime')
+    # command_timeout 0.5 s: a killed network is still detected, a scheduling stall is not
+    # taken for one (the 50 ms default is a timing goal of the bench, not of this test)
+    nodes = _graph(ros, arm, 'realtime', plant_params=[
+        Parameter('command_timeout', value=0.5)])
     activations = ros.probe(JointState, 'muscle_states', SIGNAL_QOS)
     ros.start()
     plant = nodes['plant']
