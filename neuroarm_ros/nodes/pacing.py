@@ -34,6 +34,9 @@ __all__ = ['Action', 'command_tick', 'HOPS', 'LockstepPacer', 'Pacer', 'Realtime
 #: sent ``motor_command``.
 HOPS = ('posture_network', 'motoneuron_network')
 
+#: A deadline that never passes (before the schedule starts; lockstep).
+_NEVER = 2 ** 62
+
 
 def command_tick(k: int) -> int:
     """The tick whose motor command the plant steps with from tick k to k + 1.
@@ -130,6 +133,11 @@ class Pacer:
         if wall <= 0:
             return float('nan')
         return (sim_ns - self._first[1]) / wall
+
+    @property
+    def deadline(self) -> int:
+        """Wall ns of the current tick's deadline; lockstep has none: a time never reached."""
+        return _NEVER
 
     @property
     def first_step_wall(self) -> int:
@@ -254,10 +262,11 @@ class RealtimePacer(Pacer):
             self._next_tick(now)
         return action
 
+    @property
+    def deadline(self) -> int:
+        """Wall ns of the current tick's deadline."""
+        return self._deadline
+
     def _next_tick(self, now: int) -> None:
         self._due = False
         self._deadline = now + self.period_ns
-
-
-#: A deadline that never passes (before the schedule starts).
-_NEVER = 2 ** 62

@@ -38,6 +38,7 @@ import sys
 
 from geometry_msgs.msg import PointStamped
 import numpy as np
+from rclpy.duration import Duration
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import JointState
 from std_srvs.srv import SetBool, Trigger
@@ -59,6 +60,10 @@ __all__ = ['JOINT_RANGE_MARGIN', 'Plant', 'main']
 _HISTORY = 1024
 #: Wall ns between the subscribers' arrival and the first step (discovery to settle).
 _START_GRACE = 200_000_000
+#: Wall ns the start gate waits at most for the subscribers to acknowledge tick 0.
+_ACK_WAIT_MAX = 5_000_000_000
+#: A timeout of zero: poll.
+_NO_WAIT = Duration(seconds=0)
 #: rad a joint may go beyond its soft range (k3..k6) before the tick counts as a joint-range
 #: breach. The shipped goal sequence in the pipeline goes at most 0.083 rad beyond (the
 #: elbow); an arm flailing under stale commands went 1.5 rad beyond (shoulder at 192 deg).
@@ -174,6 +179,7 @@ class Plant(ArmNode):
         self._cmd = self.y
         self._cmd_ns = -1            # stamp of the freshest accepted command
         self._torque_ns = -1         # stamp of the freshest torque_command seen
+        self._torque_wall = 0        # and when it came (wall ns)
         self._pre = None             # realtime: (k, y, s_{k+1}, outputs) prepared on arrival
         self.diverged = False
         self.finished_sim = False
@@ -213,7 +219,8 @@ class Plant(ArmNode):
 
         The writer sees a subscription before the subscriber has matched the writer; stepping
         at once would lose the first ticks for it. So the gate opens ``_START_GRACE`` after
-        the count was reached, and tick 0 is published once more then.
+        the count was reached and once every subscriber has acknowledged tick 0 (at most
+        ``_ACK_WAIT_MAX`` later), and tick 0 is published once more then.
         """
         now = wall_ns()
         if self._pub_js.get_subscription_count() < self.p['start_subscribers']:
@@ -221,8 +228,13 @@ class Plant(ArmNode):
             return False
         if not self._gate_since:
             self._gate_since = now
-        if self.p['start_subscribers'] and now - self._gate_since < _START_GRACE:
+            self._publish_tick(resend=True)      # for the subscribers to acknowledge
+        waited = now - self._gate_since
+        if self.p['start_subscribers'] and waited < _START_GRACE:
             return False
+        if (self.p['start_subscribers'] and waited < _ACK_WAIT_MAX
+                and not self._pub_js.wait_for_all_acked(_NO_WAIT)):
+            return False      # a subscriber has not matched this writer yet (loaded machine)
         self._started = True
         self._publish_tick()          # tick 0 once more, for the subscribers just matched
         return True
@@ -235,9 +247,14 @@ class Plant(ArmNode):
         return self._cmd_ns == command_tick(self.k) * self.dt_ns
 
     def _late_hop(self) -> str:
-        """The hop a missed deadline of the current tick counts against."""
-        if self._torque_ns >= command_tick(self.k) * self.dt_ns:
-            return HOPS[1]      # torque_command of the tick was out: the motoneurons were late
+        """The hop a missed deadline of the current tick counts against.
+
+        The motoneuron hop if ``torque_command`` of the tick had come by the deadline (the
+        posture network was in time), else the posture hop.
+        """
+        if (self._torque_ns >= command_tick(self.k) * self.dt_ns
+                and self._torque_wall <= self.pacer.deadline):
+            return HOPS[1]
         return HOPS[0]
 
     def _step(self, y: np.ndarray, stale: bool = False) -> bool:
@@ -343,8 +360,9 @@ class Plant(ArmNode):
 
     def _on_torque(self, msg: JointState) -> None:
         ns = stamp_ns(msg.header.stamp)
-        if ns <= self.t_ns:
-            self._torque_ns = max(self._torque_ns, ns)
+        if self._torque_ns < ns <= self.t_ns:
+            self._torque_ns = ns
+            self._torque_wall = wall_ns()
 
     def _reject(self, reason: str) -> None:
         self.rejected_commands += 1
