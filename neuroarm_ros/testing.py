@@ -220,8 +220,15 @@ class RosHarness:
             self._run_jobs()
 
     def _run_jobs(self) -> None:
+        if not self._jobs:
+            return
         while self._jobs:
             self._jobs.popleft()()
+        # rclpy's Executor resumes, in the next spin_once, the generator of ready callbacks
+        # of its last wait, which still holds the nodes of then: a node destroyed by a job
+        # would be touched (InvalidHandle). Drop it; the next spin_once waits afresh.
+        if hasattr(self.executor, '_cb_iter'):
+            self.executor._cb_iter = None
 
     def wait_for(self, predicate: Callable[[], Any], timeout: float = 5.0) -> bool:
         """:func:`wait_for`, failing early if the spin thread died."""

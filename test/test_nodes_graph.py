@@ -282,12 +282,31 @@ def test_overloaded_realtime_graph_does_not_flail_and_the_verdict_says_so(
     assert int(values['joint_range_breaches']) == 0
 
 
+def _wait_sim(ros, plant, predicate, sim_s: float, stall_s: float = 20.0) -> bool:
+    """Wait for ``predicate`` up to ``sim_s`` of simulation time, however slow the machine.
+
+    A realtime run under load falls behind real time (docs/TIMING.md), so waits are in
+    simulation time; the wait gives up if the plant makes no tick for ``stall_s`` wall s.
+    """
+    last = [plant.t_ns, time.monotonic()]
+
+    def over() -> bool:
+        if predicate() or plant.t_ns >= sim_s * 1e9:
+            return True
+        now = time.monotonic()
+        if plant.t_ns != last[0]:
+            last[:] = [plant.t_ns, now]
+        return now - last[1] > stall_s
+    ros.wait_for(over, timeout=3600.0)
+    return bool(predicate())
+
+
 def test_realtime_graph_reaches_the_goal(ros, arm):
     nodes = _graph(ros, arm, 'realtime', plant_params=[
         Parameter('command_timeout', value=PATIENT)])
     ros.start()
     plant, goals = nodes['plant'], nodes['goal']
-    assert ros.wait_for(lambda: goals.reaches, timeout=20.0)
+    assert _wait_sim(ros, plant, lambda: goals.reaches, 20.0)
     reach = goals.reaches[0]
     assert reach.reached and reach.error <= 0.01, reach
     assert reach.time < 4.0
@@ -302,7 +321,8 @@ def test_network_killed_mid_reach_plant_goes_stale_and_recovers(ros, arm):
     activations = ros.probe(JointState, 'muscle_states', SIGNAL_QOS)
     ros.start()
     plant = nodes['plant']
-    assert ros.wait_for(lambda: plant.t_ns >= 600_000_000 and plant.outputs.F.max() > 0, 15.0)
+    assert _wait_sim(ros, plant, lambda: plant.t_ns >= 600_000_000 and plant.outputs.F.max() > 0,
+                     15.0)
     a_before = float(np.max(plant.state.a))
     assert a_before > 0
     ros.remove(nodes['motoneuron'])
@@ -311,16 +331,17 @@ def test_network_killed_mid_reach_plant_goes_stale_and_recovers(ros, arm):
     # An outage this long left the arm stuck off the goal until the posture network applied
     # the goal anew on the motor commands' return (MODEL.md "Outages").
     stale_at = plant.t_ns
-    assert ros.wait_for(lambda: plant.t_ns >= stale_at + 600_000_000, timeout=5.0)
+    assert _wait_sim(ros, plant, lambda: plant.t_ns >= stale_at + 600_000_000,
+                     stale_at * 1e-9 + 0.6)
     assert float(np.max(plant.state.a)) < 0.5 * a_before
     status = plant.status()
     assert status[2]['stale'] is True and status[2]['stale_events'] >= 1
     # a new motoneuron network: commands return, the arm reaches again
     ros.add(MotoneuronNetwork(arm, context=ros.context,
                               parameter_overrides=[Parameter('mode', value='realtime')]))
-    assert ros.wait_for(lambda: not plant.stale, timeout=5.0)
-    assert ros.wait_for(lambda: nodes['posture'].outages == 1, timeout=5.0)
-    assert ros.wait_for(lambda: nodes['goal'].reaches, timeout=20.0)
+    assert ros.wait_for(lambda: not plant.stale, timeout=30.0)
+    assert ros.wait_for(lambda: nodes['posture'].outages == 1, timeout=30.0)
+    assert _wait_sim(ros, plant, lambda: nodes['goal'].reaches, plant.t_ns * 1e-9 + 20.0)
     reach = nodes['goal'].reaches[0]
     assert reach.reached and reach.error <= 0.01, reach
     assert float(np.max(plant.state.a)) > 0.01 and not plant.stale
