@@ -85,6 +85,7 @@ class Pacer:
         self.stale_steps = 0
         self.had_commands = False
         self.missed = dict.fromkeys(HOPS, 0)
+        self._pending = False       # a missed deadline whose hop is not known yet
         #: ns between the latest timer firing and the previous on-time one (0: none), jitter
         self.last_interval = 0
         self._wait_since = 0
@@ -93,14 +94,19 @@ class Pacer:
 
     @property
     def missed_deadlines(self) -> int:
-        """Deadlines missed since the start or the last :meth:`restart`, all hops."""
-        return sum(self.missed.values())
+        """Deadlines missed since the start or the last :meth:`restart`, all hops.
+
+        Includes the miss being waited out, whose hop is known only when its command
+        arrives (or the commands go stale): :attr:`missed` may lag it by one.
+        """
+        return sum(self.missed.values()) + self._pending
 
     def restart(self, now: int) -> None:
         """Forget the counters and the run (start, reset of the plant)."""
         self.stale = False
         self.stale_events = self.stale_steps = 0
         self.missed = dict.fromkeys(HOPS, 0)
+        self._pending = False
         self._first = None
         self.published(now)
 
@@ -175,13 +181,20 @@ class Pacer:
         """The plant's timer fired at ``now``; ``late_hop`` is the hop a miss counts against."""
         raise NotImplementedError
 
-    def _stale_or_resend(self, now: int) -> Action:
+    def _resolve(self, late_hop: str) -> None:
+        """Count the pending miss against ``late_hop`` (now that it is known)."""
+        if self._pending:
+            self.missed[late_hop] += 1
+            self._pending = False
+
+    def _stale_or_resend(self, now: int, late_hop: str) -> Action:
         if self.stale:
             return Action.STEP_STALE
         if (now - self._wait_since > self.timeout_ns
                 and (self.had_commands or not self.STALE_ONLY_AFTER_COMMANDS)):
             self.stale = True
             self.stale_events += 1
+            self._resolve(late_hop)
             return Action.STEP_STALE
         if self.resend_due(now):
             return Action.RESEND
@@ -198,7 +211,7 @@ class LockstepPacer(Pacer):
         """Step on a command held back (pause, start gate), else watch for staleness."""
         if have_command:
             return Action.STEP
-        return self._stale_or_resend(now)
+        return self._stale_or_resend(now, late_hop)
 
 
 class RealtimePacer(Pacer):
@@ -241,9 +254,9 @@ class RealtimePacer(Pacer):
         """Step now if the deadline has passed (the schedule slips), else at the deadline."""
         super().on_command(now, late_hop)
         if not self._due and now > self._deadline:
-            self.missed[late_hop] += 1
-            self._due = True
+            self._pending = self._due = True
         if self._due:
+            self._resolve(late_hop)
             return Action.STEP_LATE      # the plant steps and calls rephase
         return Action.WAIT
 
@@ -255,9 +268,8 @@ class RealtimePacer(Pacer):
             self._next_tick(now)
             return Action.STEP
         if not self.stale and not self._due:
-            self._due = True
-            self.missed[late_hop] += 1
-        action = self._stale_or_resend(now)
+            self._pending = self._due = True     # its hop: when the command comes
+        action = self._stale_or_resend(now, late_hop)
         if action is Action.STEP_STALE:
             self._next_tick(now)
         return action

@@ -114,9 +114,10 @@ class Plant(ArmNode):
         self._pub_ms = self.create_publisher(JointState, 'muscle_states', SIGNAL_QOS)
         self._pub_clock = self.create_publisher(ClockMsg, 'clock', CLOCK_QOS)
         self._pub_markers = self.create_publisher(MarkerArray, 'arm_markers', MARKER_QOS)
-        self.create_subscription(JointState, 'motor_command', self._on_command, SIGNAL_QOS)
-        # only the stamps: which hop a missed deadline counts against
+        # only the stamps: which hop a missed deadline counts against; created first, so an
+        # executor that has both ready takes torque_command k before motor_command k
         self.create_subscription(JointState, 'torque_command', self._on_torque, SIGNAL_QOS)
+        self.create_subscription(JointState, 'motor_command', self._on_command, SIGNAL_QOS)
         self.create_subscription(PointStamped, 'goal', self._on_goal, GOAL_QOS)
         self.create_service(Trigger, 'reset', self._on_reset)
         self.create_service(SetBool, 'pause', self._on_pause)
@@ -359,6 +360,7 @@ class Plant(ArmNode):
         self.pacer.rephase(wall_ns())
 
     def _on_torque(self, msg: JointState) -> None:
+        # (arrival, not the source timestamp: rclpy's EventsExecutor passes no message info)
         ns = stamp_ns(msg.header.stamp)
         if self._torque_ns < ns <= self.t_ns:
             self._torque_ns = ns
