@@ -167,7 +167,8 @@ def test_in_process_lockstep_run_in_a_namespace(ros, tmp_path):
     outside = ros.probe(JointState, '/joint_states', QoSProfile(depth=1000))
     ros.start()
     params = tmp_path / 'params.yaml'      # the plant waits for the probe in /arm2
-    params.write_text('plant:\n  ros__parameters:\n    start_subscribers: 3\n')
+    # (a bare 'plant:' key would not match the node /arm2/plant)
+    params.write_text('/**/plant:\n  ros__parameters:\n    start_subscribers: 3\n')
     proc = _run('--in-process', '--mode', 'lockstep', '--goal', *map(str, GOAL),
                 '--duration', '0.5', '--no-record', '--namespace', 'arm2', '--params',
                 str(params))

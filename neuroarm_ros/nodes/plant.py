@@ -60,8 +60,9 @@ __all__ = ['JOINT_RANGE_MARGIN', 'Plant', 'main']
 _HISTORY = 1024
 #: Wall ns between the subscribers' arrival and the first step (discovery to settle).
 _START_GRACE = 200_000_000
-#: Wall ns the start gate waits at most for the subscribers to acknowledge tick 0.
-_ACK_WAIT_MAX = 5_000_000_000
+#: Wall ns the start gate waits at most for the subscribers to acknowledge tick 0 (a
+#: subscriber's side of discovery took over 5 s on a loaded 2-core machine).
+_ACK_WAIT_MAX = 30_000_000_000
 #: A timeout of zero: poll.
 _NO_WAIT = Duration(seconds=0)
 #: rad a joint may go beyond its soft range (k3..k6) before the tick counts as a joint-range
@@ -220,8 +221,8 @@ class Plant(ArmNode):
 
         The writer sees a subscription before the subscriber has matched the writer; stepping
         at once would lose the first ticks for it. So the gate opens ``_START_GRACE`` after
-        the count was reached and once every subscriber has acknowledged tick 0 (at most
-        ``_ACK_WAIT_MAX`` later), and tick 0 is published once more then.
+        the count was reached and once every reliable subscriber has acknowledged tick 0 (at
+        most ``_ACK_WAIT_MAX`` later), and tick 0 is published once more then.
         """
         now = wall_ns()
         if self._pub_js.get_subscription_count() < self.p['start_subscribers']:
@@ -233,9 +234,12 @@ class Plant(ArmNode):
         waited = now - self._gate_since
         if self.p['start_subscribers'] and waited < _START_GRACE:
             return False
-        if (self.p['start_subscribers'] and waited < _ACK_WAIT_MAX
-                and not self._pub_js.wait_for_all_acked(_NO_WAIT)):
-            return False      # a subscriber has not matched this writer yet (loaded machine)
+        if self.p['start_subscribers'] and not self._pub_js.wait_for_all_acked(_NO_WAIT):
+            if waited < _ACK_WAIT_MAX:
+                return False      # a subscriber has not matched this writer yet
+            self.get_logger().warning(
+                f'joint_states not acknowledged by every subscriber after '
+                f'{_ACK_WAIT_MAX * 1e-9:.0f} s: starting anyway')
         self._started = True
         self._publish_tick()          # tick 0 once more, for the subscribers just matched
         return True
