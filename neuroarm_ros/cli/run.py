@@ -161,7 +161,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         'goes on after the goals, until Ctrl-C')
 
 
-
 def _check_params_file(path: str) -> None:
     """Refuse a --params file that rcl could not parse (one line, before any node starts).
 
