@@ -88,6 +88,12 @@ class ArmNode(Node):
                 message = f'{self.get_name()}: {exc}'
                 self.destroy_node()
                 raise StartupError(message) from None
+        if arm.delays.longest:
+            message = (f'{self.get_name()}: the node graph runs one tick per hop and does not '
+                       f'carry loop delays yet (config: {arm.delays.describe(arm.dt)}); give a '
+                       'network config with delays 0, or use neuroarm reference / fidelity')
+            self.destroy_node()
+            raise StartupError(message)
         self.arm = arm
         arm.reachable((0.0, 0.0))    # build the workspace raster now, not at the first goal
         self.dt = float(arm.dt)
