@@ -72,11 +72,15 @@ def nonnegative_int(text: str) -> int:
 
 
 def one_line_errors(parser: argparse.ArgumentParser) -> None:
-    """Make ``parser.error`` print one line (no usage block) and exit with status 2."""
-    def error(message: str):
-        print(f'{parser.prog}: error: {message} (see --help)', file=sys.stderr)
+    """Make ``parser`` and its sub-parsers report a bad argument in one line, status 2."""
+    def error(message: str, prog=parser.prog):
+        print(f'{prog}: error: {message} (see --help)', file=sys.stderr)
         raise SystemExit(2)
     parser.error = error
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            for child in action.choices.values():
+                one_line_errors(child)
 
 
 def delay_seconds(dt: float | None):

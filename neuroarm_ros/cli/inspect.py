@@ -23,7 +23,8 @@ import sys
 import time
 
 from neuroarm_ros import network as net
-from neuroarm_ros.cli.args import finite_float, nonnegative_int, positive_float, positive_int
+from neuroarm_ros.cli.args import (
+    finite_float, nonnegative_int, one_line_errors, positive_float, positive_int)
 
 __all__ = ['HELP', 'add_arguments', 'run']
 
@@ -109,17 +110,9 @@ def _add_qos(parser: argparse.ArgumentParser) -> None:
     group.add_argument('--qos-depth', type=positive_int, default=10, metavar='N')
 
 
-def _one_line_error(parser: argparse.ArgumentParser):
-    """``parser.error`` printing one line (no usage block) and exiting with status 2."""
-    def error(message: str):
-        print(f'{parser.prog}: error: {message} (see --help)', file=sys.stderr)
-        raise SystemExit(2)
-    return error
-
-
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the sub-commands and options of ``neuroarm inspect``."""
-    parser.error = _one_line_error(parser)
+    one_line_errors(parser)
     _add_common(parser, lambda value: value)
 
     def suppress(_value):
@@ -184,7 +177,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                    help='keep offering the goal to late subscribers until Ctrl-C')
     _add_common(p, suppress)
     for subparser in sub.choices.values():
-        subparser.error = _one_line_error(subparser)
+        one_line_errors(subparser)
 
 
 # --- commands -------------------------------------------------------------------------------

@@ -14,6 +14,8 @@ import argparse
 import importlib
 import sys
 
+from neuroarm_ros.cli.args import one_line_errors
+
 __all__ = ['main', 'VERBS']
 
 #: verb name -> module under neuroarm_ros.cli, in the order ``--help`` lists them.
@@ -35,18 +37,6 @@ def _version() -> str:
         return version('neuroarm_ros')
     except PackageNotFoundError:
         return 'unknown (not installed)'
-
-
-def _one_line_errors(parser: argparse.ArgumentParser) -> None:
-    """Make ``parser`` and its sub-parsers report a bad argument in one line, status 2."""
-    def error(message: str, prog=parser.prog):
-        print(f'{prog}: error: {message} (see --help)', file=sys.stderr)
-        raise SystemExit(2)
-    parser.error = error
-    for action in parser._actions:
-        if isinstance(action, argparse._SubParsersAction):
-            for child in action.choices.values():
-                _one_line_errors(child)
 
 
 def _build_parser(argv: list[str]) -> tuple[argparse.ArgumentParser, dict]:
@@ -73,7 +63,7 @@ def _build_parser(argv: list[str]) -> tuple[argparse.ArgumentParser, dict]:
         verb_parser = sub.add_parser(verb, help=module.HELP, description=module.HELP)
         module.add_arguments(verb_parser)
         modules[verb] = module
-    _one_line_errors(parser)
+    one_line_errors(parser)
     return parser, modules
 
 

@@ -37,7 +37,7 @@ import time
 from typing import NamedTuple, TextIO
 
 from neuroarm_ros import network as net
-from neuroarm_ros.cli.args import finite_float, positive_float
+from neuroarm_ros.cli.args import finite_float, one_line_errors, positive_float
 from neuroarm_ros.cli.verdict import EXIT_STATUS_HELP, EXIT_VERDICT, summary_from_plant, verdict
 
 __all__ = ['HELP', 'NODES', 'RunPlan', 'add_arguments', 'node_arguments', 'plan_from_args',
@@ -119,17 +119,9 @@ def _existing_file(text: str) -> str:
     return str(Path(text).resolve())
 
 
-def _one_line_error(parser: argparse.ArgumentParser):
-    """``parser.error`` printing one line (no usage block) and exiting with status 2."""
-    def error(message: str):
-        print(f'{parser.prog}: error: {message} (see --help)', file=sys.stderr)
-        raise SystemExit(2)
-    return error
-
-
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """The options of ``neuroarm run``."""
-    parser.error = _one_line_error(parser)
+    one_line_errors(parser)
     parser.epilog = EXIT_STATUS_HELP
     parser.formatter_class = argparse.RawDescriptionHelpFormatter
     parser.add_argument('--params', type=_existing_file, metavar='FILE',

@@ -19,7 +19,7 @@ import sys
 import threading
 import time
 
-from neuroarm_ros.cli.args import nonnegative_int
+from neuroarm_ros.cli.args import nonnegative_int, one_line_errors
 
 __all__ = ['HELP', 'add_arguments', 'run']
 
@@ -50,17 +50,10 @@ def _env_port(name: str, default: int) -> int:
         raise SystemExit(f'neuroarm view: error: {name}: {exc}') from None
 
 
-def _one_line_error(parser: argparse.ArgumentParser):
-    def error(message: str):
-        print(f'{parser.prog}: error: {message} (see --help)', file=sys.stderr)
-        raise SystemExit(2)
-    return error
-
-
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """The options of ``neuroarm view``."""
     from neuroarm_ros.cli.inspect import _domain_id, _namespace
-    parser.error = _one_line_error(parser)
+    one_line_errors(parser)
     parser.add_argument('--namespace', '-n', type=_namespace, default='/', metavar='NS',
                         help='the arm shown first (default /; the page lists every arm)')
     parser.add_argument('--domain', type=_domain_id, metavar='ID',
