@@ -24,6 +24,21 @@ def test_bench_reference_json(capsys, solver):
     assert got['single_rtf'] == pytest.approx(0.1 / got['single_wall_s'])
     assert got['batch_rtf'] == pytest.approx(9 * 0.1 / got['batch_wall_s'])
     assert got['batch_threads'] == 1
+    assert got['delays_s'] == [0.0, 0.0, 0.0]                       # the shipped config
+    assert got['single_over_batch_reach'] == pytest.approx(
+        got['single_1thread_cpu_s'] / got['batch_1thread_reach_cpu_s'])
+
+
+def test_bench_reference_with_delays(capsys):
+    assert main(['bench', 'reference', '--json', '--duration', '0.05', '--batch', '3',
+                 '--repeat', '1', '--afferent-delay', '0.015', '--efferent-delay',
+                 '0.01']) == 0
+    got = json.loads(capsys.readouterr().out)
+    assert got['delays_s'] == pytest.approx([0.015, 0.0, 0.01])
+    assert got['batch_finite'] == 3
+    assert main(['bench', 'reference', '--batch', '1', '--internal-delay', '0.0123']) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and 'internal delay must be a multiple of dt' in err[0]
 
 
 def test_bench_reference_table(capsys):
@@ -34,7 +49,7 @@ def test_bench_reference_table(capsys):
 
 
 @pytest.mark.parametrize('bad', [['--batch', '0'], ['--duration', '-1'], ['--solver', 'x'],
-                                 ['--threads', 'two']])
+                                 ['--threads', 'two'], ['--afferent-delay', '-0.005']])
 def test_bench_reference_bad_arguments_exit_2(capsys, bad):
     with pytest.raises(SystemExit) as exc:
         main(['bench', 'reference', *bad])

@@ -20,7 +20,7 @@ from neuroarm_ros.model import reference
 from neuroarm_ros.model.delays import LoopDelays
 from neuroarm_ros.model.pipeline import pipeline_delays, simulate_pipeline
 from neuroarm_ros.model.reference import (
-    Afferent, coupled_rate, held_state, Held, simulate, simulate_batch)
+    coupled_rate, Held, held_state, simulate, simulate_batch)
 from neuroarm_ros.model.state import A, Q, QD, U, V
 
 __all__: list[str] = []

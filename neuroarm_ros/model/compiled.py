@@ -12,7 +12,7 @@ that LLVM turns into AVX instructions; blocks run in parallel on numba's threads
 reaches (a single one, or what is left over after the whole blocks) run in one-lane blocks,
 compiled from the same code without the lanes (:data:`ONE_LANE_COST`). numpy spends ~120 us
 of call overhead per evaluation on 3- and 8-element arrays; here one evaluation costs
-~150-250 ns per reach on one core.
+~150 ns per reach on one core in a full block, ~520 ns in a one-lane block.
 
 The libm exp, sin and cos calls would stop the vectoriser, so :func:`vexp` and
 :func:`vsincos` are written out (Cody-Waite reduction and polynomials, within 1 ulp of
@@ -50,10 +50,11 @@ SUPPORTS_DELAYS = True
 #: Reaches per block: the vector width the loops over lanes are compiled for (32 measured
 #: fastest of 16, 32 and 64 on AVX-512).
 LANES = 32
-#: Cost of a reach in a one-lane block over that of a lane of a full block (measured 2.3-2.8
-#: with `neuroarm bench reference`, AVX-512, one thread): the reaches left over after the
-#: whole blocks run one lane each when that is cheaper than a padded block.
-ONE_LANE_COST = 3
+#: Cost of a reach in a one-lane block over that of a lane of a full block (the kernels
+#: alone, CPU time on one thread: 1.24 ms against 0.36 ms for a 3 s reach, AVX-512): the
+#: reaches left over after the whole blocks run one lane each when that is cheaper than a
+#: padded block.
+ONE_LANE_COST = 3.4
 
 # Layout of the packed parameter arrays (see kernel_parameters).
 _B_P00, _B_P01, _B_P02, _B_P11, _B_P12, _B_P22 = range(6)
