@@ -209,7 +209,7 @@ def _link_sincos(a0, a1, a2):
 
 # --- the rate of a block of reaches ------------------------------------------------------
 # Rows of a block buffer, each ``lanes`` long (a compile-time constant of each kernel:
-# _integrate_block). One flat buffer with compile-time row offsets lets LLVM prove the rows
+# _WIDE, _NARROW). One flat buffer with compile-time row offsets lets LLVM prove the rows
 # disjoint; separate arrays would need run-time alias checks, and with that many arrays the
 # vectoriser gives up. The state rows are the packed layout of model/state.py.
 _Q, _QD, _A, _U, _V = (OFFSETS[name] for name in ('q', 'qd', 'a', 'u', 'v'))
@@ -493,52 +493,53 @@ def _record_tick(buf, ring, lanes, muscles, measured, k, d_aff, d_int, d_eff, si
     """Keep tick k's signals in the ring; put the held signals of step k in the _HELD rows.
 
     Runs between the plant and the network part of the step's first stage (the state is
-    x_k): the afferent signals of tick k, with T_fb of the command applied at tick k - d_eff
-    for the commanded feedback; N_k = w (u_k - q_{k-d_aff}) + (g - alpha - b qd)_{k-d_aff};
-    y_k. Then q, x, T_fb, g - alpha - b qd of tick k+1-d_aff and N_{k+1-d_int}
-    (reference.held_inputs).
+    x_k). Keeps what a delayed path reads: the afferent signals of tick k (T_fb of the
+    command applied at tick k - d_eff for the commanded feedback) and
+    N_k = w (u_k - q_{k-d_aff}) + (g - alpha - b qd)_{k-d_aff}; then loads q, x, T_fb,
+    g - alpha - b qd of tick k+1-d_aff and N_{k+1-d_int} (reference.held_inputs).
     """
     now = _slot(k, size) * _TICK
-    if d_eff == 0:                  # y_k: the plant part has just computed it from v_k
-        for i in range(8):
-            for lane in range(lanes):
-                ring[(now + _R_Y + i) * lanes + lane] = buf[(_Y + i) * lanes + lane]
-    for j in range(3):
-        for lane in range(lanes):
-            ring[(now + _R_Q + j) * lanes + lane] = buf[(_Q + j) * lanes + lane]
-            ring[(now + _R_QT + j) * lanes + lane] = buf[(_QT + j) * lanes + lane]
-    for j in range(2):
-        for lane in range(lanes):
-            ring[(now + _R_HAND + j) * lanes + lane] = buf[(_HAND + j) * lanes + lane]
-    if measured:
+    if d_aff or d_int:              # q and g - alpha - b qd: for N and the afferent path
         for j in range(3):
             for lane in range(lanes):
-                ring[(now + _R_FB + j) * lanes + lane] = buf[(_T + j) * lanes + lane]
-    else:                           # -G^T Fbar y_{k-d_eff}, in the plant part's order
-        src = _slot(k - d_eff, size) * _TICK
-        for j in range(3):
-            for lane in range(lanes):
-                ring[(now + _R_FB + j) * lanes + lane] = 0.0
-        for i in range(8):
-            gf0, gf1, gf2 = muscles[i, _M_GF], muscles[i, _M_GF + 1], muscles[i, _M_GF + 2]
-            for lane in range(lanes):
-                y = ring[(src + _R_Y + i) * lanes + lane]
-                ring[(now + _R_FB) * lanes + lane] -= y * gf0
-                ring[(now + _R_FB + 1) * lanes + lane] -= y * gf1
-                ring[(now + _R_FB + 2) * lanes + lane] -= y * gf2
-    src = _slot(k - d_aff, size) * _TICK
-    for j in range(3):
-        for lane in range(lanes):
-            ring[(now + _R_N + j) * lanes + lane] = (
-                buf[_W * lanes + lane] * (buf[(_U + j) * lanes + lane]
-                                          - ring[(src + _R_Q + j) * lanes + lane])
-                + ring[(src + _R_QT + j) * lanes + lane])                    # Eq. 11
+                ring[(now + _R_Q + j) * lanes + lane] = buf[(_Q + j) * lanes + lane]
+                ring[(now + _R_QT + j) * lanes + lane] = buf[(_QT + j) * lanes + lane]
     if d_aff:
+        for j in range(2):
+            for lane in range(lanes):
+                ring[(now + _R_HAND + j) * lanes + lane] = buf[(_HAND + j) * lanes + lane]
+        if measured:
+            for j in range(3):
+                for lane in range(lanes):
+                    ring[(now + _R_FB + j) * lanes + lane] = buf[(_T + j) * lanes + lane]
+        else:                       # -G^T Fbar y_{k-d_eff}, in the plant part's order
+            if d_eff == 0:          # y_k: the plant part has just computed it from v_k
+                for i in range(8):
+                    for lane in range(lanes):
+                        ring[(now + _R_Y + i) * lanes + lane] = buf[(_Y + i) * lanes + lane]
+            src = _slot(k - d_eff, size) * _TICK
+            for j in range(3):
+                for lane in range(lanes):
+                    ring[(now + _R_FB + j) * lanes + lane] = 0.0
+            for i in range(8):
+                gf0, gf1, gf2 = muscles[i, _M_GF], muscles[i, _M_GF + 1], muscles[i, _M_GF + 2]
+                for lane in range(lanes):
+                    y = ring[(src + _R_Y + i) * lanes + lane]
+                    ring[(now + _R_FB) * lanes + lane] -= y * gf0
+                    ring[(now + _R_FB + 1) * lanes + lane] -= y * gf1
+                    ring[(now + _R_FB + 2) * lanes + lane] -= y * gf2
         src = _slot(k + 1 - d_aff, size) * _TICK
         for r in range(_R_N):
             for lane in range(lanes):
                 buf[(_HELD + r) * lanes + lane] = ring[(src + r) * lanes + lane]
     if d_int:
+        src = _slot(k - d_aff, size) * _TICK
+        for j in range(3):
+            for lane in range(lanes):
+                ring[(now + _R_N + j) * lanes + lane] = (
+                    buf[_W * lanes + lane] * (buf[(_U + j) * lanes + lane]
+                                              - ring[(src + _R_Q + j) * lanes + lane])
+                    + ring[(src + _R_QT + j) * lanes + lane])                # Eq. 11
         src = _slot(k + 1 - d_int, size) * _TICK
         for j in range(3):
             for lane in range(lanes):
@@ -617,7 +618,7 @@ def _integrate_block(width, x0, goals, w, origin, coeff, clamp, dt, steps, strid
         for s in range(4):
             c = 0 if s == 0 else (2 if s == 3 else 1)           # t, t + dt/2, t + dt
             _plant_rate(width, buf, body, joints, muscles, network, d_eff > 0)
-            if s == 0 and delayed:
+            if s == 0 and (d_aff or d_int):
                 _record_tick(buf, ring, lanes, muscles, measured, k, d_aff, d_int, d_eff,
                              size)
             _network_rate(width, buf, coeff[k, c, 0], coeff[k, c, 1], body, joints,
