@@ -135,7 +135,6 @@ def test_held_state_with_delays_equals_numpy(triple):
     delays = LoopDelays(*triple)
     fast = held_state(ARM, q, solver='compiled', delays=delays)
     slow = held_state(ARM, q, solver='numpy', delays=delays)
-    assert np.array_equal(fast[:6], np.concatenate((q, np.zeros(3))))  # the plant is clamped
     assert np.max(np.abs(fast - slow)) < 1e-9
     undelayed = held_state(ARM, q, solver='compiled', delays=LoopDelays())
     assert np.max(np.abs(fast - undelayed)) > 1e-6

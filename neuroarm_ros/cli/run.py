@@ -4,16 +4,22 @@
 
 Starts ``plant``, ``posture_network``, ``motoneuron_network`` and ``goal_publisher`` (and the
 ``bag_recorder`` unless ``--no-record``) as ``python -m neuroarm_ros.nodes.<name>``, each in a
-session (process group) of its own, with ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`` unless
-set. The run ends when ``--duration`` of simulation time has passed (the plant reports
-``finished``), or, without ``--duration``, when a finite goal sequence is done; otherwise it
-runs until Ctrl-C or SIGTERM. Stopping sends SIGINT to every child's process group, then
+session (process group) of its own, in the environment of ``--network`` (localhost by
+default: loopback and shared memory only; see :mod:`neuroarm_ros.network`), set in this
+process too before rclpy starts. ``--nodes`` starts a part of the graph (the rest runs
+elsewhere, e.g. on another host with ``--network subnet``). The run ends when
+``--duration`` of simulation time has passed (the plant reports ``finished``), or, without
+``--duration``, when a finite goal sequence is done; otherwise it runs until Ctrl-C or
+SIGTERM. Stopping sends SIGINT to every child's process group, then
 SIGKILL to what is left after 1.5 s; a watchdog process kills the groups if this process
 dies without cleaning up. A child that exits on its own is reported and the run exits 1
 (2 if it refused its parameters at start-up).
 
 On a terminal one status line is kept up to date (simulation time, goal, hand error, loop
-rate, late commands); otherwise a line is printed per reach.
+rate, missed deadlines); otherwise a line is printed per reach. At the end of every run, and
+on Ctrl-C, the verdict (:mod:`neuroarm_ros.cli.verdict`) is printed: the bag, missed
+deadlines per hop, stale events, the final error, joint-range breaches; a failed verdict
+exits 3 (the exit statuses: :data:`~neuroarm_ros.cli.verdict.EXIT_CODES`, docs/TIMING.md).
 """
 
 from __future__ import annotations
@@ -30,7 +36,9 @@ import threading
 import time
 from typing import NamedTuple, TextIO
 
+from neuroarm_ros import network as net
 from neuroarm_ros.cli.args import finite_float, positive_float
+from neuroarm_ros.cli.verdict import EXIT_STATUS_HELP, EXIT_VERDICT, summary_from_plant, verdict
 
 __all__ = ['HELP', 'NODES', 'RunPlan', 'add_arguments', 'node_arguments', 'plan_from_args',
            'run']
@@ -79,6 +87,9 @@ class RunPlan(NamedTuple):
     record: bool
     bag: str | None
     log_level: str
+    network: net.Network = net.DEFAULT_NETWORK
+    nodes: tuple[str, ...] = NODES
+    view: bool = False
 
 
 def _namespace(text: str) -> str:
@@ -90,6 +101,16 @@ def _namespace(text: str) -> str:
         raise argparse.ArgumentTypeError(
             f'{text!r} is not a ROS namespace (names of letters, digits, _ separated by /)')
     return ns
+
+
+def _node_list(text: str) -> tuple[str, ...]:
+    """``plant,posture_network`` -> the nodes in start order."""
+    names = [n.strip() for n in text.split(',')]
+    unknown = [n for n in names if n not in NODES]
+    if unknown or not names:
+        raise argparse.ArgumentTypeError(
+            f'{text!r}: nodes are {", ".join(NODES)} (comma-separated)')
+    return tuple(n for n in NODES if n in names)
 
 
 def _existing_file(text: str) -> str:
@@ -109,6 +130,8 @@ def _one_line_error(parser: argparse.ArgumentParser):
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """The options of ``neuroarm run``."""
     parser.error = _one_line_error(parser)
+    parser.epilog = EXIT_STATUS_HELP
+    parser.formatter_class = argparse.RawDescriptionHelpFormatter
     parser.add_argument('--params', type=_existing_file, metavar='FILE',
                         help='ros__parameters YAML overriding config/nodes.yaml')
     parser.add_argument('--mode', choices=('realtime', 'lockstep'), default='realtime',
@@ -128,6 +151,41 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--bag', metavar='PATH', help='bag directory (default: bags/<time>)')
     parser.add_argument('--log-level', choices=('debug', 'info', 'warn', 'error'),
                         default='warn', help='log level of the nodes (default: warn)')
+    parser.add_argument('--nodes', type=_node_list, default=NODES, metavar='NODE,...',
+                        help='start only these of ' + ', '.join(NODES) + ' (default: all; '
+                        'the others run elsewhere, e.g. another host with --network subnet)')
+    net.add_arguments(parser)
+    parser.add_argument('--view', action='store_true',
+                        help='also start `neuroarm view` (the page on http://127.0.0.1:8080/, '
+                        'Foxglove on ws://127.0.0.1:8765); without --duration the run then '
+                        'goes on after the goals, until Ctrl-C')
+
+
+
+def _check_params_file(path: str) -> None:
+    """Refuse a --params file that rcl could not parse (one line, before any node starts).
+
+    Raises:
+        UsageError: not YAML, or not ``node: {ros__parameters: {name: value}}`` sections.
+    """
+    import yaml
+    try:
+        doc = yaml.safe_load(Path(path).read_text())
+    except (OSError, UnicodeDecodeError) as exc:
+        raise UsageError(f'--params {path}: cannot read it: {exc}') from None
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, 'problem_mark', None)
+        where = f' (line {mark.line + 1})' if mark is not None else ''
+        raise UsageError(f'--params {path}: not valid YAML{where}: '
+                         f'{getattr(exc, "problem", None) or exc}') from None
+    if not isinstance(doc, dict) or not doc:
+        raise UsageError(f'--params {path}: expected node sections, e.g. '
+                         '"plant: {ros__parameters: {duration: 5.0}}"')
+    for node, section in doc.items():
+        params = section.get('ros__parameters') if isinstance(section, dict) else None
+        if not isinstance(params, dict):
+            raise UsageError(f'--params {path}: section {node!r} needs a ros__parameters '
+                             'mapping of parameter names to values')
 
 
 def plan_from_args(args: argparse.Namespace) -> RunPlan:
@@ -140,6 +198,8 @@ def plan_from_args(args: argparse.Namespace) -> RunPlan:
     from neuroarm_ros.nodes.common import StartupError
     from neuroarm_ros.nodes.goal_publisher import load_goals
     arm = load_arm()
+    if args.params is not None:
+        _check_params_file(args.params)
     goal = None
     if args.goal is not None:
         try:
@@ -152,8 +212,20 @@ def plan_from_args(args: argparse.Namespace) -> RunPlan:
             load_goals(args.goals, arm)
         except StartupError as exc:
             raise UsageError(f'--goals: {exc}') from None
+    try:
+        network = net.network_from_args(args)
+    except net.NetworkError as exc:
+        raise UsageError(str(exc)) from None
+    bag = args.bag
+    if bag is not None and not args.no_record and Path(bag).exists():
+        raise UsageError(f'--bag {bag}: exists already; a bag is never overwritten, give a new '
+                         'path')
+    if bag is None and not args.no_record:
+        from neuroarm_ros.nodes.bag_recorder import default_bag_path
+        bag = str(default_bag_path())    # chosen here, so the run can say where it is
     return RunPlan(args.mode, args.namespace, args.params, goal, args.goals, args.duration,
-                   args.in_process, not args.no_record, args.bag, args.log_level)
+                   args.in_process, not args.no_record, bag, args.log_level, network,
+                   tuple(getattr(args, 'nodes', NODES)), bool(getattr(args, 'view', False)))
 
 
 def node_arguments(plan: RunPlan, name: str) -> list[str]:
@@ -164,8 +236,9 @@ def node_arguments(plan: RunPlan, name: str) -> list[str]:
     argv += ['-p', f'mode:={plan.mode}']
     if name == 'plant' and plan.duration is not None:
         argv += ['-p', f'duration:={float(plan.duration)!r}']
-    if name == 'plant' and plan.record:
-        argv += ['-p', 'start_subscribers:=3']    # the networks and the recorder
+    if name == 'plant' and (plan.record or plan.view):
+        # the networks, and the recorder and the view, each a joint_states subscriber
+        argv += ['-p', f'start_subscribers:={2 + plan.record + plan.view}']
     if name == 'goal_publisher':
         if plan.goal is not None:
             argv += ['-p', f'goal:=[{plan.goal[0]!r}, {plan.goal[1]!r}]']
@@ -260,7 +333,8 @@ class Monitor:
         if 'goal_x_m' in p:
             text += (f' | goal ({float(p["goal_x_m"]):.2f}, {float(p["goal_z_m"]):.2f})'
                      f' | error {float(p["hand_error_m"]) * 1e3:6.1f} mm')
-        text += f' | {float(p.get("rate_hz", "0")):6.1f} Hz | late {p.get("late_commands", 0)}'
+        text += (f' | {float(p.get("rate_hz", "0")):6.1f} Hz'
+                 f' | missed {p.get("missed_deadlines", 0)}')
         if p.get('stale') == 'True':
             text += ' | STALE'
         if p.get('paused') == 'True':
@@ -268,10 +342,10 @@ class Monitor:
         return text
 
     def complete(self) -> bool:
-        """Whether the run is over: duration reached, or a finite sequence done."""
+        """Whether the run is over: duration reached, or a finite sequence done (no view)."""
         if self.plan.duration is not None:
             return self.finished
-        return self.done
+        return self.done and not self.plan.view
 
 
 # --- processes ----------------------------------------------------------------------------
@@ -312,13 +386,31 @@ class Child:
         self._thread.join(timeout=0.5)
 
 
-def _child_env() -> dict:
-    env = dict(os.environ)
-    env.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+def _child_env(network: net.Network = net.DEFAULT_NETWORK) -> dict:
+    env = net.environment(network).applied_to(os.environ)
     env['PYTHONUNBUFFERED'] = '1'
     root = str(Path(__file__).resolve().parents[2])
     env['PYTHONPATH'] = root + (os.pathsep + env['PYTHONPATH'] if env.get('PYTHONPATH') else '')
     return env
+
+
+def _check_boundary(plan: RunPlan, reporter: Reporter) -> None:
+    """Warn if, in localhost mode, this process has a socket bound beyond loopback.
+
+    Checked once its first node exists. The children share its environment; a socket on
+    another address means the Fast DDS profile did not take (a user's configuration, a
+    damaged profile file).
+    """
+    if plan.network.mode != 'localhost':
+        return
+    try:
+        outside = net.non_loopback(net.bound_sockets(os.getpid()))
+    except OSError:
+        return
+    if outside:
+        shown = ', '.join(f'{s.address}:{s.port}' for s in outside[:3])
+        reporter.line(f'neuroarm run: warning: sockets bound beyond loopback ({shown}): '
+                      'the graph may be reachable from other hosts (see SECURITY.md)')
 
 
 def _recorder_available() -> bool:
@@ -348,6 +440,20 @@ def _exit_status(stop: _Stop, monitor: Monitor) -> int:
     return 0
 
 
+def _report_verdict(monitor: Monitor | None, bag: str | None, reporter: Reporter,
+                    status: int) -> int:
+    """Print the verdict of the run from the plant's last diagnostics; the exit status."""
+    if monitor is None or not monitor.plant:
+        reporter.line('neuroarm run: no diagnostics from the plant: no verdict')
+        return status
+    result = verdict(summary_from_plant(monitor.plant), bag)
+    for line in result.lines:
+        reporter.line(f'neuroarm run: {line}')
+    if not result.ok and status == 0:
+        return EXIT_VERDICT
+    return status
+
+
 def _start_ros(log_level: str):
     import rclpy
     from rclpy.context import Context
@@ -362,8 +468,8 @@ def _run_processes(plan: RunPlan, reporter: Reporter, stop: _Stop) -> int:
     from rclpy.node import Node
 
     from neuroarm_ros.nodes.common import make_executor
-    env = _child_env()
-    names = list(NODES)
+    env = _child_env(plan.network)
+    names = list(plan.nodes)
     if plan.record:
         if _recorder_available():
             names.insert(0, RECORDER)
@@ -375,6 +481,7 @@ def _run_processes(plan: RunPlan, reporter: Reporter, stop: _Stop) -> int:
     context = _start_ros(plan.log_level)
     node = Node('neuroarm_run', namespace=plan.namespace, context=context)
     monitor = Monitor(node, plan, reporter)
+    _check_boundary(plan, reporter)
     executor = make_executor(context)
     executor.add_node(node)
     status = 0
@@ -410,7 +517,7 @@ def _run_processes(plan: RunPlan, reporter: Reporter, stop: _Stop) -> int:
     if not status and monitor.failed_reaches:
         reporter.line(f'neuroarm run: {monitor.failed_reaches} of {monitor.reaches} reaches '
                       'timed out')
-    return status
+    return _report_verdict(monitor, plan.bag if RECORDER in names else None, reporter, status)
 
 
 def _stop_children(children: list[Child]) -> None:
@@ -449,18 +556,20 @@ def _run_in_process(plan: RunPlan, reporter: Reporter, stop: _Stop) -> int:
         if _recorder_available():
             argv = [sys.executable, '-m', f'neuroarm_ros.nodes.{RECORDER}',
                     *node_arguments(plan, RECORDER), '--log-level', plan.log_level]
-            recorder = Child(RECORDER, argv, _child_env(), reporter)
+            recorder = Child(RECORDER, argv, _child_env(plan.network), reporter)
         else:
             reporter.line('neuroarm run: recorder not installed; running without recording')
     context = _start_ros(plan.log_level)
     executor = make_executor(context)
     nodes = []
     status = 0
+    monitor = None
     try:
         node = Node('neuroarm_run', namespace=plan.namespace, context=context)
         nodes.append(node)
         monitor = Monitor(node, plan, reporter)
-        for name in NODES:
+        _check_boundary(plan, reporter)
+        for name in plan.nodes:
             argv = ['--ros-args']
             if plan.params:
                 argv += ['--params-file', plan.params]
@@ -496,7 +605,8 @@ def _run_in_process(plan: RunPlan, reporter: Reporter, stop: _Stop) -> int:
         context.try_shutdown()
         if recorder is not None:
             _stop_children([recorder])
-    return status
+    return _report_verdict(monitor, plan.bag if recorder is not None else None, reporter,
+                           status)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -506,13 +616,36 @@ def run(args: argparse.Namespace) -> int:
     except UsageError as exc:
         print(f'neuroarm run: error: {exc}', file=sys.stderr)
         return 2
-    os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+    for note in net.apply(plan.network):
+        print(f'neuroarm run: note: {note}', file=sys.stderr)
+    if plan.record and not plan.bag and _recorder_available():
+        from neuroarm_ros.nodes.bag_recorder import default_bag_path
+        plan = plan._replace(bag=str(default_bag_path()))    # to name it in the verdict
     reporter = Reporter(sys.stdout)
+    domain = os.environ.get('ROS_DOMAIN_ID') or '0'
+    reporter.line(f'neuroarm run: ROS_DOMAIN_ID={domain}; to reach this graph from another '
+                  f'shell: export ROS_DOMAIN_ID={domain}')
+    reporter.line(f'neuroarm run: starting the graph ({plan.mode}'
+                  + (', recording' if plan.record else '') + '); the status follows when '
+                  'the plant steps')
     stop = _Stop()
+    view = None
+    status = 1
     try:
+        if plan.view:
+            view = Child('view', [sys.executable, '-m', 'neuroarm_ros.cli.main', 'view',
+                                  '--namespace', plan.namespace], _child_env(), reporter)
         if plan.in_process:
-            return _run_in_process(plan, reporter, stop)
-        return _run_processes(plan, reporter, stop)
+            status = _run_in_process(plan, reporter, stop)
+        else:
+            status = _run_processes(plan, reporter, stop)
+        return status
     finally:
+        if view is not None:
+            _stop_children([view])
         reporter.close()
         stop.restore()
+        if stop.signum:
+            print(f'neuroarm run: stopped ({signal.Signals(stop.signum).name})', flush=True)
+        if plan.record and plan.bag and Path(plan.bag).is_dir() and status != 2:
+            print(f'neuroarm run: bag {plan.bag} (neuroarm analyze {plan.bag})', flush=True)

@@ -190,7 +190,8 @@ def stage_coefficients(arm, steps: int, elapsed: float = 0.0) -> np.ndarray:
     dt = arm.dt
     t = np.arange(steps) * dt
     times = np.stack((t, t + 0.5 * dt, t + dt), axis=-1)
-    return np.stack((arm.posture.delta(times + elapsed), arm.posture.kappa(times)), axis=-1)
+    return np.stack((arm.posture.delta(arm.posture.delta_time(times, elapsed)),
+                     arm.posture.kappa(times)), axis=-1)
 
 
 @_jit(inline='always', error_model='numpy')
@@ -742,7 +743,8 @@ def rates(arm, x: np.ndarray, goal: np.ndarray, t: float, w, origin=None,
             buf[row:row + value.shape[-1], :n] = np.broadcast_to(value, (n, value.shape[-1])).T
     out = np.empty((n, SIZE))
     params = kernel_parameters(arm)
-    delta, kappa = float(arm.posture.delta(t + elapsed)), float(arm.posture.kappa(t))
+    delta = float(arm.posture.delta(arm.posture.delta_time(t, elapsed)))
+    kappa = float(arm.posture.kappa(t))
     for first in range(0, n, LANES):
         block = np.ascontiguousarray(buf[:, first:first + LANES]).reshape(-1)
         _rate_block(_WIDE, block, delta, kappa, *params, y_held is not None, aff is not None,
