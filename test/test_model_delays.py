@@ -105,12 +105,20 @@ def test_compiled_reach_equals_numpy_with_delays_variants(name, triple):
 
 
 def test_batch_with_delays_equals_numpy_and_single_reaches():
-    # 40 reaches: one block of compiled.LANES and eight reaches in one-lane blocks.
+    # 40 reaches: one block of compiled.LANES and eight reaches in one-lane blocks (on one
+    # thread; on more, the eight fill a block of the thread that would wait).
     goals = np.array([[0.30 + 0.35 * (i % 8) / 7, -0.25 + 0.6 * (i // 8) / 4]
                       for i in range(40)])
     assert len(goals) - compiled.LANES < compiled.LANES / compiled.ONE_LANE_COST
     delays = LoopDelays(3, 1, 2)
-    fast = simulate_batch(ARM, goals, 0.5, stride=5, solver='compiled', delays=delays)
+    threads = compiled.threads()
+    compiled.set_threads(1)
+    try:
+        fast = simulate_batch(ARM, goals, 0.5, stride=5, solver='compiled', delays=delays)
+    finally:
+        compiled.set_threads(threads)
+    padded = simulate_batch(ARM, goals[:33], 0.5, stride=5, solver='compiled', delays=delays)
+    assert np.array_equal(_states(padded), _states(fast)[:, :33])
     slow = simulate_batch(ARM, goals, 0.5, stride=5, solver='numpy', delays=delays)
     assert fast.q.shape == slow.q.shape == (21, 40, 3)
     assert np.max(np.abs(_states(fast) - _states(slow))) < 1e-9

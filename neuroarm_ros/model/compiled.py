@@ -702,7 +702,9 @@ def integrate(arm, x0: np.ndarray, goals: np.ndarray, w: np.ndarray, steps: int,
             delays.efferent)
     rec = np.empty((steps // stride + 1, n, SIZE))
     blocked = n - n % LANES
-    if (n - blocked) * ONE_LANE_COST >= LANES:      # a padded block is cheaper
+    # The rest in a padded block where that is cheaper, or where a thread would otherwise
+    # wait for the others' last block anyway.
+    if (n - blocked) * ONE_LANE_COST >= LANES or (blocked // LANES) % threads():
         blocked = n
     for width, first, count in ((_WIDE, 0, blocked), (_NARROW, blocked, n - blocked)):
         if count > len(width):
