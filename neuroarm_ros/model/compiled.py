@@ -549,27 +549,34 @@ def _record_tick(buf, ring, lanes, muscles, measured, k, d_aff, d_int, d_eff, si
 
 # --- RK4 ----------------------------------------------------------------------------------
 @_jit(inline='always', error_model='numpy')
-def _stage(buf, x, slopes, s, clamp, lanes, h):
-    """RK4 stage s of 0-2: keep the (clamped) rate in buf as its slope; x + h slope in buf."""
-    at = s * SIZE * lanes
+def _stage(buf, x, acc, s, clamp, lanes, h):
+    """Close RK4 stage s of 0-2: its (clamped) slope into acc, x + h slope into buf.
+
+    acc sums k1 + 2 k2 + 2 k3 in the order of integrate.rk4_step.
+    """
     for j in range(SIZE):
-        for lane in range(lanes):
-            i = j * lanes + lane
-            d = buf[(_OUT + j) * lanes + lane] * clamp[j]
-            slopes[at + i] = d
-            buf[i] = x[i] + h * d
+        if s == 0:
+            for lane in range(lanes):
+                i = j * lanes + lane
+                d = buf[(_OUT + j) * lanes + lane] * clamp[j]
+                acc[i] = d
+                buf[i] = x[i] + h * d
+        else:
+            for lane in range(lanes):
+                i = j * lanes + lane
+                d = buf[(_OUT + j) * lanes + lane] * clamp[j]
+                acc[i] = acc[i] + 2.0 * d
+                buf[i] = x[i] + h * d
 
 
 @_jit(inline='always', error_model='numpy')
-def _combine(buf, x, slopes, clamp, lanes, sixth):
-    """The last RK4 stage: x + dt/6 (k1 + 2 k2 + 2 k3 + k4), into x and the state rows."""
-    n = SIZE * lanes
+def _combine(buf, x, acc, clamp, lanes, sixth):
+    """The last RK4 stage: x + dt/6 ((k1 + 2 k2 + 2 k3) + k4), into x and the state rows."""
     for j in range(SIZE):
         for lane in range(lanes):
             i = j * lanes + lane
             d = buf[(_OUT + j) * lanes + lane] * clamp[j]
-            x[i] = x[i] + sixth * (((slopes[i] + 2.0 * slopes[n + i]) + 2.0 * slopes[2 * n + i])
-                                   + d)
+            x[i] = x[i] + sixth * (acc[i] + d)
             buf[i] = x[i]
 
 
@@ -597,7 +604,7 @@ def _integrate_block(width, x0, goals, w, origin, coeff, clamp, dt, steps, strid
     measured = network[_N_MEASURED] == 1.0
     buf = np.empty(_ROWS * lanes)
     x = np.empty(SIZE * lanes)
-    slopes = np.empty(3 * SIZE * lanes)
+    acc = np.empty(SIZE * lanes)
     ring = np.empty(size * _TICK * lanes if delayed else 0)
     used = min(lanes, last + 1 - start)
     for lane in range(lanes):
@@ -625,9 +632,9 @@ def _integrate_block(width, x0, goals, w, origin, coeff, clamp, dt, steps, strid
             _network_rate(width, buf, coeff[k, c, 0], coeff[k, c, 1], body, joints,
                           muscles, network, d_aff > 0, d_int > 0)
             if s < 3:
-                _stage(buf, x, slopes, s, clamp, lanes, dt if s == 2 else half)
+                _stage(buf, x, acc, s, clamp, lanes, dt if s == 2 else half)
             else:
-                _combine(buf, x, slopes, clamp, lanes, sixth)
+                _combine(buf, x, acc, clamp, lanes, sixth)
         if (k + 1) % stride == 0:
             r = (k + 1) // stride
             for lane in range(used):
