@@ -12,7 +12,7 @@ that LLVM turns into AVX instructions; blocks run in parallel on numba's threads
 reaches (a single one, or what is left over after the whole blocks) run in one-lane blocks,
 compiled from the same code without the lanes (:data:`ONE_LANE_COST`). numpy spends ~120 us
 of call overhead per evaluation on 3- and 8-element arrays; here one evaluation costs
-~150-250 ns per reach on one core.
+~150 ns per reach on one core in a full block, ~520 ns in a one-lane block.
 
 The libm exp, sin and cos calls would stop the vectoriser, so :func:`vexp` and
 :func:`vsincos` are written out (Cody-Waite reduction and polynomials, within 1 ulp of
@@ -50,10 +50,11 @@ SUPPORTS_DELAYS = True
 #: Reaches per block: the vector width the loops over lanes are compiled for (32 measured
 #: fastest of 16, 32 and 64 on AVX-512).
 LANES = 32
-#: Cost of a reach in a one-lane block over that of a lane of a full block (measured 2.3-2.8
-#: with `neuroarm bench reference`, AVX-512, one thread): the reaches left over after the
-#: whole blocks run one lane each when that is cheaper than a padded block.
-ONE_LANE_COST = 3
+#: Cost of a reach in a one-lane block over that of a lane of a full block (the kernels
+#: alone, CPU time on one thread: 1.24 ms against 0.36 ms for a 3 s reach, AVX-512): the
+#: reaches left over after the whole blocks run one lane each when that is cheaper than a
+#: padded block.
+ONE_LANE_COST = 3.4
 
 # Layout of the packed parameter arrays (see kernel_parameters).
 _B_P00, _B_P01, _B_P02, _B_P11, _B_P12, _B_P22 = range(6)
@@ -209,7 +210,7 @@ def _link_sincos(a0, a1, a2):
 
 # --- the rate of a block of reaches ------------------------------------------------------
 # Rows of a block buffer, each ``lanes`` long (a compile-time constant of each kernel:
-# _integrate_block). One flat buffer with compile-time row offsets lets LLVM prove the rows
+# _WIDE, _NARROW). One flat buffer with compile-time row offsets lets LLVM prove the rows
 # disjoint; separate arrays would need run-time alias checks, and with that many arrays the
 # vectoriser gives up. The state rows are the packed layout of model/state.py.
 _Q, _QD, _A, _U, _V = (OFFSETS[name] for name in ('q', 'qd', 'a', 'u', 'v'))
@@ -493,52 +494,53 @@ def _record_tick(buf, ring, lanes, muscles, measured, k, d_aff, d_int, d_eff, si
     """Keep tick k's signals in the ring; put the held signals of step k in the _HELD rows.
 
     Runs between the plant and the network part of the step's first stage (the state is
-    x_k): the afferent signals of tick k, with T_fb of the command applied at tick k - d_eff
-    for the commanded feedback; N_k = w (u_k - q_{k-d_aff}) + (g - alpha - b qd)_{k-d_aff};
-    y_k. Then q, x, T_fb, g - alpha - b qd of tick k+1-d_aff and N_{k+1-d_int}
-    (reference.held_inputs).
+    x_k). Keeps what a delayed path reads: the afferent signals of tick k (T_fb of the
+    command applied at tick k - d_eff for the commanded feedback) and
+    N_k = w (u_k - q_{k-d_aff}) + (g - alpha - b qd)_{k-d_aff}; then loads q, x, T_fb,
+    g - alpha - b qd of tick k+1-d_aff and N_{k+1-d_int} (reference.held_inputs).
     """
     now = _slot(k, size) * _TICK
-    if d_eff == 0:                  # y_k: the plant part has just computed it from v_k
-        for i in range(8):
-            for lane in range(lanes):
-                ring[(now + _R_Y + i) * lanes + lane] = buf[(_Y + i) * lanes + lane]
-    for j in range(3):
-        for lane in range(lanes):
-            ring[(now + _R_Q + j) * lanes + lane] = buf[(_Q + j) * lanes + lane]
-            ring[(now + _R_QT + j) * lanes + lane] = buf[(_QT + j) * lanes + lane]
-    for j in range(2):
-        for lane in range(lanes):
-            ring[(now + _R_HAND + j) * lanes + lane] = buf[(_HAND + j) * lanes + lane]
-    if measured:
+    if d_aff or d_int:              # q and g - alpha - b qd: for N and the afferent path
         for j in range(3):
             for lane in range(lanes):
-                ring[(now + _R_FB + j) * lanes + lane] = buf[(_T + j) * lanes + lane]
-    else:                           # -G^T Fbar y_{k-d_eff}, in the plant part's order
-        src = _slot(k - d_eff, size) * _TICK
-        for j in range(3):
-            for lane in range(lanes):
-                ring[(now + _R_FB + j) * lanes + lane] = 0.0
-        for i in range(8):
-            gf0, gf1, gf2 = muscles[i, _M_GF], muscles[i, _M_GF + 1], muscles[i, _M_GF + 2]
-            for lane in range(lanes):
-                y = ring[(src + _R_Y + i) * lanes + lane]
-                ring[(now + _R_FB) * lanes + lane] -= y * gf0
-                ring[(now + _R_FB + 1) * lanes + lane] -= y * gf1
-                ring[(now + _R_FB + 2) * lanes + lane] -= y * gf2
-    src = _slot(k - d_aff, size) * _TICK
-    for j in range(3):
-        for lane in range(lanes):
-            ring[(now + _R_N + j) * lanes + lane] = (
-                buf[_W * lanes + lane] * (buf[(_U + j) * lanes + lane]
-                                          - ring[(src + _R_Q + j) * lanes + lane])
-                + ring[(src + _R_QT + j) * lanes + lane])                    # Eq. 11
+                ring[(now + _R_Q + j) * lanes + lane] = buf[(_Q + j) * lanes + lane]
+                ring[(now + _R_QT + j) * lanes + lane] = buf[(_QT + j) * lanes + lane]
     if d_aff:
+        for j in range(2):
+            for lane in range(lanes):
+                ring[(now + _R_HAND + j) * lanes + lane] = buf[(_HAND + j) * lanes + lane]
+        if measured:
+            for j in range(3):
+                for lane in range(lanes):
+                    ring[(now + _R_FB + j) * lanes + lane] = buf[(_T + j) * lanes + lane]
+        else:                       # -G^T Fbar y_{k-d_eff}, in the plant part's order
+            if d_eff == 0:          # y_k: the plant part has just computed it from v_k
+                for i in range(8):
+                    for lane in range(lanes):
+                        ring[(now + _R_Y + i) * lanes + lane] = buf[(_Y + i) * lanes + lane]
+            src = _slot(k - d_eff, size) * _TICK
+            for j in range(3):
+                for lane in range(lanes):
+                    ring[(now + _R_FB + j) * lanes + lane] = 0.0
+            for i in range(8):
+                gf0, gf1, gf2 = muscles[i, _M_GF], muscles[i, _M_GF + 1], muscles[i, _M_GF + 2]
+                for lane in range(lanes):
+                    y = ring[(src + _R_Y + i) * lanes + lane]
+                    ring[(now + _R_FB) * lanes + lane] -= y * gf0
+                    ring[(now + _R_FB + 1) * lanes + lane] -= y * gf1
+                    ring[(now + _R_FB + 2) * lanes + lane] -= y * gf2
         src = _slot(k + 1 - d_aff, size) * _TICK
         for r in range(_R_N):
             for lane in range(lanes):
                 buf[(_HELD + r) * lanes + lane] = ring[(src + r) * lanes + lane]
     if d_int:
+        src = _slot(k - d_aff, size) * _TICK
+        for j in range(3):
+            for lane in range(lanes):
+                ring[(now + _R_N + j) * lanes + lane] = (
+                    buf[_W * lanes + lane] * (buf[(_U + j) * lanes + lane]
+                                              - ring[(src + _R_Q + j) * lanes + lane])
+                    + ring[(src + _R_QT + j) * lanes + lane])                # Eq. 11
         src = _slot(k + 1 - d_int, size) * _TICK
         for j in range(3):
             for lane in range(lanes):
@@ -547,27 +549,34 @@ def _record_tick(buf, ring, lanes, muscles, measured, k, d_aff, d_int, d_eff, si
 
 # --- RK4 ----------------------------------------------------------------------------------
 @_jit(inline='always', error_model='numpy')
-def _stage(buf, x, slopes, s, clamp, lanes, h):
-    """RK4 stage s of 0-2: keep the (clamped) rate in buf as its slope; x + h slope in buf."""
-    at = s * SIZE * lanes
+def _stage(buf, x, acc, s, clamp, lanes, h):
+    """Close RK4 stage s of 0-2: its (clamped) slope into acc, x + h slope into buf.
+
+    acc sums k1 + 2 k2 + 2 k3 in the order of integrate.rk4_step.
+    """
     for j in range(SIZE):
-        for lane in range(lanes):
-            i = j * lanes + lane
-            d = buf[(_OUT + j) * lanes + lane] * clamp[j]
-            slopes[at + i] = d
-            buf[i] = x[i] + h * d
+        if s == 0:
+            for lane in range(lanes):
+                i = j * lanes + lane
+                d = buf[(_OUT + j) * lanes + lane] * clamp[j]
+                acc[i] = d
+                buf[i] = x[i] + h * d
+        else:
+            for lane in range(lanes):
+                i = j * lanes + lane
+                d = buf[(_OUT + j) * lanes + lane] * clamp[j]
+                acc[i] = acc[i] + 2.0 * d
+                buf[i] = x[i] + h * d
 
 
 @_jit(inline='always', error_model='numpy')
-def _combine(buf, x, slopes, clamp, lanes, sixth):
-    """The last RK4 stage: x + dt/6 (k1 + 2 k2 + 2 k3 + k4), into x and the state rows."""
-    n = SIZE * lanes
+def _combine(buf, x, acc, clamp, lanes, sixth):
+    """The last RK4 stage: x + dt/6 ((k1 + 2 k2 + 2 k3) + k4), into x and the state rows."""
     for j in range(SIZE):
         for lane in range(lanes):
             i = j * lanes + lane
             d = buf[(_OUT + j) * lanes + lane] * clamp[j]
-            x[i] = x[i] + sixth * (((slopes[i] + 2.0 * slopes[n + i]) + 2.0 * slopes[2 * n + i])
-                                   + d)
+            x[i] = x[i] + sixth * (acc[i] + d)
             buf[i] = x[i]
 
 
@@ -595,7 +604,7 @@ def _integrate_block(width, x0, goals, w, origin, coeff, clamp, dt, steps, strid
     measured = network[_N_MEASURED] == 1.0
     buf = np.empty(_ROWS * lanes)
     x = np.empty(SIZE * lanes)
-    slopes = np.empty(3 * SIZE * lanes)
+    acc = np.empty(SIZE * lanes)
     ring = np.empty(size * _TICK * lanes if delayed else 0)
     used = min(lanes, last + 1 - start)
     for lane in range(lanes):
@@ -617,15 +626,15 @@ def _integrate_block(width, x0, goals, w, origin, coeff, clamp, dt, steps, strid
         for s in range(4):
             c = 0 if s == 0 else (2 if s == 3 else 1)           # t, t + dt/2, t + dt
             _plant_rate(width, buf, body, joints, muscles, network, d_eff > 0)
-            if s == 0 and delayed:
+            if s == 0 and (d_aff or d_int):
                 _record_tick(buf, ring, lanes, muscles, measured, k, d_aff, d_int, d_eff,
                              size)
             _network_rate(width, buf, coeff[k, c, 0], coeff[k, c, 1], body, joints,
                           muscles, network, d_aff > 0, d_int > 0)
             if s < 3:
-                _stage(buf, x, slopes, s, clamp, lanes, dt if s == 2 else half)
+                _stage(buf, x, acc, s, clamp, lanes, dt if s == 2 else half)
             else:
-                _combine(buf, x, slopes, clamp, lanes, sixth)
+                _combine(buf, x, acc, clamp, lanes, sixth)
         if (k + 1) % stride == 0:
             r = (k + 1) // stride
             for lane in range(used):
@@ -700,7 +709,9 @@ def integrate(arm, x0: np.ndarray, goals: np.ndarray, w: np.ndarray, steps: int,
             delays.efferent)
     rec = np.empty((steps // stride + 1, n, SIZE))
     blocked = n - n % LANES
-    if (n - blocked) * ONE_LANE_COST >= LANES:      # a padded block is cheaper
+    # The rest in a padded block where that is cheaper, or where a thread would otherwise
+    # wait for the others' last block anyway.
+    if (n - blocked) * ONE_LANE_COST >= LANES or (blocked // LANES) % threads():
         blocked = n
     for width, first, count in ((_WIDE, 0, blocked), (_NARROW, blocked, n - blocked)):
         if count > len(width):
