@@ -153,8 +153,9 @@ def _documents(stdout: str) -> list:
 
 def test_topics_lists_types_counts_and_qos(graph):
     """Topics shows type, counts and endpoint QoS, in JSON and as a table."""
-    as_json, as_text = _run_all(graph.domain, ['topics', '--json'],
-                                ['topics', '-v', '--namespace', NS])
+    # Discovery has no end signal; on a loaded machine it can take longer than the default.
+    as_json, as_text = _run_all(graph.domain, ['topics', '--json', '--spin-time', '8'],
+                                ['topics', '-v', '--namespace', NS, '--spin-time', '8'])
     topics = {t['name']: t for t in json.loads(_ok(as_json).stdout)['topics']}
     js = topics[f'{NS}/joint_states']
     assert js['types'] == ['sensor_msgs/msg/JointState']

@@ -4,11 +4,14 @@
 
 Each row is a coefficient set scored by the fidelity benchmark (``neuroarm fidelity``) on
 the fitted and the held-out goal sets at every delay level, with the loop delays given:
-the paper as printed (Sec. 3, Table 1; no kappa cap is needed there, kappa decays), the
-one-character reading kappa(t) = 800 (t+1)^+2 with everything else as printed, round 4 (the
-coefficients fitted without loop delays) and the shipped set. Departures: how many of the
-searched coefficients differ from the paper by more than 1 %, and their summed |log ratio|.
-Run: ``.venv/bin/python docs/science/pareto.py [--delays 3,1,2] [--json]``.
+the paper as printed (Sec. 3, Table 1; the kappa cap never acts there, kappa decays), the
+one-character reading kappa(t) = 800 (t+1)^+2 with everything else as printed, round 4
+(config/network.yaml, config/body.yaml: fitted without loop delays) and round 5
+(config/network_delayed.yaml, config/body_delayed.yaml), each with the per-goal delta clock.
+``--reversions`` adds round 5 with one coefficient at a time set back to the paper's value:
+what each departure buys. Departures: how many of the searched coefficients differ from
+the paper by more than 1 %, and their summed |log ratio| (|difference| / 2 for exponents).
+Run: ``.venv/bin/python docs/science/pareto.py [--delays 3,1,2] [--reversions] [--json]``.
 """
 
 from __future__ import annotations
@@ -24,19 +27,16 @@ import numpy as np  # noqa: E402
 
 from round5_search import BASE, build, departure, NAMES, PAPER, score  # noqa: E402
 
+from neuroarm_ros.model import load_arm  # noqa: E402
+from neuroarm_ros.model.config import config_dir  # noqa: E402
 from neuroarm_ros.model.delays import LoopDelays  # noqa: E402
 
-#: Round 4 (fitted with no loop delay; config/network.yaml before round 5).
-ROUND4 = {'mu': 0.0064, 'delta': 3093.0, 'delta_exponent': -5.07, 'kappa': 800.0,
-          'kappa_exponent': 5.918, 'w_up': 10.0, 'w_down': 7.93, 'lam': 100.0,
-          'mu_prime': 0.02, 'xi': 25.0, 'kappa_prime': 27.2, 'c_shoulder': 2.58,
-          'c_elbow': 2.58}
 
-
-def shipped() -> dict:
-    """The coefficients of config/ as shipped."""
-    p = {k: getattr(BASE.network, k) for k in NAMES if hasattr(BASE.network, k)}
-    p.update(c_shoulder=BASE.body.joints[0].c, c_elbow=BASE.body.joints[1].c)
+def from_config(body: str, network: str) -> dict:
+    """The searched coefficients of a pair of config files."""
+    arm = load_arm(config_dir() / body, config_dir() / network)
+    p = {k: getattr(arm.network, k) for k in NAMES if hasattr(arm.network, k)}
+    p.update(c_shoulder=arm.body.joints[0].c, c_elbow=arm.body.joints[1].c)
     return p
 
 
@@ -49,12 +49,18 @@ def main(argv=None) -> int:
     ap.add_argument('--delays', default=None,
                     help='ticks afferent,internal,efferent (default: the shipped delays)')
     ap.add_argument('--json', action='store_true')
+    ap.add_argument('--reversions', action='store_true',
+                    help='also round 5 with each coefficient back at the paper\'s value')
     args = ap.parse_args(argv)
     delays = (BASE.delays if args.delays is None
               else LoopDelays(*(int(x) for x in args.delays.split(','))))
     rows = {'paper as printed': dict(PAPER),
             'paper, kappa (t+1)^+2': dict(PAPER, kappa_exponent=2.0),
-            'round 4 (no delay)': dict(ROUND4), 'shipped': shipped()}
+            'round 4': from_config('body.yaml', 'network.yaml'),
+            'round 5': from_config('body_delayed.yaml', 'network_delayed.yaml')}
+    if args.reversions:
+        for k in NAMES:
+            rows[f'round 5, {k} as printed'] = dict(rows['round 5'], **{k: PAPER[k]})
     out = []
     for name, params in rows.items():
         fit, miss_fit = score(params, delays, 'fitted')

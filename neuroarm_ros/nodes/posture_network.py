@@ -193,13 +193,14 @@ class PostureNetwork(ArmNode):
         self._try_pending()
 
     def _on_goal(self, msg: PointStamped) -> None:
+        # A bad goal is refused for what is wrong with it; a good one may then be too soon.
+        goal = self.inputs.read('goal', lambda: goal_from_msg(msg, self.arm))
+        if goal is None:
+            return
         now = wall_ns()
         if now - self._goal_wall < 1e9 / self.p['max_goal_rate']:
             self.inputs.reject('goal', 'goal refused: more than '
                                f'{self.p["max_goal_rate"]:g} goals/s')
-            return
-        goal = self.inputs.read('goal', lambda: goal_from_msg(msg, self.arm))
-        if goal is None:
             return
         self._goal_wall = now
         self.accepted_goals += 1
