@@ -9,7 +9,7 @@ posture:  # Eq. 9-11, 10*
   delta: {value: 1780.0, unit: dimensionless (weights N m of Eq. 10), source: "paper 500; fit round 5"}
   delta_exponent: {value: -6.96, unit: dimensionless, source: "paper -2; fit round 5"}
   delta_clock: {value: goal, unit: "goal | sequence", source: "paper Sec. 3: delta(t), kappa(t) from the goal at t = 0; MODEL.md 'The delta clock'"}
-  kappa: {value: 2130.0, unit: N m per position_unit^2, source: "paper 800; fit round 5"}
+  kappa: {value: 800.0, unit: N m per position_unit^2, source: "paper Sec. 3 (as printed: fitted 2130 buys no row, MODEL.md Fit round 5)"}
   kappa_exponent: {value: 5.61, unit: dimensionless, source: "paper -2 read as growth (MODEL.md Coefficients); fit round 5"}
   kappa_max: {value: 35110.0, unit: N m per position_unit^2, source: "as config/network.yaml (the RK4 limit at 5 ms, MODEL.md Coefficients)"}
   position_unit: {value: 1.0, unit: m, source: "chosen: the unit of x and J in the kappa term; MODEL.md Units"}
@@ -20,7 +20,7 @@ posture:  # Eq. 9-11, 10*
 
 motoneuron:  # Eq. 12-14
   mu_prime: {value: 0.000313, unit: s^-1 per unit of I_v gradient, source: "paper 0.02; fit round 5: the inner loop's gain under the delays (MODEL.md)"}
-  xi: {value: 37.1, unit: dimensionless, source: "paper 25 (printed as gamma); fit round 5"}
+  xi: {value: 25.0, unit: dimensionless, source: "paper Sec. 3 (printed as gamma; as printed: fitted 37.1 buys no row)"}
   kappa_prime: {value: 25.2, unit: per (N m)^2, source: "paper 5; fit round 5"}
 
 feedback:

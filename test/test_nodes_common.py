@@ -13,6 +13,7 @@ from rclpy.parameter import Parameter
 from sensor_msgs.msg import JointState
 
 from neuroarm_ros.model import load_arm
+from neuroarm_ros.model.config import config_dir
 from neuroarm_ros.nodes.common import COMMON_PARAMS, StartupError
 from neuroarm_ros.nodes.convert import (
     goal_from_msg, GoalRejected, JointStateReader, JointStateWriter, MessageRejected)
@@ -145,6 +146,8 @@ def test_node_declares_defaults_with_descriptors(ros_context, arm, cls):
     (GoalPublisher, 'goal', [5.0, 5.0], 'outside the reachable workspace'),
     (GoalPublisher, 'goals_file', '/nonexistent/goals.yaml', 'cannot read goals'),
     (MotoneuronNetwork, 'network_config', '/nonexistent/network.yaml', 'motoneuron_network'),
+    (PostureNetwork, 'network_config', str(config_dir() / 'network_delayed.yaml'),
+     'does not carry loop delays yet'),
 ])
 def test_invalid_start_up_value_is_refused_in_one_line(
         ros_context, arm, cls, name, value, match):

@@ -18,14 +18,14 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 from pathlib import Path
+import sys
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import numpy as np  # noqa: E402
 
-from round5_search import BASE, build, departure, NAMES, PAPER, score  # noqa: E402
+from round5_search import BASE, departure, NAMES, PAPER, score  # noqa: E402
 
 from neuroarm_ros.model import load_arm  # noqa: E402
 from neuroarm_ros.model.config import config_dir  # noqa: E402
@@ -50,7 +50,7 @@ def main(argv=None) -> int:
                     help='ticks afferent,internal,efferent (default: the shipped delays)')
     ap.add_argument('--json', action='store_true')
     ap.add_argument('--reversions', action='store_true',
-                    help='also round 5 with each coefficient back at the paper\'s value')
+                    help="also round 5 with each coefficient back at the paper's value")
     args = ap.parse_args(argv)
     delays = (BASE.delays if args.delays is None
               else LoopDelays(*(int(x) for x in args.delays.split(','))))

@@ -9,9 +9,11 @@ count of the rows missed, plus ``--departure`` times the summed |log(value / pap
 searched coefficients (a Pareto sweep over that weight trades fidelity for faithfulness).
 The delta clock is per goal ('goal'). The searched coefficients, in log space except the
 exponents: mu, delta, its exponent, kappa, its exponent, w_up, w_down, lambda, mu', xi,
-kappa' and the viscosity c of shoulder and elbow. Run (about 1.5 s a candidate here):
+kappa' and the viscosity c of shoulder and elbow, from :data:`START`. Run (about 1.5 s a
+candidate here; config/network_delayed.yaml is this run's best, rounded to 3 digits, with
+kappa and xi set back to the paper's):
 
-    .venv/bin/python docs/science/round5_search.py --generations 40 --out best.json
+    .venv/bin/python docs/science/round5_search.py --generations 50 --popsize 14 --out best.json
 
 It prints each generation and writes the best set, with its scorecard misses on the
 fitted and the held-out sets, as JSON (``--evaluate best.json`` re-scores a set).
@@ -42,6 +44,22 @@ PAPER = {'mu': 0.01, 'delta': 500.0, 'delta_exponent': -2.0, 'kappa': 800.0,
          'kappa_exponent': -2.0, 'w_up': 10.0, 'w_down': 4.0, 'lam': 100.0,
          'mu_prime': 0.02, 'xi': 25.0, 'kappa_prime': 5.0, 'c_shoulder': 1.6, 'c_elbow': 0.8}
 BASE = load_arm()
+#: Where the search starts: the result of two earlier runs of this search on a hand-made
+#: objective (the reach criteria of model/criteria.py at 0, 1 and 1.5 times the delays,
+#: plus the timing of 30 cm vertical reaches), with lambda, xi and kappa as printed.
+START = {'mu': 0.00659491,
+         'delta': 3718.96,
+         'delta_exponent': -5.82267,
+         'kappa_exponent': 6.17868,
+         'w_up': 11.4914,
+         'w_down': 5.8216,
+         'mu_prime': 0.000322464,
+         'kappa_prime': 42.5051,
+         'c_shoulder': 3.20884,
+         'c_elbow': 3.29083,
+         'lam': 100.0,
+         'xi': 25.0,
+         'kappa': 800.0}
 
 
 def build(params: dict, delays: LoopDelays) -> Arm:
@@ -102,7 +120,7 @@ def main(argv=None) -> int:
     ap.add_argument('--seed', type=int, default=1)
     ap.add_argument('--departure', type=float, default=0.0,
                     help='weight of the distance from the paper in the objective')
-    ap.add_argument('--start', help='JSON with "params" to start from (default: shipped)')
+    ap.add_argument('--start', help='JSON with "params" to start from (default: START)')
     ap.add_argument('--evaluate', help='score the "params" of this JSON and exit')
     ap.add_argument('--out', default='round5_best.json')
     ap.add_argument('--workers', type=int, default=2)
@@ -112,8 +130,7 @@ def main(argv=None) -> int:
         params = json.load(open(args.evaluate))['params']
         print(json.dumps(report(params, delays)))
         return 0
-    start = {k: getattr(BASE.network, k) for k in NETWORK}
-    start.update(c_shoulder=BASE.body.joints[0].c, c_elbow=BASE.body.joints[1].c)
+    start = dict(START)
     if args.start:
         start.update(json.load(open(args.start))['params'])
     f0 = score(start, delays)[0] + args.departure * departure(start)
