@@ -177,6 +177,38 @@ def _bad_bags(tmp_path, run_bag):
     }
 
 
+def test_reaches_are_numbered_from_one_as_run_counts_them(run_bag, tmp_path, capsys):
+    path, _, _ = run_bag
+    code, out, _ = _cli(['analyze', str(path)], capsys)
+    lines = out.splitlines()
+    assert code == 0 and lines[0].startswith('run /arm: 2 reaches over')
+    assert [line.split()[0] for line in lines[3:5]] == ['1', '2']
+    assert 'tpk/MT: time to peak speed over MT' in out           # the columns explained
+    code, out, err = _cli(['analyze', str(path), '--reach', '3', '--plot',
+                           str(tmp_path / 'f.png')], capsys)
+    assert code == 2 and err.strip() == ('neuroarm analyze: error: --reach 3: the bag has 2 '
+                                         'reaches (1..2)')
+    assert not (tmp_path / 'f.png').exists()
+    code, out, err = _cli(['analyze', str(path), '--reach', '2', '--plot',
+                           str(tmp_path / 'f.png')], capsys)
+    assert code == 0 and (tmp_path / 'f.png').stat().st_size > 0
+
+
+def test_a_truncated_file_names_a_directory_bag_repair_takes(run_bag, tmp_path, capsys):
+    path, _, _ = run_bag
+    mcap = next(Path(path).glob('*.mcap'))
+    (tmp_path / 'lone').mkdir()
+    lone = tmp_path / 'lone' / 'cut.mcap'
+    lone.write_bytes(mcap.read_bytes()[:3000])
+    code, _, err = _cli(['analyze', str(lone)], capsys)
+    assert code == 1 and err.rstrip().endswith(f'neuroarm bag repair {tmp_path / "lone"}')
+    shared = tmp_path / 'cut.mcap'
+    shared.write_bytes(mcap.read_bytes()[:3000])
+    (tmp_path / 'other.mcap').write_bytes(b'')
+    code, _, err = _cli(['analyze', str(shared)], capsys)
+    assert code == 1 and 'after moving cut.mcap into a new directory DIR of its own' in err
+
+
 def test_every_bad_bag_is_one_line(tmp_path, run_bag, capsys):
     """Every bad bag is one line."""
     for case, (path, match) in _bad_bags(tmp_path, run_bag).items():

@@ -373,6 +373,13 @@ def min_jerk_for(arr: dict, rec: dict) -> tuple[np.ndarray, np.ndarray]:
     return path, tangential_speed(arr['t'], path)
 
 
+#: What the columns of :func:`format_table` mean (docs/MODEL.md "Metrics").
+TABLE_LEGEND = ('err: hand to goal at the end; MT: movement time (speed above 5 % of its '
+                'peak); vpk: peak speed;\ntpk/MT: time to peak speed over MT; curv: largest '
+                'distance from the straight start-goal line over\nits length; MJdev: largest '
+                'distance from the minimum-jerk hand; peaks: speed peaks (1: one bell)')
+
+
 def format_table(result: dict) -> str:
     """A text table of :func:`analyze_run`'s reaches (mm, ms, deg) for the terminal."""
     def f(v, scale=1.0, fmt='{:.1f}'):
@@ -381,12 +388,13 @@ def format_table(result: dict) -> str:
     head = (f'{"#":>2} {"goal x,z [m]":>14} {"start x,z [m]":>14} {"err[mm]":>8} '
             f'{"MT[s]":>6} {"vpk[m/s]":>8} {"tpk/MT":>6} {"curv":>6} {"MJdev[mm]":>9} '
             f'{"peaks":>5}')
-    lines = [f'run {result["namespace"]}: {len(result["reaches"])} reaches over '
+    n = len(result['reaches'])
+    lines = [f'run {result["namespace"]}: {n} reach{"" if n == 1 else "es"} over '
              f'{result["duration"]:.3f} s of simulation time', head, '-' * len(head)]
     for r in result['reaches']:
         g, s = r['goal'], r['start']
         lines.append(
-            f'{r["index"]:>2} {g[0]:>6.3f},{g[1]:>7.3f} {s[0]:>6.3f},{s[1]:>7.3f} '
+            f'{r["index"] + 1:>2} {g[0]:>6.3f},{g[1]:>7.3f} {s[0]:>6.3f},{s[1]:>7.3f} '
             f'{f(r["final_error"], 1e3):>8} {f(r["movement_time"], 1, "{:.3f}"):>6} '
             f'{f(r["peak_speed"], 1, "{:.3f}"):>8} {f(r["peak_time_rel"], 1, "{:.2f}"):>6} '
             f'{f(r["curvature"], 1, "{:.3f}"):>6} {f(r["min_jerk_deviation"], 1e3):>9} '
@@ -397,7 +405,8 @@ def format_table(result: dict) -> str:
         top = sorted(((v['value'], n) for n, v in r['activation_peaks'].items()
                       if v['value'] is not None), reverse=True)[:3]
         act = ', '.join(f'{n} {v:.2f}' for v, n in top)
-        lines.append(f'{r["index"]:>2} joint ranges [deg]: {rng}; peak activations: {act}')
+        lines.append(f'{r["index"] + 1:>2} joint ranges [deg]: {rng}; peak activations: {act}')
     for s in result['skipped']:
-        lines.append(f'{s["index"]:>2} skipped: only {s["samples"]} hand samples')
+        lines.append(f'{s["index"] + 1:>2} skipped: only {s["samples"]} hand samples')
+    lines.append(TABLE_LEGEND)
     return '\n'.join(lines)

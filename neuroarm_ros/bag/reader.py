@@ -64,6 +64,20 @@ def _check_path(path: Path) -> None:
         raise BagNotFoundError(f'{path} is not a bag (no metadata.yaml, .mcap or .db3 file)')
 
 
+def _repair_target(path: Path) -> str:
+    """What to give ``neuroarm bag repair`` (it takes a bag directory) for ``path``.
+
+    The directory itself, the bag directory a lone storage file is in, or a directory to
+    move a file into that shares its directory with other files.
+    """
+    if path.is_dir():
+        return str(path)
+    parent = path.parent
+    if not (parent / 'metadata.yaml').exists() and storage_files(parent) == [path]:
+        return str(parent)
+    return f'DIR (after moving {path.name} into a new directory DIR of its own)'
+
+
 @contextmanager
 def open_bag(path: str | Path) -> Iterator[Reader]:
     """Open a bag (directory, or a single .mcap/.db3 file) for reading.
@@ -89,7 +103,7 @@ def open_bag(path: str | Path) -> Iterator[Reader]:
         hint = ''
         text = str(exc).rstrip('.')
         if 'magic' in text or 'footer' in text.lower() or 'summary' in text:
-            hint = f'; if the recorder was killed, try: neuroarm bag repair {path}'
+            hint = f'; if the recorder was killed, try: neuroarm bag repair {_repair_target(path)}'
         raise BagFormatError(f'bag {path} is truncated or damaged: {text}{hint}') from None
     try:
         yield reader

@@ -13,6 +13,7 @@ import json
 import sys
 
 from neuroarm_ros.bag.errors import BagError
+from neuroarm_ros.cli.args import positive_int
 
 __all__ = ['HELP', 'add_arguments', 'run']
 
@@ -29,8 +30,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--csv', metavar='DIR', help='write every topic as a CSV file in DIR')
     parser.add_argument('--namespace', metavar='NS',
                         help="the arm's namespace in the bag (default: detected)")
-    parser.add_argument('--reach', type=int, action='append', metavar='I',
-                        help='plot only reach I (repeatable)')
+    parser.add_argument('--reach', type=positive_int, action='append', metavar='N',
+                        help='plot only reach N, numbered from 1 as in the table (repeatable)')
 
 
 def run(args: argparse.Namespace) -> int:
@@ -43,10 +44,23 @@ def run(args: argparse.Namespace) -> int:
             from neuroarm_ros.bag.export import export_csv
             files = export_csv(args.bag, args.csv)
             result['csv'] = [str(f) for f in files]
+        if args.reach and not args.plot:
+            print('neuroarm analyze: error: --reach chooses what --plot draws; give --plot too',
+                  file=sys.stderr)
+            return 2
+        numbers = [r['index'] + 1 for r in result['reaches']]
+        wrong = [n for n in args.reach or () if n not in numbers]
+        if wrong:
+            have = f'1..{len(numbers)}' if numbers else 'none'
+            print(f'neuroarm analyze: error: --reach {wrong[0]}: the bag has '
+                  f'{len(numbers)} reach{"" if len(numbers) == 1 else "es"} ({have})',
+                  file=sys.stderr)
+            return 2
         if args.plot:
             from neuroarm_ros.bag.figures import plot_run
+            reaches = None if not args.reach else [n - 1 for n in args.reach]
             try:
-                plot_run(data, result, args.plot, reaches=args.reach)
+                plot_run(data, result, args.plot, reaches=reaches)
             except ValueError as exc:
                 raise BagError(f'cannot plot: {exc}') from None
             except OSError as exc:
