@@ -59,7 +59,6 @@ def test_scorecard_is_pinned():
         # Not met, as measured: two speed peaks from held postures, a held posture not
         # quiet at 30 ms, no up/down asymmetry, 30 cm reaches of about 1.9 s.
         assert rows[('reach.held.speed_peaks', 'default')].failing == 10
-        assert rows[('equilibrium.early_speed', 'default')].measured == pytest.approx(0.089,
-                                                                                     abs=0.005)
-        assert rows[('amplitude.mt_30cm', 'default')].measured[0] == pytest.approx(1.89,
-                                                                                 abs=0.05)
+        early = rows[('equilibrium.early_speed', 'default')].measured
+        assert early == pytest.approx(0.089, abs=0.005)
+        assert rows[('amplitude.mt_30cm', 'default')].measured[0] == pytest.approx(1.89, abs=0.05)
