@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """The live view: its HTTP API, the Foxglove WebSocket protocol, and the page in a browser.
 
-Each test runs a lockstep graph (plant and the two networks, no goal publisher: the arm
+Each test runs a realtime graph (plant and the two networks, no goal publisher: the arm
 waits at rest for the first goal) in this process with a :class:`ViewServer` on free
 ports. Times that matter are simulation times; wall-clock waits only bound a hang.
 """
@@ -48,8 +48,12 @@ def arm():
 
 @pytest.fixture
 def graph(ros, arm):
-    """A lockstep graph in this process and a view of it on free ports."""
-    common = [Parameter('mode', value='lockstep')]
+    """A realtime graph in this process and a view of it on free ports.
+
+    Realtime computes what lockstep does (docs/TIMING.md) but at 200 Hz: a lockstep graph with
+    no end, in the same process, runs flat out and starves the view's threads.
+    """
+    common = [Parameter('mode', value='realtime')]
     ctx = ros.context
     ros.add(PostureNetwork(arm, context=ctx, parameter_overrides=common))
     ros.add(MotoneuronNetwork(arm, context=ctx, parameter_overrides=common))
@@ -113,7 +117,7 @@ def test_api_goal_reaches_and_refusal_is_named(graph, arm):
     assert snap['goal'] == list(FIRST_GOAL)
     assert snap['t'] - t0 < 20.0                  # within 20 s of simulation time
     assert _wait(lambda: _get(server, '/api/state?after=999999999')['status'].get('mode')
-                 == 'lockstep', 10.0)
+                 == 'realtime', 10.0)
     speeds = [s[4] for s in snap['samples']]
     assert max(speeds) > 0.3                      # the reach was a movement
     refused = _post(server, '/api/goal', {'x': OUTSIDE[0], 'z': OUTSIDE[1]})
