@@ -16,6 +16,7 @@ from rclpy.parameter import Parameter
 from sensor_msgs.msg import JointState
 
 from neuroarm_ros.model import load_arm
+from neuroarm_ros.model.config import config_dir
 from neuroarm_ros.model.pipeline import simulate_pipeline
 from neuroarm_ros.nodes.goal_publisher import GoalPublisher
 from neuroarm_ros.nodes.motoneuron_network import MotoneuronNetwork
@@ -33,6 +34,23 @@ DURATION = 0.5     # s of simulation for the lockstep comparisons
 @pytest.fixture(scope='module')
 def arm():
     return load_arm()
+
+
+def _delayed_arm():
+    """The model with physiological loop delays (afferent 15, internal 5, efferent 10 ms)."""
+    return load_arm(config_dir() / 'body_delayed.yaml', config_dir() / 'network_delayed.yaml')
+
+
+@pytest.fixture(scope='module')
+def rt_arm():
+    """A model realtime accepts: every loop delay >= 1 tick."""
+    return _delayed_arm()
+
+
+@pytest.fixture(scope='module', params=['default', 'delayed'])
+def any_arm(request, arm):
+    """The shipped model, and the model with loop delays of several ticks per hop."""
+    return arm if request.param == 'default' else _delayed_arm()
 
 
 #: Realtime tests wait this long (wall s) before commands count as stale or the posture
@@ -75,7 +93,8 @@ def _lockstep_run(context, arm):
         harness.start()
         assert harness.wait_for(lambda: nodes['plant'].finished_sim, timeout=60.0)
         steps = int(round(DURATION / arm.dt))
-        for name, count in (('motor_command', steps), ('joint_states', steps + 1),
+        for name, count in (('motor_command', steps + 1), ('posture_state', steps + 1),
+                            ('motoneuron_state', steps + 1), ('joint_states', steps + 1),
                             ('hand', steps + 1), ('muscle_states', steps + 1)):
             assert harness.wait_for(lambda: len(_by_stamp(probes[name])) >= count, 5.0), name
         return {name: _by_stamp(p) for name, p in probes.items()}, nodes['plant']
@@ -92,14 +111,19 @@ def _arrays(records, steps, dt_ns):
         'qd': np.array([js[k * dt_ns].velocity for k in ks]),
         'a': np.array([mu[k * dt_ns].position for k in ks]),
         'hand': np.array([(hand[k * dt_ns].point.x, hand[k * dt_ns].point.z) for k in ks]),
-        'u': np.array([ps[k * dt_ns].position for k in ks[:-1]]),
-        'v': np.array([ms[k * dt_ns].position for k in ks[:-1]]),
-        'y': np.array([mc[k * dt_ns].position for k in ks[:-1]]),
+        'u': np.array([ps[k * dt_ns].position for k in ks]),
+        'v': np.array([ms[k * dt_ns].position for k in ks]),
+        'y': np.array([mc[k * dt_ns].position for k in ks]),
     }
 
 
-def test_lockstep_equals_pipeline_and_is_deterministic(ros_domain_id, arm):
-    """Two lockstep runs: each equals simulate_pipeline to 1e-9, and they are identical."""
+def test_lockstep_equals_pipeline_and_is_deterministic(ros_domain_id, any_arm):
+    """Two lockstep runs: each equals simulate_pipeline to 1e-9, and they are identical.
+
+    Every message is stamped with the tick of its content (docs/INTERFACE.md), with or
+    without delays of several ticks on each hop.
+    """
+    arm = any_arm
     steps = int(round(DURATION / arm.dt))
     ref = simulate_pipeline(arm, np.array(GOAL), DURATION)
     runs = []
@@ -112,10 +136,8 @@ def test_lockstep_equals_pipeline_and_is_deterministic(ros_domain_id, arm):
     got = runs[0]
     for key in ('q', 'qd', 'a', 'hand'):
         np.testing.assert_allclose(got[key], getattr(ref, key), rtol=0, atol=1e-9, err_msg=key)
-    np.testing.assert_allclose(got['u'], ref.u[:-1], rtol=0, atol=1e-9, err_msg='u')
-    np.testing.assert_allclose(got['v'], ref.v[:-1], rtol=0, atol=1e-9, err_msg='v')
-    # motor_command stamped t_k carries y_{k+1}
-    np.testing.assert_allclose(got['y'], ref.y[1:], rtol=0, atol=1e-9, err_msg='y')
+    for key in ('u', 'v', 'y'):
+        np.testing.assert_allclose(got[key], getattr(ref, key), rtol=0, atol=1e-9, err_msg=key)
     assert np.abs(got['q'][-1] - got['q'][0]).max() > 1e-3, 'the arm did not move'
     for key in got:
         np.testing.assert_array_equal(runs[1][key], got[key], err_msg=f'{key} not deterministic')
@@ -131,7 +153,7 @@ def test_lockstep_with_the_damping_term_equals_pipeline(ros_domain_id, damped_ne
     got = _arrays(records, int(round(DURATION / arm.dt)), plant.dt_ns)
     ref = simulate_pipeline(arm, np.array(GOAL), DURATION)
     np.testing.assert_allclose(got['q'], ref.q, rtol=0, atol=1e-9)
-    np.testing.assert_allclose(got['u'], ref.u[:-1], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(got['u'], ref.u, rtol=0, atol=1e-9)
     undamped = simulate_pipeline(load_arm(), np.array(GOAL), DURATION)
     assert np.abs(undamped.q - ref.q).max() > 1e-3
 
@@ -157,14 +179,16 @@ def _goal_sequence_run(context, arm, goals, duration):
         harness.close()
 
 
-def test_lockstep_goal_sequence_is_deterministic_and_equals_the_chained_pipeline(
-        ros_domain_id, arm, tmp_path):
+def test_lockstep_goal_sequence_is_deterministic_and_equals_the_pipeline(
+        ros_domain_id, any_arm, tmp_path):
     """A goal sequence in lockstep, twice: the same switch tick and numbers on both runs.
 
-    The second goal takes effect at the tick of its stamp (the tick after the hand state the
-    goal publisher judged, docs/TIMING.md); the second reach continues the first one's delta
-    clock (MODEL.md "The delta clock") and equals simulate_pipeline chained from the first.
+    The second goal takes effect at the tick of its stamp (``goal_lead`` after the hand state
+    the goal publisher judged, docs/TIMING.md); it continues the first one's movement
+    sequence (MODEL.md "The delta clock"), and the run equals simulate_pipeline with the
+    switch at that tick.
     """
+    arm = any_arm
     duration, second = 1.5, (0.40, -0.30)
     goals = tmp_path / 'goals.yaml'
     goals.write_text(f'frame: shoulder\ngoals:\n  - {list(GOAL)}\n  - {list(second)}\n')
@@ -178,13 +202,12 @@ def test_lockstep_goal_sequence_is_deterministic_and_equals_the_chained_pipeline
     np.testing.assert_array_equal(q2, q, err_msg='a goal sequence in lockstep not repeatable')
     assert late == late2 == 0, 'a goal of the goal publisher came after its tick'
     assert [g for _, g in ticks] == [GOAL, second] and ticks[0][0] == 0, ticks
-    switch = ticks[1][0] * arm.dt
-    assert 0 < switch < duration, switch
-    first = simulate_pipeline(arm, np.array(GOAL), switch)
-    chained = simulate_pipeline(arm, np.array(second), duration - switch, start=first)
-    assert chained.elapsed == pytest.approx(switch)
-    ref = np.concatenate((first.q, chained.q[1:]))
-    np.testing.assert_allclose(q, ref, rtol=0, atol=1e-9)
+    switch = ticks[1][0]
+    assert 0 < switch * arm.dt < duration, switch
+    ref = simulate_pipeline(arm, np.array(GOAL), duration, switches=[(switch, second)])
+    np.testing.assert_allclose(q, ref.q, rtol=0, atol=1e-9)
+    first = simulate_pipeline(arm, np.array(GOAL), duration)
+    assert np.abs(first.q[-1] - q[-1]).max() > 1e-3, 'the second goal changed nothing'
 
 
 def _realtime_equals_pipeline(ros, arm, duration):
@@ -212,15 +235,16 @@ def _realtime_equals_pipeline(ros, arm, duration):
         lambda: ros.probe(JointState, 'joint_states', SIGNAL_QOS))
     assert ros.wait_for(lambda: plant.finished_sim, timeout=120.0)
     steps = int(round(duration / arm.dt))
-    for name, count in (('motor_command', steps), ('joint_states', steps + 1),
+    for name, count in (('motor_command', steps + 1), ('posture_state', steps + 1),
+                            ('motoneuron_state', steps + 1), ('joint_states', steps + 1),
                         ('hand', steps + 1), ('muscle_states', steps + 1)):
         assert ros.wait_for(lambda: len(_by_stamp(probes[name])) >= count, 5.0), name
     got = _arrays({name: _by_stamp(p) for name, p in probes.items()}, steps, plant.dt_ns)
     ref = simulate_pipeline(arm, np.array(GOAL), duration)
     for key in ('q', 'qd', 'a', 'hand'):
         np.testing.assert_allclose(got[key], getattr(ref, key), rtol=0, atol=1e-9, err_msg=key)
-    np.testing.assert_allclose(got['u'], ref.u[:-1], rtol=0, atol=1e-9, err_msg='u')
-    np.testing.assert_allclose(got['y'], ref.y[1:], rtol=0, atol=1e-9, err_msg='y')
+    for key in ('u', 'v', 'y'):
+        np.testing.assert_allclose(got[key], getattr(ref, key), rtol=0, atol=1e-9, err_msg=key)
     assert posture.goal_ticks[0][0] == 0
     assert plant.stale_events == 0 and posture.waited_out == 0
     # the counters agree with one another and with what the diagnostics say
@@ -240,30 +264,31 @@ def _realtime_equals_pipeline(ros, arm, duration):
     return plant, values
 
 
-def test_realtime_equals_lockstep_and_the_pipeline_tick_for_tick(ros, arm):
+def test_realtime_equals_lockstep_and_the_pipeline_tick_for_tick(ros, rt_arm):
     """Realtime computes what lockstep computes, however many deadlines it misses."""
-    _realtime_equals_pipeline(ros, arm, DURATION)
+    _realtime_equals_pipeline(ros, rt_arm, DURATION)
 
 
 def test_overloaded_realtime_graph_does_not_flail_and_the_verdict_says_so(
-        ros, arm, monkeypatch):
-    """A CPU-bound process and a motoneuron network slower than a tick: every command is late.
+        ros, rt_arm, monkeypatch):
+    """A CPU-bound process and a motoneuron network slower than a tick: commands are late.
 
-    The plant waits for each (the run falls behind real time) instead of stepping on a stale
-    command: the run still equals the pipeline, and the verdict fails it for its missed
-    deadlines.
+    Once the slack of the loop delays is used up, every motor command comes after its
+    deadline. The plant waits for each (the run falls behind real time) instead of stepping
+    on a stale command: the run still equals the pipeline, and the verdict fails it for its
+    missed deadlines.
     """
     import subprocess
     import sys
 
     from neuroarm_ros.cli.verdict import summary_from_plant, verdict
-    compute = MotoneuronNetwork._try
+    arm = rt_arm
+    publish = MotoneuronNetwork._publish
 
-    def slow(self, ns):
-        if ns in self._torques and ns in self._commands:
-            time.sleep(2 * self.dt)      # two ticks of work for one
-        compute(self, ns)
-    monkeypatch.setattr(MotoneuronNetwork, '_try', slow)
+    def slow(self, m):
+        time.sleep(3 * self.dt)      # three ticks of work for one
+        publish(self, m)
+    monkeypatch.setattr(MotoneuronNetwork, '_publish', slow)
     burner = subprocess.Popen([sys.executable, '-c', 'while True: pass'])
     try:
         plant, values = _realtime_equals_pipeline(ros, arm, 0.25)
@@ -271,8 +296,9 @@ def test_overloaded_realtime_graph_does_not_flail_and_the_verdict_says_so(
         burner.kill()
         burner.wait(timeout=5.0)
     steps = int(round(0.25 / arm.dt))
-    # each command comes two ticks after its tick was published, its deadline one tick
-    assert plant.missed_deadlines >= steps - 2, plant.pacer.missed
+    # the motoneuron path has a + e = 5 ticks of slack and loses 2 ticks a tick (in one
+    # process the slow node holds up the plant's executor: most count against the plant)
+    assert plant.missed_deadlines >= steps // 2, plant.pacer.missed
     assert float(values['run_real_time_factor']) < 1.0
     result = verdict(summary_from_plant(values), None)
     assert not result.ok
@@ -301,8 +327,8 @@ def _wait_sim(ros, plant, predicate, sim_s: float, stall_s: float = 20.0) -> boo
     return bool(predicate())
 
 
-def test_realtime_graph_reaches_the_goal(ros, arm):
-    nodes = _graph(ros, arm, 'realtime', plant_params=[
+def test_realtime_graph_reaches_the_goal(ros, rt_arm):
+    nodes = _graph(ros, rt_arm, 'realtime', plant_params=[
         Parameter('command_timeout', value=PATIENT)])
     ros.start()
     plant, goals = nodes['plant'], nodes['goal']
@@ -313,7 +339,8 @@ def test_realtime_graph_reaches_the_goal(ros, arm):
     assert plant.rejected_commands == 0 and not plant.diverged and plant.stale_events == 0
 
 
-def test_network_killed_mid_reach_plant_goes_stale_and_recovers(ros, arm):
+def test_network_killed_mid_reach_plant_goes_stale_and_recovers(ros, rt_arm):
+    arm = rt_arm
     # command_timeout 0.5 s: a killed network is still detected, a scheduling stall is not
     # taken for one (the 50 ms default is a timing goal of the bench, not of this test)
     nodes = _graph(ros, arm, 'realtime', plant_params=[

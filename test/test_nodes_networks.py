@@ -18,6 +18,7 @@ from neuroarm_ros.nodes.motoneuron_network import MotoneuronNetwork
 from neuroarm_ros.nodes.posture_network import PostureNetwork
 from neuroarm_ros.nodes.qos import GOAL_QOS, SIGNAL_QOS
 from neuroarm_ros.nodes.simtime import set_stamp, stamp_ns
+from neuroarm_ros.nodes.tickjoin import input_delays
 
 
 GOAL = np.array([0.45, 0.20])
@@ -47,6 +48,10 @@ def _point(x, z, ns=0, frame='shoulder'):
     return msg
 
 
+def _by_stamp(probe):
+    return {stamp_ns(m.header.stamp): m for m in probe.messages}
+
+
 class _PostureRig:
     """A posture network with publishers for its inputs and probes on its outputs."""
 
@@ -58,12 +63,41 @@ class _PostureRig:
         self.js = ros.publisher(JointState, 'joint_states', SIGNAL_QOS)
         self.hand = ros.publisher(PointStamped, 'hand', SIGNAL_QOS)
         self.goal = ros.publisher(PointStamped, 'goal', GOAL_QOS)
+        self.cmd = ros.publisher(JointState, 'motor_command', SIGNAL_QOS)
         self.torque = ros.probe(JointState, 'torque_command', SIGNAL_QOS)
         self.state = ros.probe(JointState, 'posture_state', SIGNAL_QOS)
         ros.start()
-        assert ros.wait_for(lambda: all(p.get_subscription_count() > 0
-                                        for p in (self.js, self.hand, self.goal)), 5.0)
+        assert ros.wait_for(lambda: all(p.get_subscription_count() > 0 for p in (
+            self.js, self.hand, self.goal, self.cmd)), 5.0)
         self.arm = arm
+        self.ros = ros
+        self.dt_ns = int(round(arm.dt * 1e9))
+        #: ticks from the plant's state to the posture network's tick that uses it
+        self.a = input_delays(arm.delays)['posture_network']['joint_states']
+        #: ticks from a motor command to the posture network's tick that uses it
+        self.ae = input_delays(arm.delays)['posture_network']['motor_command']
+
+    def torque_at(self, tick, timeout=5.0):
+        """The torque_command of ``tick`` (waits for it)."""
+        ns = tick * self.dt_ns
+        assert self.ros.wait_for(lambda: ns in _by_stamp(self.torque), timeout), tick
+        return _by_stamp(self.torque)[ns]
+
+    def state_at(self, tick, timeout=5.0):
+        """The posture_state (u) of ``tick`` (waits for it)."""
+        ns = tick * self.dt_ns
+        assert self.ros.wait_for(lambda: ns in _by_stamp(self.state), timeout), tick
+        return np.array(_by_stamp(self.state)[ns].position)
+
+    def command(self, tick, y):
+        """Publish the motor command y of ``tick``."""
+        self.cmd.publish(_js(self.arm.muscle_names, tick * self.dt_ns, y))
+
+    def drive(self, tick, state, y):
+        """The plant's tick and the motor command of the same tick; wait for tick + a."""
+        self.tick(tick * self.dt_ns, state)
+        self.command(tick, y)
+        return self.torque_at(tick + self.a)
 
     def tick(self, ns, state, names=None):
         out = self.arm.plant_outputs(state)
@@ -74,22 +108,31 @@ class _PostureRig:
 
 
 def test_posture_outputs_n_and_u_of_the_tick(ros, arm):
+    """Tick 0: u_0 = q_0 and N_0; ticks 1..a use P_0 and y_0 (before tick 0: tick 0)."""
     rig = _PostureRig(ros, arm)
     rig.goal.publish(_point(*GOAL))
     assert ros.wait_for(lambda: rig.node._next_goal is not None, 5.0)
     rest = arm.rest_state()
-    rig.tick(0, rest)
-    assert rig.torque.wait(1, 5.0) and rig.state.wait(1, 5.0)
     out = arm.plant_outputs(rest)
     w = arm.weight(GOAL, out.hand)
-    t_fb = arm.feedback_torque(out.T, np.zeros(8))
-    u1 = arm.posture_step(rest.q, rest.q, out.hand, t_fb, GOAL, 0.0, w, arm.dt)
-    n = arm.torque_command(u1, rest.q, w)
-    msg = rig.torque.messages[0]
-    assert stamp_ns(msg.header.stamp) == 0 and list(msg.name) == list(arm.joint_names)
-    np.testing.assert_allclose(msg.effort, n, rtol=0, atol=1e-12)
-    np.testing.assert_allclose(rig.state.messages[0].position, rest.q, rtol=0, atol=1e-12)
-    np.testing.assert_allclose(rig.node.u, u1, rtol=0, atol=1e-12)
+    rig.tick(0, rest)
+    msg = rig.torque_at(0)
+    assert list(msg.name) == list(arm.joint_names)
+    np.testing.assert_allclose(msg.effort, arm.torque_command(rest.q, rest.q, w), atol=1e-12)
+    np.testing.assert_allclose(rig.state_at(0), rest.q, rtol=0, atol=1e-12)
+    time.sleep(0.05)
+    assert len(rig.torque) == 1, 'tick 1 computed without the motor command it uses'
+    y0 = np.full(8, 0.1)
+    rig.command(0, y0)
+    t_fb = arm.feedback_torque(out.T, y0)
+    u = rest.q
+    for m in range(1, rig.a + 1):
+        u = arm.posture_step(u, rest.q, out.hand, t_fb, GOAL, (m - 1) * arm.dt, w, arm.dt)
+        np.testing.assert_allclose(rig.torque_at(m).effort, arm.torque_command(u, rest.q, w),
+                                   rtol=0, atol=1e-12)
+        np.testing.assert_allclose(rig.state_at(m), u, rtol=0, atol=1e-12)
+    time.sleep(0.05)
+    assert len(rig.torque) == rig.a + 1, 'a tick computed before the plant state it uses'
 
 
 def test_posture_delta_origin_is_the_posture_when_the_goal_takes_effect(ros, arm):
@@ -100,83 +143,76 @@ def test_posture_delta_origin_is_the_posture_when_the_goal_takes_effect(ros, arm
     assert ros.wait_for(lambda: rig.node._next_goal is not None, 5.0)
     q = np.array([0.8, 1.3, 0.2])
     held = arm.rest_state()._replace(q=q)
-    dt_ns = int(round(arm.dt * 1e9))
-    rig.tick(dt_ns, held)
-    assert rig.torque.wait(1, 5.0)
+    rig.tick(rig.dt_ns, held)                      # joins at tick 1: its origin
+    rig.torque_at(1)
     out = arm.plant_outputs(held)
     w = arm.weight(GOAL, out.hand)
-    t_fb = arm.feedback_torque(out.T, np.zeros(8))
     origin = arm.posture_origin(q)
     assert np.abs(origin).max() > 1.0
     np.testing.assert_allclose(rig.node.origin, origin, rtol=0, atol=1e-12)
-    u1 = arm.posture_step(q, q, out.hand, t_fb, GOAL, 0.0, w, arm.dt, origin)
+    y = np.full(8, 0.1)
+    rig.command(1, y)
+    t_fb = arm.feedback_torque(out.T, y)
+    u2 = arm.posture_step(q, q, out.hand, t_fb, GOAL, 0.0, w, arm.dt, origin)
     literal = arm.posture_step(q, q, out.hand, t_fb, GOAL, 0.0, w, arm.dt)
-    assert np.abs(u1 - literal).max() > 1e-3
-    np.testing.assert_allclose(rig.node.u, u1, rtol=0, atol=1e-12)
+    assert np.abs(u2 - literal).max() > 1e-3
+    np.testing.assert_allclose(rig.state_at(2), u2, rtol=0, atol=1e-12)
     rig.tick(0, arm.rest_state())                  # earlier stamp: the plant was reset
     assert ros.wait_for(lambda: rig.node.resets == 1 and rig.node.t_goal_ns == 0, 5.0)
     assert np.abs(rig.node.origin).max() < 1e-12
 
 
 def test_posture_second_goal_continues_the_delta_clock(ros, arm):
-    # docs/MODEL.md "The delta clock": kappa(t) starts again with each goal, delta(t) runs
-    # from the first goal on; a reset starts both again.
+    # docs/MODEL.md "The delta clock": kappa(t) starts again with each goal; delta(t) runs
+    # from the first goal on in a movement sequence (config delta_clock); a reset starts both
+    # again. The step from the goal's tick g is its first: w from the hand the network sees
+    # then (the plant's of tick g + 1 - a), the origin from u_g.
     rig = _PostureRig(ros, arm)
     rig.goal.publish(_point(*GOAL))
     assert ros.wait_for(lambda: rig.node._next_goal is not None, 5.0)
-    rest = arm.rest_state()
-    dt_ns = int(round(arm.dt * 1e9))
+    rest, y = arm.rest_state(), np.full(8, 0.1)
     for k in range(3):
-        rig.tick(k * dt_ns, rest)
-        assert rig.torque.wait(k + 1, 5.0)
+        rig.drive(k, rest, y)
+    g = 3 + rig.a                                  # not computed yet: the next tick is g
     time.sleep(1.0 / rig.node.p['max_goal_rate'])
     second = np.array([0.40, -0.30])
-    rig.goal.publish(_point(*second))
+    rig.goal.publish(_point(*second, ns=g * rig.dt_ns))
     assert ros.wait_for(lambda: rig.node._next_goal is not None, 5.0)
-    u = rig.node.u.copy()
-    rig.tick(3 * dt_ns, rest)
-    assert rig.torque.wait(4, 5.0)
-    assert rig.node.t_sequence_ns == 0 and rig.node.t_goal_ns == 3 * dt_ns
+    rig.drive(3, rest, y)
+    rig.drive(4, rest, y)
+    assert rig.node.t_sequence_ns == 0 and rig.node.t_goal_ns == g * rig.dt_ns
     out = arm.plant_outputs(rest)
-    w = arm.weight(second, out.hand)
-    t_fb = arm.feedback_torque(out.T, np.zeros(8))
-    origin = arm.posture_origin(u)
-    expected = arm.posture_step(u, rest.q, out.hand, t_fb, second, 0.0, w, arm.dt, origin,
-                                3 * arm.dt)
-    np.testing.assert_allclose(rig.node.u, expected, rtol=0, atol=1e-12)
-    rig.tick(dt_ns, rest)                          # earlier stamp: the plant was reset
-    assert ros.wait_for(lambda: rig.node.resets == 1 and rig.node.t_goal_ns == dt_ns, 5.0)
-    assert rig.node.t_sequence_ns == dt_ns         # a new movement sequence
+    u_g = rig.state_at(g)
+    expected = arm.posture_step(u_g, rest.q, out.hand, arm.feedback_torque(out.T, y), second,
+                                0.0, arm.weight(second, out.hand), arm.dt,
+                                arm.posture_origin(u_g), g * arm.dt)
+    np.testing.assert_allclose(rig.state_at(g + 1), expected, rtol=0, atol=1e-12)
+    rig.tick(rig.dt_ns, rest)                      # earlier stamp: the plant was reset
+    assert ros.wait_for(lambda: rig.node.resets == 1 and rig.node.t_goal_ns == rig.dt_ns, 5.0)
+    assert rig.node.t_sequence_ns == rig.dt_ns     # a new movement sequence
 
 
 def test_posture_goal_takes_effect_at_the_tick_of_its_stamp(ros, arm):
-    """A goal stamped t_3 switches at tick 3 however early it came; an old stamp, next tick."""
+    """A goal stamped t_g switches at tick g however early it came; an old stamp, next tick."""
     rig = _PostureRig(ros, arm, max_goal_rate=1000.0)
-    cmd = ros.publisher(JointState, 'motor_command', SIGNAL_QOS)
-    assert ros.wait_for(lambda: cmd.get_subscription_count() > 0, 5.0)
-    rest, dt_ns = arm.rest_state(), int(round(arm.dt * 1e9))
+    rest, y = arm.rest_state(), np.full(8, 0.1)
     second, third = np.array([0.40, -0.30]), np.array([0.50, 0.10])
-
-    def tick(k):
-        rig.tick(k * dt_ns, rest)
-        assert rig.torque.wait(k + 1, 5.0), k
-        cmd.publish(_js(arm.muscle_names, k * dt_ns, np.full(8, 0.1)))
-        assert ros.wait_for(lambda: rig.node._cmd_ns == k * dt_ns, 5.0)
     rig.goal.publish(_point(*GOAL))
     assert ros.wait_for(lambda: rig.node._next_goal is not None, 5.0)
-    tick(0)
-    rig.goal.publish(_point(*second, ns=3 * dt_ns))     # early: for tick 3
+    rig.drive(0, rest, y)
+    g = rig.a + 2
+    rig.goal.publish(_point(*second, ns=g * rig.dt_ns))     # early: for tick g
     assert ros.wait_for(lambda: rig.node.accepted_goals == 2, 5.0)
-    tick(1)
-    tick(2)
-    np.testing.assert_array_equal(rig.node.goal, GOAL)
-    tick(3)
-    np.testing.assert_array_equal(rig.node.goal, second)
-    rig.goal.publish(_point(*third, ns=dt_ns))          # its tick is long computed: late
+    rig.drive(1, rest, y)
+    rig.drive(2, rest, y)
+    np.testing.assert_array_equal(rig.node.goal, GOAL)      # computed up to tick a + 2 = g
+    rig.drive(3, rest, y)
+    np.testing.assert_array_equal(rig.node.goal, second)    # the step from g: u_{g+1}
+    rig.goal.publish(_point(*third, ns=rig.dt_ns))          # its tick is long computed: late
     assert ros.wait_for(lambda: rig.node.late_goals == 1, 5.0)
-    tick(4)
-    assert [(k, tuple(g)) for k, g in rig.node.goal_ticks] == [
-        (0, tuple(GOAL)), (3, tuple(second)), (4, tuple(third))]
+    rig.drive(4, rest, y)
+    assert [(k, tuple(goal)) for k, goal in rig.node.goal_ticks] == [
+        (0, tuple(GOAL)), (g, tuple(second)), (g + 1, tuple(third))]
     assert rig.node.waited_out == 0
 
 
@@ -203,26 +239,20 @@ def test_posture_outage_is_a_gap_in_simulation_time_not_a_pause(ros, arm):
     # docs/MODEL.md "Outages": commands back after more than outage_timeout (0.25 s) of
     # simulation without them -> the goal applies anew; a wall-time pause is no outage.
     rig = _PostureRig(ros, arm)
-    cmd = ros.publisher(JointState, 'motor_command', SIGNAL_QOS)
-    assert ros.wait_for(lambda: cmd.get_subscription_count() > 0, 5.0)
     rig.goal.publish(_point(*GOAL))
     assert ros.wait_for(lambda: rig.node._next_goal is not None, 5.0)
-    rest, dt_ns = arm.rest_state(), int(round(arm.dt * 1e9))
+    rest, y = arm.rest_state(), np.full(8, 0.1)
     for k in (0, 1):
-        rig.tick(k * dt_ns, rest)
-        assert rig.torque.wait(k + 1, 5.0)
-        cmd.publish(_js(arm.muscle_names, k * dt_ns, np.full(8, 0.1)))
-        assert ros.wait_for(lambda: rig.node._cmd_ns == k * dt_ns, 5.0)
+        rig.drive(k, rest, y)
         time.sleep(0.4)                               # wall time: a pause of the plant
     assert rig.node.outages == 0 and rig.node._next_goal is None
-    late = 100 * dt_ns                                # 0.5 s of simulation later
-    rig.tick(late, rest)
-    assert rig.torque.wait(3, 5.0)
-    cmd.publish(_js(arm.muscle_names, late, np.full(8, 0.1)))
+    late = 100                                        # 0.5 s of simulation later
+    rig.tick(late * rig.dt_ns, rest)                  # the ticks between: lost, skipped
+    assert ros.wait_for(lambda: rig.node.skipped > 0, 5.0)
+    rig.command(late + rig.a - rig.ae, y)             # what the tick using P_late needs
     assert ros.wait_for(lambda: rig.node.outages == 1, 5.0)
-    np.testing.assert_array_equal(rig.node._next_goal, GOAL)
-    rig.tick(late + dt_ns, rest)
-    assert ros.wait_for(lambda: rig.node.t_goal_ns == late + dt_ns, 5.0)
+    rig.torque_at(late + rig.a)
+    assert rig.node.t_goal_ns == (late + rig.a - 1) * rig.dt_ns   # applied anew, that step
     assert rig.node.t_sequence_ns == 0                # a later goal of the same sequence
 
 
@@ -241,13 +271,10 @@ def test_posture_with_damping_reads_joint_velocities_for_n(ros, damped_network):
     msg.velocity = [float(v) for v in state.qd]
     rig.js.publish(msg)
     rig.hand.publish(_point(*out.hand, ns=0))
-    assert rig.torque.wait(1, 5.0)
     w = arm.weight(GOAL, out.hand)
-    t_fb = arm.feedback_torque(out.T, np.zeros(8))
-    u1 = arm.posture_step(state.q, state.q, out.hand, t_fb, GOAL, 0.0, w, arm.dt, qd=state.qd)
-    n = arm.torque_command(u1, state.q, w, state.qd)
-    np.testing.assert_allclose(rig.torque.messages[0].effort, n, rtol=0, atol=1e-12)
-    still = arm.torque_command(u1, state.q, w)
+    n = arm.torque_command(state.q, state.q, w, state.qd)
+    np.testing.assert_allclose(rig.torque_at(0).effort, n, rtol=0, atol=1e-12)
+    still = arm.torque_command(state.q, state.q, w)
     np.testing.assert_allclose(n - still, -arm.network.damping * state.qd, atol=1e-12)
 
 
@@ -296,25 +323,23 @@ def test_goal_flood_at_1khz_is_rate_limited_and_the_node_keeps_working(ros, arm)
     assert rig.torque.wait(1, 5.0), 'the node stopped working after the flood'
 
 
-def test_lockstep_posture_waits_for_a_goal_then_for_the_previous_command(ros, arm):
+def test_lockstep_posture_waits_for_a_goal_then_for_the_motor_command(ros, arm):
     rig = _PostureRig(ros, arm, mode='lockstep', input_timeout=10.0)
-    cmd = ros.publisher(JointState, 'motor_command', SIGNAL_QOS)
     rest = arm.rest_state()
     rig.tick(0, rest)
     time.sleep(0.1)
     assert len(rig.torque) == 0, 'lockstep computed before any goal'
     rig.goal.publish(_point(*GOAL))
-    assert rig.torque.wait(1, 5.0)
-    rig.tick(5_000_000, rest)          # tick 1 needs the motor command stamped t_0
+    rig.torque_at(0)
+    rig.tick(rig.dt_ns, rest)          # tick 1 needs the motor command of tick 0
     time.sleep(0.1)
     assert len(rig.torque) == 1
-    assert ros.wait_for(lambda: cmd.get_subscription_count() > 0, 5.0)
-    cmd.publish(_js(arm.muscle_names, 0, np.full(8, 0.2)))
-    assert rig.torque.wait(2, 5.0)
-    assert stamp_ns(rig.torque.messages[1].header.stamp) == 5_000_000
+    rig.command(0, np.full(8, 0.2))
+    rig.torque_at(1 + rig.a)
 
 
 def test_motoneuron_outputs_y_of_the_tick_matched_by_name(ros, arm):
+    """Tick 0: v_0 = 0 at once; tick 1 from N_{1-i}, T_{1-a}, y_0 (before 0: tick 0)."""
     node = ros.add(MotoneuronNetwork(arm, context=ros.context))
     js = ros.publisher(JointState, 'joint_states', SIGNAL_QOS)
     torque = ros.publisher(JointState, 'torque_command', SIGNAL_QOS)
@@ -323,18 +348,26 @@ def test_motoneuron_outputs_y_of_the_tick_matched_by_name(ros, arm):
     ros.start()
     assert ros.wait_for(lambda: js.get_subscription_count() and torque.get_subscription_count(),
                         5.0)
+    d = input_delays(arm.delays)['motoneuron_network']
+    dt_ns = int(round(arm.dt * 1e9))
     t = np.array([1.0, -2.0, 0.5])
     n = np.array([4.0, 3.0, -1.0])
     rest = arm.rest_state()
     js.publish(_js(arm.joint_names, 0, rest.q, t))
-    names = ('elbow', 'wrist', 'shoulder')
-    torque.publish(_js(names, 0, None, n[[1, 2, 0]]))
     assert cmd.wait(1, 5.0) and state.wait(1, 5.0)
-    v1 = arm.motoneuron_step(np.zeros(8), n, arm.feedback_torque(t, np.zeros(8)), arm.dt)
-    msg = cmd.messages[0]
-    assert stamp_ns(msg.header.stamp) == 0 and list(msg.name) == list(arm.muscle_names)
-    np.testing.assert_allclose(msg.position, arm.motor_command(v1), rtol=0, atol=1e-12)
+    y0 = arm.motor_command(np.zeros(8))
+    assert stamp_ns(cmd.messages[0].header.stamp) == 0
+    np.testing.assert_allclose(cmd.messages[0].position, y0, rtol=0, atol=1e-12)
     np.testing.assert_allclose(state.messages[0].position, 0.0)
-    torque.publish(_js(('shoulder', 'elbow'), 5_000_000, None, [1.0, 2.0]))
+    names = ('elbow', 'wrist', 'shoulder')
+    torque.publish(_js(names, max(1 - d['torque_command'], 0) * dt_ns, None, n[[1, 2, 0]]))
+    if d['joint_states'] == 0:
+        js.publish(_js(arm.joint_names, dt_ns, rest.q, t))
+    assert cmd.wait(2, 5.0)
+    v1 = arm.motoneuron_step(np.zeros(8), n, arm.feedback_torque(t, y0), arm.dt)
+    msg = _by_stamp(cmd)[dt_ns]
+    assert list(msg.name) == list(arm.muscle_names)
+    np.testing.assert_allclose(msg.position, arm.motor_command(v1), rtol=0, atol=1e-12)
+    torque.publish(_js(('shoulder', 'elbow'), 2 * dt_ns, None, [1.0, 2.0]))
     assert ros.wait_for(lambda: node.rejected['torque_command'] == 1, 5.0)
-    assert len(cmd) == 1
+    assert len(cmd) == 2

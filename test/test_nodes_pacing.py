@@ -6,8 +6,7 @@ from __future__ import annotations
 
 import pytest
 
-from neuroarm_ros.nodes.pacing import (
-    Action, command_tick, HOPS, LockstepPacer, RealtimePacer)
+from neuroarm_ros.nodes.pacing import Action, HOPS, LockstepPacer, RealtimePacer
 
 MS = 1_000_000
 PERIOD = 5 * MS
@@ -18,10 +17,6 @@ def _realtime(timeout_ms=50, resend_ms=100):
     pacer.restart(0)
     pacer.rephase(0)            # tick 0 published at t = 0, deadline at 5 ms
     return pacer
-
-
-def test_command_tick_is_the_plant_tick_with_one_tick_per_hop():
-    assert [command_tick(k) for k in range(3)] == [0, 1, 2]
 
 
 def test_realtime_command_before_its_deadline_steps_at_the_deadline_without_a_miss():
@@ -38,7 +33,7 @@ def test_realtime_late_command_is_one_miss_and_a_late_step_whatever_runs_first(t
         assert pacer.on_timer(5 * MS, False, HOPS[1]) is Action.WAIT
         assert pacer.on_timer(10 * MS, False, HOPS[1]) is Action.WAIT     # still one miss
     assert pacer.on_command(12 * MS, HOPS[1]) is Action.STEP_LATE
-    assert pacer.missed == {HOPS[0]: 0, HOPS[1]: 1}
+    assert pacer.missed == {HOPS[0]: 0, HOPS[1]: 1, HOPS[2]: 0}
     pacer.stepped(12 * MS, PERIOD, stale=False)
     pacer.rephase(12 * MS)                  # the plant re-phases its timer: deadline 17 ms
     assert pacer.on_command(16 * MS, HOPS[0]) is Action.WAIT
@@ -77,3 +72,13 @@ def test_real_time_factor_is_simulation_over_wall_time_since_the_first_step():
     pacer = _realtime()
     pacer.stepped(10 * MS, PERIOD, stale=False)
     assert pacer.real_time_factor(30 * MS, 3 * PERIOD) == pytest.approx(0.5)
+
+
+def test_realtime_step_more_than_half_a_period_late_counts_against_the_plant():
+    """The command was here in time, but the plant's timer fired late: the plant's miss."""
+    pacer = _realtime()
+    assert pacer.on_command(1 * MS, HOPS[2]) is Action.WAIT
+    assert pacer.on_timer(7 * MS, True, HOPS[2]) is Action.STEP        # 2 ms late: jitter
+    assert pacer.missed_deadlines == 0
+    assert pacer.on_timer(20 * MS, True, HOPS[2]) is Action.STEP       # 8 ms late
+    assert pacer.missed == {HOPS[0]: 0, HOPS[1]: 0, HOPS[2]: 1}

@@ -19,9 +19,11 @@ from visualization_msgs.msg import MarkerArray
 
 from neuroarm_ros.model import load_arm, PlantState
 from neuroarm_ros.nodes.diagnostics import parse_status
+from neuroarm_ros.nodes.pacing import HOPS
 from neuroarm_ros.nodes.plant import Plant
 from neuroarm_ros.nodes.qos import CLOCK_QOS, SIGNAL_QOS
 from neuroarm_ros.nodes.simtime import set_stamp, stamp_ns
+from neuroarm_ros.nodes.tickjoin import command_tick
 
 
 DT = 5_000_000
@@ -81,25 +83,31 @@ def test_publishes_tick_zero_at_rest_on_every_topic(ros, arm):
     assert all(stamp_ns(m.header.stamp) == 0 for m in js.messages)
 
 
-def test_lockstep_steps_once_per_command_of_the_current_tick(ros, arm):
+def test_lockstep_steps_on_the_command_each_step_uses(ros, arm):
+    """The step from tick k uses the motor command of tick k + 1 - e (before 0: tick 0)."""
     js = ros.probe(JointState, 'joint_states', SIGNAL_QOS)
     pub = ros.publisher(JointState, 'motor_command', SIGNAL_QOS)
     plant = _plant(ros, arm)
     ros.start()
     assert ros.wait_for(lambda: pub.get_subscription_count() > 0, 5.0)
     y = np.linspace(0.1, 0.8, 8)
-    pub.publish(_command(arm.muscle_names, y, 5 * DT))      # not the current tick: ignored
+    first = command_tick(0, arm.delays)
+    pub.publish(_command(arm.muscle_names, y, 9 * DT))      # too far ahead: ignored
     names = list(arm.muscle_names)
     order = names[::-1]                                        # reordered by name
-    pub.publish(_command(order, y[::-1], 0))
-    assert js.wait(1, timeout=5.0, where=lambda m: stamp_ns(m.header.stamp) == DT)
-    expected = arm.plant_step(arm.rest_state(), y, arm.dt)
-    got = _at(js, DT)[0]
+    pub.publish(_command(order, y[::-1], first * DT))
+    # every step that uses this command: those from the ticks k with command_tick(k) == first
+    steps = sum(command_tick(k, arm.delays) == first for k in range(10))
+    assert js.wait(1, timeout=5.0, where=lambda m: stamp_ns(m.header.stamp) == steps * DT)
+    expected = arm.rest_state()
+    for _ in range(steps):
+        expected = arm.plant_step(expected, y, arm.dt)
+    got = _at(js, steps * DT)[0]
     np.testing.assert_allclose(got.position, expected.q, rtol=0, atol=1e-12)
     np.testing.assert_allclose(got.velocity, expected.qd, rtol=0, atol=1e-12)
-    pub.publish(_command(names, y, 0))                          # a duplicate: no second step
+    pub.publish(_command(names, y, first * DT))                # a duplicate: no more steps
     time.sleep(0.1)
-    assert plant.k == 1 and plant.rejected_commands == 0
+    assert plant.k == steps and plant.rejected_commands == 0
 
 
 @pytest.mark.parametrize('names, values', [
@@ -216,12 +224,12 @@ def test_realtime_waits_for_a_late_command_and_counts_the_missed_deadline(ros, a
     assert ros.wait_for(lambda: plant.missed_deadlines == 1, 5.0)
     time.sleep(0.05)                       # more deadlines pass: still one miss, waiting
     assert plant.k == 0 and plant.missed_deadlines == 1 and not plant.stale
-    pub.publish(_command(arm.muscle_names, y, 0))
+    pub.publish(_command(arm.muscle_names, y, command_tick(0, arm.delays) * DT))
     assert js.wait(1, timeout=5.0, where=lambda m: stamp_ns(m.header.stamp) == DT)
     expected = arm.plant_step(arm.rest_state(), y, arm.dt)
     np.testing.assert_allclose(_at(js, DT)[0].position, expected.q, rtol=0, atol=1e-12)
     status = plant.status()[2]
-    hops = status['missed_posture_network'] + status['missed_motoneuron_network']
+    hops = sum(status[f'missed_{hop}'] for hop in HOPS)
     # the total also counts a miss of tick 1 being waited out (its hop not settled yet)
     assert hops >= 1 and 0 <= status['missed_deadlines'] - hops <= 1
     assert plant.stale_events == 0

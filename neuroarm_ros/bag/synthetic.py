@@ -81,6 +81,7 @@ def write_run_bag(path: str | Path, arm, trajectories: Sequence, *, namespace: s
         The bag path.
     """
     from neuroarm_ros.model import PlantState
+    from neuroarm_ros.model.goal_epoch import GoalEpoch
     store = jazzy_typestore()
     T = store.types
     Time, Header = T['builtin_interfaces/msg/Time'], T['std_msgs/msg/Header']
@@ -128,8 +129,8 @@ def write_run_bag(path: str | Path, arm, trajectories: Sequence, *, namespace: s
             goal = np.asarray(traj.goal, dtype=float)
             n = len(traj.t)
             out = arm.plant_outputs(PlantState(q=traj.q, qd=traj.qd, a=traj.a))
-            w = arm.weight(goal, traj.hand[0])
-            N = arm.torque_command(traj.u, traj.q, w, traj.qd)
+            epoch = GoalEpoch.begin(arm, goal, traj.hand[0], traj.u[0], t_off)
+            N = arm.torque_command(traj.u, traj.q, epoch.w, traj.qd)
             gsec = t_off + goal_stamp_offset
             put('goal', t_off, PointStamped(header=Header(stamp=stamp(gsec),
                                                           frame_id='shoulder'),

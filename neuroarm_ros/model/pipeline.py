@@ -19,19 +19,21 @@ above (posture, motoneuron, plant: three hops in one tick). With every delay >= 
 this is :func:`neuroarm_ros.model.reference.simulate` at the same delays, to round-off.
 Ticks before 0 are tick 0 (the arm was held in its initial state).
 
-o = (g - alpha)(u at t_set) is the delta origin, fixed when the goal is set (docs/MODEL.md
-"The delta term"); e the delta clock at t_set, s of the movement sequence before it
-("The delta clock").
+The goal in force is a :class:`GoalEpoch`: w, o = (g - alpha)(u at t_set), the delta
+origin (docs/MODEL.md "The delta term"), and e, the delta clock at t_set ("The delta clock").
 
 The node graph in lockstep must equal :func:`simulate_pipeline` to 1e-9.
 """
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from neuroarm_ros.model.arm import Arm, PlantState
 from neuroarm_ros.model.delays import LoopDelays
+from neuroarm_ros.model.goal_epoch import GoalEpoch
 from neuroarm_ros.model.reference import initial_state, start_elapsed, Trajectory
 from neuroarm_ros.model.state import A, Q, QD, SIZE, U, V
 
@@ -92,22 +94,17 @@ class PipelineState:
                 del store[j]
 
 
-def pipeline_tick(arm: Arm, s: PipelineState, goal, t_goal: float, w,
-                  origin: np.ndarray | None = None, elapsed: float = 0.0) -> np.ndarray:
-    """Advance the pipeline by one tick in place; return N_{k+1} (for inspection).
-
-    ``origin``: the posture network's delta origin, :meth:`Arm.posture_origin` of u when
-    the goal was set (None: 0); ``elapsed``: the delta clock when it was set, s.
-    """
+def pipeline_tick(arm: Arm, s: PipelineState, epoch: GoalEpoch) -> np.ndarray:
+    """Advance the pipeline by one tick in place under the goal ``epoch``; return N_{k+1}."""
     d, k = s.delays, s.k
-    s.torque_at(arm, 0, w)              # N_0 from the initial u, before u moves
+    s.torque_at(arm, 0, epoch.w)        # N_0 from the initial u, before u moves
     seen = s.plant_at(k + 1 - d.afferent)
     out = arm.plant_outputs(seen)
     t_fb = arm.feedback_torque(out.T, s.command_at(k + 1 - d.afferent - d.efferent))
-    s.u = arm.posture_step(s.u, seen.q, out.hand, t_fb, goal, t_goal, w, origin=origin,
-                           elapsed=elapsed, qd=seen.qd)
-    n = arm.torque_command(s.u, seen.q, w, seen.qd)
-    n_seen = n if d.internal == 0 else s.torque_at(arm, k + 1 - d.internal, w)
+    s.u = arm.posture_step(s.u, seen.q, out.hand, t_fb, epoch.goal, epoch.since(k * arm.dt),
+                           epoch.w, origin=epoch.origin, elapsed=epoch.elapsed, qd=seen.qd)
+    n = arm.torque_command(s.u, seen.q, epoch.w, seen.qd)
+    n_seen = n if d.internal == 0 else s.torque_at(arm, k + 1 - d.internal, epoch.w)
     s.v = arm.motoneuron_step(s.v, n_seen, t_fb)
     s.y = arm.motor_command(s.v)
     y_seen = s.y if d.efferent == 0 else s.command_at(k + 1 - d.efferent)
@@ -117,8 +114,10 @@ def pipeline_tick(arm: Arm, s: PipelineState, goal, t_goal: float, w,
 
 
 def simulate_pipeline(arm: Arm, goal, duration: float, start=None,
-                      delays: LoopDelays | None = None) -> Trajectory:
-    """Simulate one reach with the one-tick-per-hop pipeline; same record as the reference.
+                      delays: LoopDelays | None = None, switches=()) -> Trajectory:
+    """Simulate a reach (or a goal sequence) with the one-tick-per-hop pipeline.
+
+    The record is that of the reference (:class:`Trajectory`, ``goal`` the first goal).
 
     Args:
         arm: the model.
@@ -126,21 +125,31 @@ def simulate_pipeline(arm: Arm, goal, duration: float, start=None,
         duration: simulated time, s.
         start: as for :func:`neuroarm_ros.model.reference.simulate`.
         delays: the loop delays (None: the arm's); an afferent 0 runs as 1 tick.
+        switches: ``(tick, goal)`` pairs, ticks increasing: the goal takes effect at that
+            tick as the posture network node applies a goal stamped with its time: the
+            step from it is the first with the new goal, w from the hand the network sees
+            then, the origin from u then, the delta clock continuing the sequence
+            (:class:`GoalEpoch`).
     """
     goal = np.asarray(goal, dtype=float)
     delays = arm.delays if delays is None else delays
     x0 = initial_state(arm, start, delays=delays)    # a held posture: the model's delays
     delays = pipeline_delays(delays)
-    elapsed = start_elapsed(start)
     s = PipelineState(PlantState(x0[Q], x0[QD], x0[A]), x0[U], x0[V],
                       arm.motor_command(x0[V]), delays)
-    w = arm.weight(goal, arm.skeleton.hand(s.plant.q))
-    origin = arm.posture_origin(s.u)
+    elapsed = start_elapsed(start)
+    epoch = replace(GoalEpoch.begin(arm, goal, arm.skeleton.hand(s.plant.q), s.u, 0.0),
+                    elapsed=elapsed)
+    pending = {int(tick): np.asarray(g, dtype=float) for tick, g in switches}
     steps = int(round(duration / arm.dt))
     rec = np.empty((steps + 1, SIZE))
     rec[0] = x0
     for k in range(steps):
-        pipeline_tick(arm, s, goal, k * arm.dt, w, origin, elapsed)
+        if k in pending and k > 0:
+            seen = s.plant_at(k + 1 - delays.afferent)
+            epoch = GoalEpoch.begin(arm, pending[k], arm.skeleton.hand(seen.q), s.u,
+                                    k * arm.dt, epoch)
+        pipeline_tick(arm, s, epoch)
         rec[k + 1] = np.concatenate((s.plant.q, s.plant.qd, s.plant.a, s.u, s.v))
     q, qd, a, v = rec[:, Q], rec[:, QD], rec[:, A], rec[:, V]
     return Trajectory(np.arange(steps + 1) * arm.dt, q, qd, a, rec[:, U], v,

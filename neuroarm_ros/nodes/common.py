@@ -24,6 +24,7 @@ from rclpy.signals import SignalHandlerOptions
 from rclpy.task import Future
 
 from neuroarm_ros.nodes.diagnostics import Diagnostics
+from neuroarm_ros.nodes.pacing import realtime_refusal
 from neuroarm_ros.nodes.params import declare, ParameterError, ParamSpec
 from neuroarm_ros.nodes.simtime import dt_ns
 
@@ -88,12 +89,10 @@ class ArmNode(Node):
                 message = f'{self.get_name()}: {exc}'
                 self.destroy_node()
                 raise StartupError(message) from None
-        if arm.delays.longest:
-            message = (f'{self.get_name()}: the node graph runs one tick per hop and does not '
-                       f'carry loop delays yet (config: {arm.delays.describe(arm.dt)}); give a '
-                       'network config with delays 0, or use neuroarm reference / fidelity')
+        refusal = realtime_refusal(self.p['mode'], arm)
+        if refusal:
             self.destroy_node()
-            raise StartupError(message)
+            raise StartupError(f'{self.get_name()}: {refusal}')
         self.arm = arm
         arm.reachable((0.0, 0.0))    # build the workspace raster now, not at the first goal
         self.dt = float(arm.dt)

@@ -6,9 +6,11 @@ The goals come from parameter ``goal`` ([x, z] in metres, frame ``shoulder``) if
 from the YAML file ``goals_file`` (default: the shipped ``config/goals.yaml``). Every goal is
 checked against the arm's workspace at start-up; a bad one refuses the start.
 
-The current goal is published on ``goal`` (reliable, transient local, depth 1, stamped with
-the time of the tick after the last ``hand`` message, 0 before any: the tick it takes effect
-at in the posture network, docs/TIMING.md). The node moves on when the hand has stayed
+The current goal is published on ``goal`` (reliable, transient local, depth 1), stamped with
+the tick it takes effect at in the posture network (docs/TIMING.md): 0 for the first goal,
+else ``goal_lead`` after the tick after the last ``hand`` message. The lead keeps the switch
+at that tick in lockstep, where the networks compute ticks ahead of the plant's state by the
+loop delays; a reach's time counts from the stamp. The node moves on when the hand has stayed
 within ``tolerance`` of the goal for ``settle_time`` of simulation time (reached), or when
 ``timeout`` of simulation time has passed since the goal was published (timed out), and logs
 each reach's outcome. After the last goal it starts again (``loop``) or stays at the last goal
@@ -95,6 +97,9 @@ class GoalPublisher(ArmNode):
                   '[s] simulation time the hand must stay within tolerance', low=0.0, high=60.0),
         ParamSpec('timeout', 'double',
                   '[s] simulation time after which a reach is given up', low=0.1, high=3600.0),
+        ParamSpec('goal_lead', 'double',
+                  '[s] simulation time from the hand state that ended a reach to the tick the '
+                  'next goal takes effect at (its stamp)', low=0.0, high=60.0),
         ParamSpec('loop', 'bool', 'start the sequence again after the last goal'),
         ParamSpec('exit_when_done', 'bool',
                   'exit the node after the last goal (when not looping)'),
@@ -134,10 +139,14 @@ class GoalPublisher(ArmNode):
         """Publish goal ``index`` now."""
         self.index = index
         self.goal = self.goals[index]
-        self._goal_ns: int | None = None if self._last_ns < 0 else self._last_ns
+        stamp = 0
+        if self._last_ns >= 0:
+            lead = int(round(self.p['goal_lead'] / self.dt)) * self.dt_ns
+            stamp = self._last_ns + self.dt_ns + lead
+        self._goal_ns: int | None = None if self._last_ns < 0 else stamp
         self._settled_ns: int | None = None
         msg = self._msg
-        set_stamp(msg.header.stamp, 0 if self._last_ns < 0 else self._last_ns + self.dt_ns)
+        set_stamp(msg.header.stamp, stamp)
         msg.point.x = float(self.goal[0])
         msg.point.z = float(self.goal[1])
         self._pub.publish(msg)

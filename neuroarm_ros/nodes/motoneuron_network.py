@@ -2,17 +2,24 @@
 # SPDX-License-Identifier: Apache-2.0
 """The motoneuron network node: motoneuron states v (Eq. 13) and motor command y (Eq. 14).
 
-Tick k (``torque_command`` N_k and the plant's ``joint_states`` effort T_k, matched by
-stamp t_k):
+Tick m, with the loop delays a (afferent), i (internal), e (efferent) in ticks
+(:mod:`neuroarm_ros.nodes.tickjoin`; every message stamped with the tick of its content):
 
-* T_fb = feedback_torque(T_k, y_k), y_k = this node's previous output (0 at the start);
-* publish ``motoneuron_state`` = v_k stamped t_k (the state at that time);
-* v_{k+1} = motoneuron_step(v_k, N_k, T_fb, dt);
-* publish ``motor_command`` position = y_{k+1} = motor_command(v_{k+1}), stamped t_k.
+* T_fb = feedback_torque(T_{m-a}, y_{m-a-e}): the muscle torque of the plant's
+  ``joint_states`` stamped t_{m-a} and this node's own y of the step that ended there;
+* v_m = motoneuron_step(v_{m-1}, N_{m-i}, T_fb, dt), N_{m-i} the ``torque_command`` stamped
+  t_{m-i};
+* publish ``motoneuron_state`` = v_m and ``motor_command`` position = y_m = motor_command(v_m),
+  both stamped t_m.
 
-The network starts at v_0 = 0. A tick stamped earlier than the last one seen is a reset of the
-plant: v and y start again from 0. A torque command received twice (lockstep resend) is
-answered again with the same messages.
+The network starts at its origin tick o (the first joint_states it sees: 0 at the start of a
+run) with v_o = 0, published at once; inputs of ticks before o are those of tick o. A tick
+stamped earlier than the last one seen is a reset of the plant: v starts again from 0 at the
+new tick 0. A torque command later than the one the next tick needs, while that one has not
+come, means it never will (commands come in order: the posture network started later or
+skipped ticks): the network goes on from the tick that uses it, v held, and counts the ticks
+``skipped``. A joint_states tick received twice (lockstep resend) is answered with the last
+messages again.
 """
 
 from __future__ import annotations
@@ -27,11 +34,14 @@ from neuroarm_ros.nodes.convert import JointStateReader, JointStateWriter
 from neuroarm_ros.nodes.diagnostics import InputCounters
 from neuroarm_ros.nodes.qos import SIGNAL_QOS
 from neuroarm_ros.nodes.simtime import stamp_ns
+from neuroarm_ros.nodes.tickjoin import input_delays, REPEAT, TickJoin
 
 __all__ = ['MotoneuronNetwork', 'main']
 
-#: Ticks kept waiting for a matching partner message.
-_KEEP = 64
+#: Ticks of one input kept waiting for the tick that needs them.
+_KEEP = 256
+#: Ticks a torque command may be ahead of the newest joint_states (else: from before a reset).
+_LEAD_MAX = 64
 
 
 class MotoneuronNetwork(ArmNode):
@@ -55,17 +65,17 @@ class MotoneuronNetwork(ArmNode):
         self.inputs = InputCounters(('joint_states', 'torque_command'), self.get_logger())
         self.rejected = self.inputs.rejected
         self.resets = 0
-        self._latest_js = -1
+        self.skipped = 0
+        #: ticks from y_m to the afferent signal of the step it drove ends: a + e
+        self._feedback_delay = input_delays(arm.delays)['posture_network']['motor_command']
         self._restart()
 
     def _restart(self) -> None:
-        """Start again: v = 0, y = 0, empty buffers (start-up, plant reset)."""
-        n = len(self.arm.muscle_names)
-        self.v = np.zeros(n)
-        self.y = np.zeros(n)
-        self._torques: dict[int, np.ndarray] = {}
-        self._commands: dict[int, np.ndarray] = {}
-        self._done_ns = -1
+        """Start again: v = 0, empty buffers (start-up, plant reset)."""
+        self.v = np.zeros(len(self.arm.muscle_names))
+        self.y = self.arm.motor_command(self.v)
+        self.join = TickJoin(input_delays(self.arm.delays)[self.NAME], _KEEP)
+        self._ys: dict[int, np.ndarray] = {}     # this node's y_m, for the feedback term
         self.t_ns = 0
 
     def _on_joint_states(self, msg: JointState) -> None:
@@ -73,56 +83,78 @@ class MotoneuronNetwork(ArmNode):
         torque = self.inputs.read('joint_states', lambda: self._js_reader.read(msg, 'effort'))
         if torque is None:
             return
-        if ns < self._latest_js:
+        tick = ns // self.dt_ns
+        if tick < self.join.latest:
             self.resets += 1
             self._restart()
-        self._latest_js = ns
-        if ns <= self._done_ns:
+        kind = self.join.clock(tick)
+        if kind == REPEAT:
+            if self._ys:
+                self._pub_state.publish(self._state_out.msg)     # a resend: answer again
+                self._pub_cmd.publish(self._cmd_out.msg)
             return
-        self._torques[ns] = torque
-        self._try(ns)
+        self.join.put('joint_states', tick, torque)
+        if self._ys:
+            self.skipped += self.join.skip_to('joint_states', tick)   # ticks lost on the way
+        self._try_pending()
 
     def _on_torque(self, msg: JointState) -> None:
         ns = stamp_ns(msg.header.stamp)
         n = self.inputs.read('torque_command', lambda: self._n_reader.read(msg, 'effort'))
         if n is None:
             return
-        if ns > self._latest_js + 2 * self.dt_ns:
+        tick = ns // self.dt_ns
+        join = self.join
+        if join.next is None or tick > join.latest + _LEAD_MAX:
             return     # from before a reset
-        if ns == self._done_ns:
-            self._pub_state.publish(self._state_out.msg)     # a resend: answer again
-            self._pub_cmd.publish(self._cmd_out.msg)
-            return
-        if ns < self._done_ns:
-            return
-        self._commands[ns] = n
-        self._try(ns)
+        if not join.put('torque_command', tick, n):
+            return     # a resend of one already used
+        if self._ys:
+            # the posture network started later than this node, or skipped ticks
+            self.skipped += join.skip_to('torque_command', tick)
+        self._try_pending()
 
-    def _try(self, ns: int) -> None:
-        if ns not in self._torques or ns not in self._commands:
-            return
-        arm = self.arm
-        t_fb = arm.feedback_torque(self._torques[ns], self.y)
+    def _try_pending(self) -> None:
+        join = self.join
+        while join.next is not None:
+            m = join.next
+            if not self._ys:                        # the first tick: v = 0, y = f(0)
+                self._publish(m)
+                join.done(m)
+                continue
+            if not (join.has('torque_command', m) and join.has('joint_states', m)):
+                return
+            arm = self.arm
+            t_fb = arm.feedback_torque(join.get('joint_states', m), self._y_at(m))
+            self.v = arm.motoneuron_step(self.v, join.get('torque_command', m), t_fb, self.dt)
+            self.y = arm.motor_command(self.v)
+            self._publish(m)
+            join.done(m)
+            self.inputs.tick()
+
+    def _y_at(self, m: int) -> np.ndarray:
+        """The y the plant applied over the step the afferent signal of tick m ends."""
+        tick = max(m - self._feedback_delay, self.join.origin or 0)
+        if tick in self._ys:
+            return self._ys[tick]
+        before = [t for t in self._ys if t <= tick]      # a skip, or before the origin
+        return self._ys[max(before) if before else min(self._ys)]
+
+    def _publish(self, m: int) -> None:
+        ns = m * self.dt_ns
         self._pub_state.publish(self._state_out.fill(ns, self.v))
-        v1 = arm.motoneuron_step(self.v, self._commands[ns], t_fb, self.dt)
-        y1 = arm.motor_command(v1)
-        self._pub_cmd.publish(self._cmd_out.fill(ns, y1))
-        self.v, self.y = v1, y1
-        self._done_ns = ns
+        self._pub_cmd.publish(self._cmd_out.fill(ns, self.y))
+        self._ys[m] = self.y
+        for old in [t for t in self._ys if t < m - self._feedback_delay - _KEEP]:
+            del self._ys[old]
         self.t_ns = ns
-        self.inputs.tick()
-        for buf in (self._torques, self._commands):
-            for key in [k for k in buf if k <= ns]:
-                del buf[key]
-            if len(buf) > _KEEP:
-                for key in sorted(buf)[:-_KEEP]:
-                    del buf[key]
 
     def publish_diagnostics(self, periodic: bool = False) -> None:
         """Publish rate and counts of rejected inputs."""
         level, message, values = self.inputs.status(periodic)
         self.diagnostics.publish(self.t_ns, level, message, {
             'mode': self.p['mode'], 'sim_time_s': self.t_ns * 1e-9, 'resets': self.resets,
+            'skipped_ticks': self.skipped,
             **values})
 
 

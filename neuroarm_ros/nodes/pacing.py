@@ -3,7 +3,7 @@
 """When the plant steps: one pacer object for each timing mode (docs/TIMING.md).
 
 The plant has published tick k (state s_k) and steps to s_{k+1} with the motor command of
-tick :func:`command_tick` (k). Its pacer decides, from wall time and whether that command is
+tick :func:`~neuroarm_ros.nodes.tickjoin.command_tick` (k). Its pacer decides, from wall time and whether that command is
 here, what the plant does next (an :class:`Action`):
 
 * :class:`LockstepPacer`: step as soon as the command arrives; re-publish the waiting tick
@@ -26,26 +26,31 @@ from __future__ import annotations
 
 import enum
 
-__all__ = ['Action', 'command_tick', 'HOPS', 'LockstepPacer', 'Pacer', 'RealtimePacer']
+__all__ = ['Action', 'HOPS', 'LockstepPacer', 'Pacer', 'RealtimePacer', 'realtime_refusal']
 
-#: The hops of the loop a missed deadline is counted against, named by the node whose output
-#: was late: the posture network had not sent ``torque_command`` of the tick by the deadline
-#: (the plant -> posture hop or its computation), or it had and the motoneuron network had not
-#: sent ``motor_command``.
-HOPS = ('posture_network', 'motoneuron_network')
+#: What a missed deadline is counted against, named by the node that was late: the posture
+#: network had not sent the ``torque_command`` the tick's motor command uses by the deadline
+#: (the plant -> posture hop or its computation); or it had and the motoneuron network had
+#: not sent the ``motor_command``; or both had and the plant itself stepped more than half a
+#: period after the deadline (its timer or its process was held up).
+HOPS = ('posture_network', 'motoneuron_network', 'plant')
 
 #: A deadline that never passes (before the schedule starts; lockstep).
 _NEVER = 2 ** 62
 
 
-def command_tick(k: int) -> int:
-    """The tick whose motor command the plant steps with from tick k to k + 1.
+def realtime_refusal(mode: str, arm) -> str:
+    """Why the graph cannot run in ``mode`` with the arm's loop delays ('' if it can).
 
-    The one place of the graph's tick bookkeeping: the plant waits for this tick's command,
-    the posture network uses ``command_tick(k - 1)`` as the y the plant stepped into tick k
-    with. With one tick per hop it is k itself (motor_command stamped t_k carries y_{k+1}).
+    Realtime keeps a deadline per hop equal to the hop's delay (:mod:`.tickjoin`); a hop of
+    zero ticks would have to be computed inside the tick of its input, which no scheduler
+    can promise. So realtime needs every loop delay >= 1 tick; lockstep takes any.
     """
-    return k
+    if mode != 'realtime' or arm.delays.discrete:
+        return ''
+    return (f'realtime needs every loop delay >= 1 tick ({arm.dt * 1e3:g} ms); the network '
+            f'config has {arm.delays.describe(arm.dt)}: use --lockstep, or a network config '
+            'with delays (docs/TIMING.md)')
 
 
 class Action(enum.Enum):
@@ -265,6 +270,8 @@ class RealtimePacer(Pacer):
         self.last_interval = now - self._last_timer if self._last_timer else 0
         self._last_timer = now
         if have_command:
+            if not self._due and now - self._deadline > self.period_ns // 2:
+                self.missed[late_hop] += 1      # the command was here, the step is late
             self._next_tick(now)
             return Action.STEP
         if not self.stale and not self._due:

@@ -48,11 +48,11 @@ from neuroarm_ros.nodes.common import ArmNode, run_node, STEADY
 from neuroarm_ros.nodes.convert import (
     FRAME, goal_from_msg, JointStateReader, JointStateWriter, MarkerPicture, MessageRejected)
 from neuroarm_ros.nodes.diagnostics import ERROR, OK, RingStats, WARN
-from neuroarm_ros.nodes.pacing import (
-    Action, command_tick, HOPS, LockstepPacer, RealtimePacer)
+from neuroarm_ros.nodes.pacing import Action, HOPS, LockstepPacer, RealtimePacer
 from neuroarm_ros.nodes.params import ParamSpec
 from neuroarm_ros.nodes.qos import CLOCK_QOS, GOAL_QOS, MARKER_QOS, SIGNAL_QOS
 from neuroarm_ros.nodes.simtime import set_stamp, stamp_ns, wall_ns
+from neuroarm_ros.nodes.tickjoin import command_tick, input_delays
 
 __all__ = ['JOINT_RANGE_MARGIN', 'Plant', 'main']
 
@@ -148,6 +148,11 @@ class Plant(ArmNode):
         pacer = LockstepPacer if self.lockstep else RealtimePacer
         self.pacer = pacer(self.period_ns, int(self.p[pacer.TIMEOUT_PARAM] * 1e9),
                            int(self.p['resend_period'] * 1e9))
+        d = input_delays(arm.delays)
+        self._afferent = d['motoneuron_network']['joint_states']
+        self._internal = d['motoneuron_network']['torque_command']
+        #: ticks a network output may be ahead of the plant's tick (else: from before a reset)
+        self._lead = self._afferent + 1
         self._started = False
         self._gate_since = 0
         self._restart()
@@ -178,10 +183,11 @@ class Plant(ArmNode):
         self.state = self.arm.rest_state()
         self.outputs = self.arm.plant_outputs(self.state)
         self.y = np.zeros(len(self.arm.muscle_names))
-        self._cmd = self.y
-        self._cmd_ns = -1            # stamp of the freshest accepted command
-        self._torque_ns = -1         # stamp of the freshest torque_command seen
-        self._torque_wall = 0        # and when it came (wall ns)
+        self._cmds: dict[int, np.ndarray] = {}   # motor commands by tick, until stepped with
+        self._cmd_walls: dict[int, int] = {}     # and the wall ns each came
+        self._cmd_tick = -1          # tick of the freshest command seen
+        self._stale_tick = -1        # the newest command tick a stale step went without
+        self._torque_walls: dict[int, int] = {}  # torque_command tick -> wall ns it came
         self._pre = None             # realtime: (k, y, s_{k+1}, outputs) prepared on arrival
         self.diverged = False
         self.finished_sim = False
@@ -247,20 +253,34 @@ class Plant(ArmNode):
     def _can_step(self) -> bool:
         return self._started and not (self.paused or self.diverged or self.finished_sim)
 
+    @property
+    def needed(self) -> int:
+        """The tick of the motor command the step from the current tick uses."""
+        return command_tick(self.k, self.arm.delays)
+
     def _have_command(self) -> bool:
-        """Whether the motor command of the current tick has arrived."""
-        return self._cmd_ns == command_tick(self.k) * self.dt_ns
+        """Whether the motor command the step from the current tick uses has arrived."""
+        return self.needed in self._cmds
+
+    @property
+    def _cmd(self) -> np.ndarray:
+        return self._cmds[self.needed]
 
     def _late_hop(self) -> str:
-        """The hop a missed deadline of the current tick counts against.
+        """What a missed deadline of the current tick counts against (:data:`HOPS`).
 
-        The motoneuron hop if ``torque_command`` of the tick had come by the deadline (the
-        posture network was in time), else the posture hop.
+        The posture hop if the ``torque_command`` its motor command uses had not come by the
+        deadline, else the motoneuron hop if the motor command had not, else the plant.
         """
-        if (self._torque_ns >= command_tick(self.k) * self.dt_ns
-                and self._torque_wall <= self.pacer.deadline):
+        deadline = self.pacer.deadline
+        needed = self.needed
+        wall = self._torque_walls.get(needed - self._internal)
+        if wall is None or wall > deadline:
+            return HOPS[0]
+        wall = self._cmd_walls.get(needed)
+        if wall is None or wall > deadline:
             return HOPS[1]
-        return HOPS[0]
+        return HOPS[2]
 
     def _step(self, y: np.ndarray, stale: bool = False) -> bool:
         """Advance to s_{k+1} by Arm.plant_step with y held, publish tick k+1; False if stopped."""
@@ -274,10 +294,18 @@ class Plant(ArmNode):
                 'last good state (call reset)')
             self.publish_diagnostics()
             return False
+        if stale:
+            self._stale_tick = self.needed
         self.y = y
         self.state = state
         self.outputs = outputs
         self.k += 1
+        needed = self.needed
+        for tick in [t for t in self._cmds if t < needed]:
+            del self._cmds[tick]
+            del self._cmd_walls[tick]
+        for tick in [t for t in self._torque_walls if t < needed - self._internal]:
+            del self._torque_walls[tick]
         self.t_ns += self.dt_ns
         self.ticks_total += 1
         self._diag_ticks += 1
@@ -329,20 +357,27 @@ class Plant(ArmNode):
         except MessageRejected as exc:
             self._reject(str(exc))
             return
-        if ns > self.t_ns or ns <= self._cmd_ns:
+        tick = ns // self.dt_ns
+        if tick > self.k + self._lead or tick <= self._cmd_tick:
             return     # from before a reset, or a duplicate (resend)
-        k = ns // self.dt_ns
-        slot = k % _HISTORY
-        if self._pub_tick[slot] == k:
+        self._cmd_tick = tick
+        slot = (tick - self._afferent) % _HISTORY
+        if self._pub_tick[slot] == tick - self._afferent:
             self.latency.add((now - self._pub_wall[slot]) * 1e-9)
-        self._cmd = np.clip(y, 0.0, 1.0)
-        self._cmd_ns = ns
-        if not self._have_command():
-            # a command of a tick the plant stepped past while the commands were stale
-            self.late_commands += 1
-            if self.pacer.commands_back(now):
-                self.get_logger().info('motor commands are back')
-            return
+        if tick < self.needed:
+            if tick <= self._stale_tick:
+                # a command of a tick the plant stepped past while the commands were stale
+                self.late_commands += 1
+                if self.pacer.commands_back(now):
+                    self.get_logger().info('motor commands are back')
+            return      # else one no step uses (y_0 with no efferent delay)
+        self._cmds[tick] = np.clip(y, 0.0, 1.0)
+        self._cmd_walls[tick] = now
+        if tick == self.needed:
+            self._on_needed(now)
+
+    def _on_needed(self, now: int) -> None:
+        """The command the step from the current tick uses is here: the pacer decides."""
         if not self._can_step():
             self.pacer.commands_back(now)
             return     # held until the gate opens or the plant resumes
@@ -351,12 +386,17 @@ class Plant(ArmNode):
         if was_stale:
             self.get_logger().info('motor commands are back')
         if action is Action.STEP:
-            self._step(self._cmd)
+            self._step_on()
         elif action is Action.STEP_LATE:
             if self._step(self._cmd):
                 self._rephase()     # the schedule slips: the next deadline a period from now
         else:
             self._prepare(self._cmd)     # step at the deadline; the arithmetic done now
+
+    def _step_on(self) -> None:
+        """Step with the command of the tick; lockstep: on while the next one is here too."""
+        while self._step(self._cmd) and self.lockstep and self._have_command():
+            self.pacer.on_command(wall_ns())
 
     def _rephase(self) -> None:
         """Start the timer's schedule now: the next deadline one period on."""
@@ -365,10 +405,9 @@ class Plant(ArmNode):
 
     def _on_torque(self, msg: JointState) -> None:
         # (arrival, not the source timestamp: rclpy's EventsExecutor passes no message info)
-        ns = stamp_ns(msg.header.stamp)
-        if self._torque_ns < ns <= self.t_ns:
-            self._torque_ns = ns
-            self._torque_wall = wall_ns()
+        tick = stamp_ns(msg.header.stamp) // self.dt_ns
+        if self.needed - self._internal <= tick <= self.k + self._lead:
+            self._torque_walls.setdefault(tick, wall_ns())
 
     def _reject(self, reason: str) -> None:
         self.rejected_commands += 1
@@ -398,7 +437,9 @@ class Plant(ArmNode):
         if interval:
             self.jitter.add(abs(interval - self.period_ns) * 1e-9)
         if action is Action.STEP:
-            self._step(self._cmd)
+            self._step_on()
+            if self._have_command():
+                self._prepare(self._cmd)     # the next step's arithmetic, before its deadline
         elif action is Action.STEP_STALE:
             if self.pacer.stale_events != self._stale_logged:
                 self._stale_logged = self.pacer.stale_events
@@ -433,7 +474,7 @@ class Plant(ArmNode):
         if was and not self.paused:
             self._tick_timer.reset()     # a paused loop is not a stale one
             if self.pacer.on_resume(wall_ns(), self._have_command()) is Action.STEP:
-                self._step(self._cmd)
+                self._step_on()
             else:
                 self._publish_tick(resend=True)
         response.success = True

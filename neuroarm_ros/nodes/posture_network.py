@@ -52,19 +52,23 @@ from geometry_msgs.msg import PointStamped
 import numpy as np
 from sensor_msgs.msg import JointState
 
+from neuroarm_ros.model.goal_epoch import GoalEpoch
+from neuroarm_ros.model.pipeline import pipeline_delays
 from neuroarm_ros.nodes.common import ArmNode, run_node, STEADY
 from neuroarm_ros.nodes.convert import (
     goal_from_msg, JointStateReader, JointStateWriter, point_from_msg)
 from neuroarm_ros.nodes.diagnostics import InputCounters
-from neuroarm_ros.nodes.pacing import command_tick
 from neuroarm_ros.nodes.params import ParamSpec
 from neuroarm_ros.nodes.qos import GOAL_QOS, SIGNAL_QOS
 from neuroarm_ros.nodes.simtime import stamp_ns, wall_ns
+from neuroarm_ros.nodes.tickjoin import input_delays, REPEAT, TickJoin
 
 __all__ = ['PostureNetwork', 'main']
 
-#: Ticks kept waiting for a matching partner message.
-_KEEP = 64
+#: Ticks of one input kept waiting for the tick that needs them.
+_KEEP = 256
+#: Ticks a motor command may be ahead of the newest joint_states (else: from before a reset).
+_LEAD_MAX = 64
 #: ns of simulation: a goal stamped further ahead of the newest tick is not in simulation
 #: time (a wall-clock stamp) and takes effect at the next tick.
 _GOAL_LEAD_MAX = 1_000_000_000
@@ -104,7 +108,7 @@ class PostureNetwork(ArmNode):
         self.create_timer(0.01, self._on_timer, clock=STEADY)
         self.goal: np.ndarray | None = None
         self._next_goal: np.ndarray | None = None
-        self._next_goal_ns = -1          # stamp from which it applies (-1: the next tick)
+        self._next_goal_tick = -1        # the tick it takes effect at (-1: the next computed)
         self._goal_wall = 0
         self.accepted_goals = 0
         self.late_goals = 0
@@ -118,26 +122,45 @@ class PostureNetwork(ArmNode):
         self.resets = 0
         self.outages = 0
         self._restart()
-        self._latest_js = -1
 
     def _restart(self) -> None:
         """Forget the network state and buffers (start-up, plant reset)."""
         self.u: np.ndarray | None = None
-        self.w = self.arm.network.w_up
-        self.t_goal_ns: int | None = None
-        self.t_sequence_ns: int | None = None     # when the first goal took effect
-        self.origin: np.ndarray | None = None     # (g - alpha)(u) when the goal took effect
+        #: the goal in force, its w, delta origin and clocks (None: no goal yet)
+        self.epoch: GoalEpoch | None = None
         if self.goal is not None and self._next_goal is None:
             self._next_goal = self.goal      # the goal applies anew from the rest posture
-            self._next_goal_ns = -1
+            self._next_goal_tick = -1
+        self.goal = None
         self.goal_ticks = []
-        self._js: dict[int, tuple[np.ndarray, np.ndarray, int]] = {}
-        self._hands: dict[int, np.ndarray] = {}
-        self._ys: dict[int, np.ndarray] = {}
+        self.join = TickJoin(input_delays(self.arm.delays)[self.NAME], _KEEP)
+        self._arrived: dict[int, int] = {}        # joint_states tick -> wall ns it came
         self._cmd_ns: int | None = None           # stamp of the latest motor command
-        self._y = np.zeros(len(self.arm.muscle_names))
-        self._done_ns = -1
+        self._y_newest = np.zeros(len(self.arm.muscle_names))
         self.t_ns = 0
+
+    # --- the goal epoch, as the diagnostics and tests read it --------------------------------
+    @property
+    def w(self) -> float:
+        """w of W = w I in force (w_up before the first goal)."""
+        return self.arm.network.w_up if self.epoch is None else self.epoch.w
+
+    @property
+    def origin(self) -> np.ndarray | None:
+        """The delta origin (g - alpha)(u) of the goal in force (None: no goal yet)."""
+        return None if self.epoch is None else self.epoch.origin
+
+    @property
+    def t_goal_ns(self) -> int | None:
+        """Simulation ns of the tick the goal in force took effect at (None: none)."""
+        return None if self.epoch is None else int(round(self.epoch.t_set * 1e9))
+
+    @property
+    def t_sequence_ns(self) -> int | None:
+        """Simulation ns at which the movement sequence began (its first goal's tick)."""
+        if self.epoch is None:
+            return None
+        return int(round((self.epoch.t_set - self.epoch.elapsed) * 1e9))
 
     # --- inputs -----------------------------------------------------------------------------
     def _on_joint_states(self, msg: JointState) -> None:
@@ -145,15 +168,18 @@ class PostureNetwork(ArmNode):
         read = self.inputs.read('joint_states', lambda: self._read_joint_states(msg))
         if read is None:
             return
-        q, qd, torque = read
-        if ns < self._latest_js:
+        tick = ns // self.dt_ns
+        if tick < self.join.latest:
             self.resets += 1
             self._restart()
-        if ns == self._done_ns:
+        kind = self.join.clock(tick)
+        if kind == REPEAT:
             self._resend()
             return
-        self._latest_js = ns
-        self._js[ns] = (q, qd, torque, wall_ns())
+        self.join.put('joint_states', tick, read)
+        self._arrived[tick] = wall_ns()
+        if self.goal is not None:
+            self.skipped += self.join.skip_to('joint_states', tick)   # ticks lost on the way
         self._try_pending()
 
     def _read_joint_states(self, msg: JointState):
@@ -166,17 +192,19 @@ class PostureNetwork(ArmNode):
         hand = self.inputs.read('hand', lambda: point_from_msg(msg, 'hand'))
         if hand is None:
             return
-        if ns > self._latest_js + 2 * self.dt_ns or ns <= self._done_ns:
-            return      # from before a reset, or already used
-        self._hands[ns] = hand
-        self._try_pending()
+        tick = ns // self.dt_ns
+        if tick > self.join.latest + 2:
+            return      # from before a reset
+        if self.join.put('hand', tick, hand):
+            self._try_pending()
 
     def _on_command(self, msg: JointState) -> None:
         ns = stamp_ns(msg.header.stamp)
         y = self.inputs.read('motor_command', lambda: self._cmd_reader.read(msg, 'position'))
         if y is None:
             return
-        if ns > self._latest_js:
+        tick = ns // self.dt_ns
+        if tick > self.join.latest + _LEAD_MAX:
             return      # from before a reset
         if (self._cmd_ns is not None and self.goal is not None
                 and ns - self._cmd_ns > self.p['outage_timeout'] * 1e9):
@@ -186,11 +214,12 @@ class PostureNetwork(ArmNode):
                 'without them: the goal applies anew')
             if self._next_goal is None:
                 self._next_goal = self.goal
-                self._next_goal_ns = -1
-        self._cmd_ns = max(ns, self._cmd_ns or 0)
-        self._y = y
-        self._ys[ns] = y
-        self._try_pending()
+                self._next_goal_tick = -1
+        if self._cmd_ns is None or ns > self._cmd_ns:
+            self._cmd_ns = ns
+            self._y_newest = y
+        if self.join.put('motor_command', tick, y):
+            self._try_pending()
 
     def _on_goal(self, msg: PointStamped) -> None:
         # A bad goal is refused for what is wrong with it; a good one may then be too soon.
@@ -208,110 +237,120 @@ class PostureNetwork(ArmNode):
         if current is not None and np.array_equal(goal, current):
             return
         self._next_goal = goal
-        self._next_goal_ns = self._goal_stamp(stamp_ns(msg.header.stamp))
+        self._next_goal_tick = self._goal_tick(stamp_ns(msg.header.stamp))
         self._try_pending()
 
-    def _goal_stamp(self, ns: int) -> int:
-        """The time of the tick a goal stamped ``ns`` takes effect at (-1: the next tick)."""
-        tick_ns = -(-ns // self.dt_ns) * self.dt_ns        # the first tick at or after it
-        if tick_ns > max(self._latest_js, 0) + _GOAL_LEAD_MAX:
+    def _goal_tick(self, ns: int) -> int:
+        """The tick a goal stamped ``ns`` takes effect at (-1: the next tick computed)."""
+        tick = -(-ns // self.dt_ns)                         # the first tick at or after it
+        if tick * self.dt_ns > max(self.join.latest * self.dt_ns, 0) + _GOAL_LEAD_MAX:
             return -1                                      # not a simulation time
-        if tick_ns <= self._done_ns:
-            self.late_goals += 1                           # its tick is computed already
+        if self.goal is not None and self.join.next is not None and tick < self.join.next - 1:
+            self.late_goals += 1                           # the step from it is computed
             return -1
-        return tick_ns
+        return tick
 
     # --- one tick ---------------------------------------------------------------------------
     def _try_pending(self, timed_out: bool = False) -> None:
-        """Compute the buffered ticks in order, as far as their inputs allow.
-
-        ``timed_out``: waited ``input_timeout``; a tick still missing its hand is skipped.
-        """
-        for ns in sorted(self._js):
-            if ns <= self._done_ns:
+        """Compute the ticks whose inputs are here, in order (``timed_out``: see _on_timer)."""
+        join = self.join
+        while join.next is not None:
+            m = join.next
+            if self.goal is None:
+                if not self._start(m):
+                    return
                 continue
-            if self._try(ns, timed_out):
+            y = join.get('motor_command', m)
+            if y is None:
+                if not (join.has('joint_states', m) and join.has('hand', m)):
+                    return
+                # the plant is further on than the loop allows: it stepped without it
+                ahead = join.latest >= m + self._loop_rest
+                if not (timed_out or ahead):
+                    return      # wait for the command the plant stepped with
+                self.waited_out += 1
+                y = self._y_newest
                 timed_out = False
-            elif not (timed_out and ns not in self._hands):
+            elif not (join.has('joint_states', m) and join.has('hand', m)):
                 return
+            self._step(m, y)
 
-    def _try(self, ns: int, timed_out: bool = False) -> bool:
-        """Compute tick ``ns`` if its inputs are complete; whether it was computed."""
-        if ns <= self._done_ns or ns not in self._js or ns not in self._hands:
+    def _start(self, m: int) -> bool:
+        """Tick m as the network's first, with its first goal: u_m = q_m, N_m."""
+        join = self.join
+        if self._next_goal is None:
             return False
-        if self.goal is None and self._next_goal is None:
-            return False     # the network starts with the first goal
-        y = self._y
-        if self._done_ns == ns - self.dt_ns:
-            prev = self._ys.get(command_tick(ns // self.dt_ns - 1) * self.dt_ns)
-            if prev is not None:
-                y = prev
-            elif timed_out or self._latest_js > ns:
-                self.waited_out += 1    # the plant stepped on without it, or it is not coming
-            else:
-                return False            # wait for the command the plant stepped with
-        self._compute(ns, y)
+        target = max(m, self._next_goal_tick)           # the first goal's own tick
+        js = join.newest('joint_states')
+        if js is not None and js[0] > target and not join.has('joint_states', target):
+            target = js[0]                 # waited for the goal longer than the buffers
+        if target != m:
+            if js is None or js[0] < target:
+                return False               # its tick is still to come
+            self.skipped += target - m
+            join.rebase(target)
+            m = target
+        if not (join.has('joint_states', m) and join.has('hand', m)):
+            return False
+        q, qd, _ = join.get('joint_states', m)
+        self.u = q.copy()
+        self._apply_goal(m, join.get('hand', m), None)
+        self._publish(m, self.arm.torque_command(self.u, q, self.epoch.w, qd))
+        join.done(m)
         return True
 
-    def _compute(self, ns: int, y: np.ndarray) -> None:
-        arm = self.arm
-        q, qd, torque, _ = self._js[ns]
-        hand = self._hands[ns]
-        if self.u is None:
-            self.u = q.copy()
-        if self._next_goal is not None and ns >= self._next_goal_ns:
-            self.goal = self._next_goal
-            self._next_goal = None
-            self.t_goal_ns = ns
-            self.goal_ticks.append((ns // self.dt_ns, (float(self.goal[0]), float(self.goal[1]))))
-            if self.t_sequence_ns is None:
-                self.t_sequence_ns = ns
-            self.w = arm.weight(self.goal, hand)
-            self.origin = arm.posture_origin(self.u)
+    def _apply_goal(self, tick: int, hand: np.ndarray, previous: GoalEpoch | None) -> None:
+        """The pending goal takes effect at ``tick``: a new epoch (w, origin, clocks)."""
+        self.goal = self._next_goal
+        self._next_goal = None
+        self.epoch = GoalEpoch.begin(self.arm, self.goal, hand, self.u, tick * self.dt,
+                                     previous)
+        self.goal_ticks.append((tick, (float(self.goal[0]), float(self.goal[1]))))
+
+    def _step(self, m: int, y: np.ndarray) -> None:
+        """u_m from u_{m-1} and the inputs tick m uses; publish u_m, N_m stamped t_m."""
+        arm, join = self.arm, self.join
+        q, qd, torque = join.get('joint_states', m)
+        hand = join.get('hand', m)
+        if self._next_goal is not None and m - 1 >= self._next_goal_tick:
+            self._apply_goal(m - 1, hand, self.epoch)      # the step from m - 1 is its first
+        epoch = self.epoch
         t_fb = arm.feedback_torque(torque, y)
-        self._pub_state.publish(self._state_out.fill(ns, self.u))
-        t_goal = elapsed = 0.0
-        if self.t_goal_ns is not None:
-            t_goal = (ns - self.t_goal_ns) * 1e-9
-            elapsed = (self.t_goal_ns - self.t_sequence_ns) * 1e-9
-        u1 = arm.posture_step(self.u, q, hand, t_fb, self.goal, t_goal, self.w, self.dt,
-                              self.origin, elapsed, qd)
-        n = arm.torque_command(u1, q, self.w, qd)
-        self._pub_torque.publish(self._torque_out.fill(ns, None, None, n))
-        self.u = u1
-        if self._done_ns >= 0 and ns - self._done_ns > self.dt_ns:
-            self.skipped += (ns - self._done_ns) // self.dt_ns - 1
-        self._done_ns = ns
-        self.t_ns = ns
+        self.u = arm.posture_step(self.u, q, hand, t_fb, epoch.goal,
+                                  epoch.since((m - 1) * self.dt), epoch.w, self.dt,
+                                  epoch.origin, epoch.elapsed, qd)
+        self._publish(m, arm.torque_command(self.u, q, epoch.w, qd))
+        join.done(m)
         self.inputs.tick()
-        self._prune(ns)
+        for tick in [t for t in self._arrived if t < join.need('joint_states', m + 1)]:
+            del self._arrived[tick]
+
+    def _publish(self, m: int, n: np.ndarray) -> None:
+        ns = m * self.dt_ns
+        self._pub_state.publish(self._state_out.fill(ns, self.u))
+        self._pub_torque.publish(self._torque_out.fill(ns, None, None, n))
+        self.t_ns = ns
+
+    @property
+    def _loop_rest(self) -> int:
+        """Ticks from the posture network's tick to the plant's first tick that needs it."""
+        d = pipeline_delays(self.arm.delays)
+        return d.internal + d.efferent
 
     def _resend(self) -> None:
         """Answer a repeated tick with the same messages."""
-        self._pub_state.publish(self._state_out.msg)
-        self._pub_torque.publish(self._torque_out.msg)
-
-    def _prune(self, ns: int) -> None:
-        for buf in (self._js, self._hands):
-            for key in [k for k in buf if k <= ns]:
-                del buf[key]
-        for key in [k for k in self._ys if k < ns - _KEEP * self.dt_ns]:
-            del self._ys[key]
+        if self.join.next is not None and self.join.next > (self.join.origin or 0):
+            self._pub_state.publish(self._state_out.msg)
+            self._pub_torque.publish(self._torque_out.msg)
 
     def _on_timer(self) -> None:
         """Give up waiting for a motor command after ``input_timeout``."""
-        pending = [ns for ns in self._js if ns > self._done_ns]
-        if not pending:
+        m = self.join.next
+        if m is None or self.goal is None:
             return
-        arrived = self._js[min(pending)][-1]
-        if wall_ns() - arrived > self.p['input_timeout'] * 1e9:
+        arrived = self._arrived.get(self.join.need('joint_states', m))
+        if arrived is not None and wall_ns() - arrived > self.p['input_timeout'] * 1e9:
             self._try_pending(timed_out=True)
-        if len(self._js) > _KEEP:
-            for key in sorted(self._js)[:-_KEEP]:
-                del self._js[key]
-        if len(self._hands) > _KEEP:
-            for key in sorted(self._hands)[:-_KEEP]:
-                del self._hands[key]
 
     # --- diagnostics ------------------------------------------------------------------------
     def publish_diagnostics(self, periodic: bool = False) -> None:

@@ -1,0 +1,61 @@
+# Copyright 2026 The neuroarm_ros authors
+# SPDX-License-Identifier: Apache-2.0
+"""Stamped ticks: which input tick each node's tick uses, and the network nodes' join helper."""
+
+from __future__ import annotations
+
+from neuroarm_ros.model.delays import LoopDelays
+from neuroarm_ros.nodes.tickjoin import command_tick, input_delays, NEW, REPEAT, RESET, TickJoin
+
+
+def test_input_delays_are_the_pipeline_delays_per_node_and_topic():
+    d = input_delays(LoopDelays(3, 1, 2))
+    assert d['posture_network'] == {'joint_states': 3, 'hand': 3, 'motor_command': 5}
+    assert d['motoneuron_network'] == {'joint_states': 3, 'torque_command': 1}
+    assert d['plant'] == {'motor_command': 2}
+    # an afferent 0 runs as 1 tick; internal and efferent 0 are the same tick
+    assert input_delays(LoopDelays())['posture_network']['joint_states'] == 1
+    assert input_delays(LoopDelays())['motoneuron_network']['torque_command'] == 0
+
+
+def test_command_tick_the_plant_steps_with():
+    assert [command_tick(k, LoopDelays()) for k in range(3)] == [1, 2, 3]
+    assert [command_tick(k, LoopDelays(3, 1, 2)) for k in range(4)] == [0, 0, 1, 2]
+
+
+def test_join_uses_the_input_of_tick_m_minus_d_and_tick_0_before_it():
+    join = TickJoin({'joint_states': 3, 'motor_command': 5})
+    assert join.clock(0) == NEW and join.origin == 0 and join.next == 0
+    join.put('joint_states', 0, 'P0')
+    join.put('motor_command', 0, 'y0')
+    for m in range(4):       # ticks 0-3 use P_0 and y_0 (before tick 0: tick 0)
+        assert join.get('joint_states', m) == 'P0' and join.get('motor_command', m) == 'y0'
+        join.done(m)
+    assert not join.has('joint_states', 4)       # tick 4 uses P_1
+    assert join.clock(1) == NEW
+    join.put('joint_states', 1, 'P1')
+    assert join.get('joint_states', 4) == 'P1' and join.get('motor_command', 4) == 'y0'
+
+
+def test_join_drops_what_no_later_tick_needs_and_refuses_the_stale():
+    join = TickJoin({'joint_states': 1})
+    join.clock(0)
+    for k in range(5):
+        join.put('joint_states', k, k)
+    for m in range(4):
+        join.done(m)
+    assert join.next == 4 and not join.put('joint_states', 2, 'old')
+    assert join.newest('joint_states') == (4, 4)
+    assert join.get('joint_states', 4) == 3
+
+
+def test_join_repeat_reset_and_rebase():
+    join = TickJoin({'joint_states': 1}, keep=3)
+    assert join.clock(5) == NEW and join.origin == 5      # joined a running graph
+    assert join.clock(5) == REPEAT
+    for k in range(5, 10):
+        join.put('joint_states', k, k)
+    assert join.newest('joint_states') == (9, 9) and not join.has('joint_states', 5)  # keep 3
+    join.rebase(7)
+    assert join.origin == join.next == 7 and join.get('joint_states', 7) == 7
+    assert join.clock(0) == RESET and join.origin == 0 and join.newest('joint_states') is None
