@@ -36,5 +36,6 @@ goal_publisher:
     tolerance: 0.01         # m
     settle_time: 0.3        # s simulation
     timeout: 5.0            # s simulation
+    goal_lead: 0.2          # s simulation, from the hand state that ended a reach to the next goal
     loop: false
     exit_when_done: false
