@@ -1,10 +1,12 @@
 # Copyright 2026 The neuroarm_ros authors
 # SPDX-License-Identifier: Apache-2.0
-"""``neuroarm bench reference``: the JSON it prints (speeds are measured, not asserted)."""
+"""``neuroarm bench``: the JSON it prints and its mechanics (speeds are measured, not asserted)."""
 
 from __future__ import annotations
 
 import json
+import os
+from pathlib import Path
 
 import pytest
 
@@ -67,3 +69,75 @@ def test_compiled_solver_without_numba_is_one_line(capsys, monkeypatch):
     assert main(['reference', '--goal', '0.5', '0.1', '--solver', 'compiled']) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith('neuroarm reference: error:')
+
+
+def _children() -> set[int]:
+    """The processes whose parent is this one (zombies too: a child not reaped is left)."""
+    me = str(os.getpid())
+    pids = set()
+    for stat in Path('/proc').glob('[0-9]*/stat'):
+        try:
+            fields = stat.read_text().rsplit(')', 1)[1].split()
+        except OSError:
+            continue
+        if fields[1] == me:
+            pids.add(int(stat.parent.name))
+    return pids
+
+
+def test_bench_graph_two_arms_recorded_under_load(capfd, ros_domain_id):
+    # capfd: the EventsExecutor enables faulthandler, which needs a real stderr
+    from neuroarm_ros.cli.run import NODES, RECORDER
+    before = _children()
+    assert main(['bench', 'graph', '--json', '--arms', '2', '--load', '--record',
+                 '--seconds', '2', '--no-lockstep']) == 0
+    got = json.loads(capfd.readouterr().out)
+    assert [arm['namespace'] for arm in got['arms']] == ['/arm1', '/arm2']
+    for arm in got['arms']:     # each measured from its own plant's diagnostics
+        assert set(arm['cpu_percent']) == {*NODES, RECORDER}
+        assert arm['cpu_percent_nodes'] == pytest.approx(
+            sum(arm['cpu_percent'][n] for n in NODES))
+        assert arm['cpu_percent_arm'] == pytest.approx(sum(arm['cpu_percent'].values()))
+        assert set(arm['missed_deadlines_per_hop']) == {'posture_network',
+                                                        'motoneuron_network'}
+        assert arm['bag_bytes'] > 0
+        assert set(arm['meets_targets']) == {'rate_hz', 'jitter_p99_ms', 'latency_p99_ms',
+                                             'missed_deadlines', 'cpu_percent_arm'}
+    totals = got['totals']
+    assert totals['arms'] == 2
+    assert totals['missed_deadlines'] == sum(a['missed_deadlines'] for a in got['arms'])
+    assert totals['cpu_percent'] == pytest.approx(sum(a['cpu_percent_arm'] for a in got['arms']))
+    assert 'rate_hz' not in got and 'lockstep_rtf' not in got
+    load = got['load']
+    cpu = min(os.sched_getaffinity(0))
+    assert load['on'] and load['cpu'] == cpu and load['affinity'] == [cpu]
+    assert load['niceness'] == os.getpriority(os.PRIO_PROCESS, 0)
+    assert not Path(f'/proc/{load["pid"]}').exists()
+    assert _children() == before                    # no node, recorder or load left
+
+
+@pytest.mark.parametrize('error, status', [(KeyboardInterrupt, 130), (RuntimeError('x'), 1)])
+def test_bench_graph_load_stopped_on_error(capsys, monkeypatch, error, status):
+    from neuroarm_ros.cli import bench_graph
+    seen = {}
+
+    def fail(*args, **kwargs):
+        seen['pids'] = _children()
+        raise error
+    monkeypatch.setattr(bench_graph, '_realtime', fail)
+    before = _children()
+    assert main(['bench', 'graph', '--json', '--load', '--seconds', '1', '--no-lockstep']) \
+        == status
+    loads = seen['pids'] - before
+    assert len(loads) == 1                          # the load ran during the measurement
+    assert _children() == before
+    assert not Path(f'/proc/{loads.pop()}').exists()
+
+
+@pytest.mark.parametrize('bad, message', [
+    (['--load', '--load-cpu', '4096'], '--load-cpu 4096: this process runs on CPUs'),
+    (['--across-hosts', '--arms', '2'], '--across-hosts measures one arm without --load')])
+def test_bench_graph_refused_combinations_exit_2(capsys, bad, message):
+    assert main(['bench', 'graph', *bad]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and message in err[0]

@@ -8,11 +8,19 @@ wall time the plant's own measurements are taken from its diagnostics: achieved 
 timer period jitter p50/p99/max, loop latency p50/p99 (wall time from publishing
 joint_states k to the arrival of the motor command stamped t_k), missed deadlines per hop
 (docs/TIMING.md "Realtime"), the run's real-time factor, stale events; and the CPU time of
-every process (/proc). Lockstep: the real-time factor of a
-``--lockstep-duration`` reach as processes and with all nodes in this process.
+every process (/proc), in % of one core, and their sum for the arm. Lockstep: the
+real-time factor of a ``--lockstep-duration`` reach as processes and with all nodes in this
+process (``--no-lockstep``: realtime only).
+
+``--arms N``: N graphs side by side in realtime, in namespaces /arm1 ... /armN (as
+``neuroarm run --namespace`` puts them), on this process's ROS domain, each with its recorder
+under ``--record`` and each measured from its own plant; the figures per arm and their
+totals. ``--load``: a CPU-bound process (:class:`CpuLoad`) pinned to one core
+(``--load-cpu``) for the realtime measurement.
 
 Targets: 200 Hz +- 0.5 %, jitter p99 <= 1 ms, latency p99 <= 5 ms, no missed deadline,
-lockstep real-time factor >= 2 multi-process.
+<= 50 % of one core an arm (its processes together), lockstep real-time factor >= 2
+multi-process; each arm is held to them.
 
 ``--across-hosts`` (root): the realtime measurement with the plant in one network namespace
 and the networks and goal publisher in another ("two hosts", :mod:`neuroarm_ros.netns`),
@@ -33,15 +41,16 @@ import tempfile
 import threading
 import time
 
-from neuroarm_ros.cli.args import nonnegative_float, positive_float
+from neuroarm_ros.cli.args import (nonnegative_float, nonnegative_int, positive_float,
+                                   positive_int)
 from neuroarm_ros.cli.verdict import summary_from_plant
 
-__all__ = ['add_arguments', 'HELP', 'run', 'TARGETS']
+__all__ = ['add_arguments', 'arm_namespaces', 'CpuLoad', 'HELP', 'run', 'TARGETS']
 
 HELP = 'timing of the node graph: rate, jitter, loop latency, lockstep real-time factor'
 
 TARGETS = {'rate_hz': (199.0, 201.0), 'jitter_p99_ms': 1.0, 'latency_p99_ms': 5.0,
-           'missed_deadlines': 0, 'lockstep_rtf': 2.0}
+           'missed_deadlines': 0, 'cpu_percent_arm': 50.0, 'lockstep_rtf': 2.0}
 
 _CLK_TCK = os.sysconf('SC_CLK_TCK')
 
@@ -61,6 +70,18 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help='run the bag recorder too (into a temporary bag), to measure '
                              'what recording costs the loop')
     parser.add_argument('--skip-realtime', action='store_true', help=argparse.SUPPRESS)
+    parser.add_argument('--no-lockstep', action='store_true',
+                        help='realtime only, no lockstep runs')
+    parser.add_argument('--arms', type=positive_int, default=1, metavar='N',
+                        help='N graphs side by side in realtime, in namespaces /arm1 ... /armN '
+                             '(default 1, in /), on one ROS domain, each measured from its '
+                             "own plant; the lockstep runs are one graph's")
+    parser.add_argument('--load', action='store_true',
+                        help='run a CPU-bound process (a Python busy loop, the niceness of '
+                             'this process) pinned to one core during the realtime '
+                             'measurement')
+    parser.add_argument('--load-cpu', type=nonnegative_int, default=None, metavar='CPU',
+                        help='the core of --load (default: the first this process may use)')
     parser.add_argument('--across-hosts', action='store_true',
                         help='realtime only, the plant and the networks in two network '
                              'namespaces joined by veth (needs root; --network subnet '
@@ -79,11 +100,125 @@ def _cpu_seconds(pid: int) -> float:
     return (int(fields[11]) + int(fields[12])) / _CLK_TCK
 
 
+def arm_namespaces(arms: int) -> list[str]:
+    """The namespaces of ``arms`` graphs: ``/`` for one, else ``/arm1`` ... ``/armN``."""
+    return ['/'] if arms == 1 else [f'/arm{i}' for i in range(1, arms + 1)]
+
+
+#: The busy loop of ``--load``: killed with its parent (PR_SET_PDEATHSIG), pinned to argv[1].
+_BUSY_LOOP = r"""
+import ctypes, os, signal, sys
+ctypes.CDLL(None).prctl(1, signal.SIGKILL)
+if os.getppid() != int(sys.argv[2]):
+    sys.exit(0)
+os.sched_setaffinity(0, {int(sys.argv[1])})
+while True:
+    pass
+"""
+
+
+class CpuLoad:
+    """An unrelated CPU-bound process pinned to one core, for as long as the context lasts.
+
+    The process (``while True: pass`` in a Python child, the niceness of this process) is
+    stopped on leaving the context however it is left (an error, Ctrl-C), and is killed by
+    the kernel if this process dies first. :meth:`report` says what ran where.
+    """
+
+    def __init__(self, cpu: int):
+        """Load core ``cpu`` (one this process may run on)."""
+        self.cpu = cpu
+        self.proc = None
+        self.affinity: list[int] = []
+        self.niceness = 0
+        self._cpu0 = self._wall0 = 0.0
+        self.cpu_percent = float('nan')
+
+    def __enter__(self) -> CpuLoad:
+        """Start the process; return self once it runs pinned."""
+        import subprocess
+        self.proc = subprocess.Popen(
+            [sys.executable, '-c', _BUSY_LOOP, str(self.cpu), str(os.getpid())],
+            stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        try:
+            deadline = time.monotonic() + 10.0
+            while self.affinity != [self.cpu]:       # set by the child itself, before the loop
+                if self.proc.poll() is not None or time.monotonic() > deadline:
+                    raise RuntimeError(f'--load: the CPU-bound process did not start on CPU '
+                                       f'{self.cpu} (status {self.proc.poll()})')
+                time.sleep(0.01)
+                self.affinity = sorted(os.sched_getaffinity(self.proc.pid))
+            self.niceness = os.getpriority(os.PRIO_PROCESS, self.proc.pid)
+            self._cpu0, self._wall0 = _cpu_seconds(self.proc.pid), time.monotonic()
+        except BaseException:
+            self._stop()
+            raise
+        return self
+
+    def __exit__(self, *exc) -> None:
+        """Stop the process (SIGKILL: it holds nothing), and reap it."""
+        if self.proc is not None and self.proc.poll() is None:
+            self.cpu_percent = 100.0 * (_cpu_seconds(self.proc.pid) - self._cpu0) / max(
+                time.monotonic() - self._wall0, 1e-9)
+        self._stop()
+
+    def _stop(self) -> None:
+        if self.proc is None:
+            return
+        self.proc.kill()
+        self.proc.wait()
+
+    @property
+    def pid(self) -> int:
+        """The process id of the load."""
+        return self.proc.pid
+
+    def report(self) -> dict:
+        """``on``, ``cpu``, ``affinity`` (as read back), ``niceness``, ``pid``, its CPU %."""
+        return {'on': True, 'cpu': self.cpu, 'affinity': self.affinity,
+                'niceness': self.niceness, 'pid': self.pid, 'cpu_percent': self.cpu_percent,
+                'during': 'realtime'}
+
+
+class _Arm:
+    """One graph: its namespace, its node processes, and what its plant last reported."""
+
+    def __init__(self, namespace: str, bag: str | None):
+        self.namespace = namespace
+        self.bag = bag
+        self.children: list = []
+        self.node = None
+        self.plant: dict[str, str] = {}
+        self.plant_wall = 0.0
+        self.finished_wall = 0.0
+        self.reset_wall = 0.0
+        self._status_name = (namespace.strip('/') + '/plant').lstrip('/')
+
+    def on_diagnostics(self, msg) -> None:
+        now = time.monotonic()
+        for status in msg.status:
+            if status.name.lstrip('/') != self._status_name:
+                continue
+            values = {kv.key: kv.value for kv in status.values}
+            self.plant = values
+            self.plant_wall = now
+            if values.get('finished') == 'True' and not self.finished_wall:
+                self.finished_wall = now
+
+    def cpu(self) -> dict[str, float]:
+        return {c.name: _cpu_seconds(c.proc.pid) for c in self.children}
+
+
 class _Graph:
-    """The node processes plus a local node following the plant's diagnostics."""
+    """The node processes of one or more arms, and a node per arm following its plant.
+
+    Each arm in its namespace, all on this process's ROS domain; the processes are started
+    as ``neuroarm run`` starts them (its plan and node arguments).
+    """
 
     def __init__(self, mode: str, executor: str, duration: float | None, log,
-                 bag: str | None = None, nodes: tuple[str, ...] | None = None, network=None):
+                 bags: list[str | None] | None = None, nodes: tuple[str, ...] | None = None,
+                 network=None, namespaces: list[str] | None = None):
         from rclpy.node import Node
 
         from neuroarm_ros import network as net
@@ -91,126 +226,184 @@ class _Graph:
         from neuroarm_ros.nodes.common import make_executor
         self._runmod = runmod
         network = network or net.DEFAULT_NETWORK
-        plan = runmod.RunPlan(mode, '/', None, None, None, duration, False, bag is not None,
-                              bag, 'error', network)
+        namespaces = namespaces or ['/']
+        bags = bags or [None] * len(namespaces)
         env = runmod._child_env(network)
         env['NEUROARM_EXECUTOR'] = executor
-        self.children = []
         self.reporter = runmod.Reporter(open(os.devnull, 'w'))
-        names = ((runmod.RECORDER,) if bag is not None else ()) + tuple(
-            nodes if nodes is not None else runmod.NODES)
-        for name in names:
-            argv = [sys.executable, '-m', f'neuroarm_ros.nodes.{name}',
-                    *runmod.node_arguments(plan, name), '--log-level', 'error']
-            if name == 'goal_publisher':
-                argv += ['-p', 'loop:=true']
-            self.children.append(runmod.Child(name, argv, env, self.reporter))
-        self.context = runmod._start_ros('error')
-        self.node = Node('neuroarm_bench', context=self.context)
-        self.executor = make_executor(self.context)
-        self.executor.add_node(self.node)
-        self.plant: dict[str, str] = {}
-        self.plant_wall = 0.0
-        self.finished_wall = 0.0
-        self.first: tuple[float, float] | None = None     # (wall, sim) of first tick seen
+        self.arms = [_Arm(ns, bag) for ns, bag in zip(namespaces, bags)]
         self.log = log
-        from diagnostic_msgs.msg import DiagnosticArray
+        self.context = self.executor = None
+        try:
+            for arm in self.arms:
+                plan = runmod.RunPlan(mode, arm.namespace, None, None, None, duration, False,
+                                      arm.bag is not None, arm.bag, 'error', network)
+                names = ((runmod.RECORDER,) if arm.bag is not None else ()) + tuple(
+                    nodes if nodes is not None else runmod.NODES)
+                for name in names:
+                    argv = [sys.executable, '-m', f'neuroarm_ros.nodes.{name}',
+                            *runmod.node_arguments(plan, name), '--log-level', 'error']
+                    if name == 'goal_publisher':
+                        argv += ['-p', 'loop:=true']
+                    arm.children.append(runmod.Child(name, argv, env, self.reporter))
+            self.context = runmod._start_ros('error')
+            self.executor = make_executor(self.context)
+            from diagnostic_msgs.msg import DiagnosticArray
 
-        from neuroarm_ros.nodes.qos import DIAGNOSTICS_QOS
-        self.node.create_subscription(DiagnosticArray, 'diagnostics', self._on_diag,
-                                      DIAGNOSTICS_QOS)
+            from neuroarm_ros.nodes.qos import DIAGNOSTICS_QOS
+            for arm in self.arms:
+                arm.node = Node('neuroarm_bench', namespace=arm.namespace,
+                                context=self.context)
+                arm.node.create_subscription(DiagnosticArray, 'diagnostics',
+                                             arm.on_diagnostics, DIAGNOSTICS_QOS)
+                self.executor.add_node(arm.node)
+        except BaseException:
+            self.close()
+            raise
 
-    def _on_diag(self, msg) -> None:
-        now = time.monotonic()
-        for status in msg.status:
-            if status.name.rsplit('/', 1)[-1] != 'plant':
-                continue
-            values = {kv.key: kv.value for kv in status.values}
-            self.plant = values
-            self.plant_wall = now
-            if self.first is None and int(values.get('tick', '0')) > 0:
-                self.first = (now, float(values['sim_time_s']))
-            if values.get('finished') == 'True' and not self.finished_wall:
-                self.finished_wall = now
+    @property
+    def children(self) -> list:
+        return [c for arm in self.arms for c in arm.children]
 
     def spin(self, seconds: float, until=None) -> None:
         end = time.monotonic() + seconds
         while time.monotonic() < end:
             self.executor.spin_once(timeout_sec=0.05)
-            for child in self.children:
-                if child.proc.poll() is not None:
-                    raise RuntimeError(f'{child.name} exited with status '
-                                       f'{child.proc.returncode}: {"; ".join(child.tail)}')
+            for arm in self.arms:
+                for child in arm.children:
+                    if child.proc.poll() is not None:
+                        where = '' if arm.namespace == '/' else f' ({arm.namespace})'
+                        raise RuntimeError(f'{child.name}{where} exited with status '
+                                           f'{child.proc.returncode}: {"; ".join(child.tail)}')
             if until is not None and until():
                 return
 
     def reset(self) -> None:
+        """Reset every plant, as nearly together as the calls go; note when each answered."""
         from std_srvs.srv import Trigger
-        client = self.node.create_client(Trigger, 'reset')
-        if not client.wait_for_service(timeout_sec=10.0):
-            raise RuntimeError('plant reset service not available')
-        future = client.call_async(Trigger.Request())
-        self.executor.spin_until_future_complete(future, timeout_sec=5.0)
-        if not future.done():
-            raise RuntimeError('plant reset did not answer')
-
-    def cpu(self) -> dict[str, float]:
-        return {c.name: _cpu_seconds(c.proc.pid) for c in self.children}
+        calls = []
+        for arm in self.arms:
+            client = arm.node.create_client(Trigger, 'reset')
+            if not client.wait_for_service(timeout_sec=10.0):
+                raise RuntimeError(f'plant reset service not available in {arm.namespace}')
+            calls.append((arm, client))
+        futures = [(arm, client.call_async(Trigger.Request())) for arm, client in calls]
+        deadline = time.monotonic() + 5.0
+        while any(not arm.reset_wall for arm, _ in futures) and time.monotonic() < deadline:
+            self.executor.spin_once(timeout_sec=0.01)
+            for arm, future in futures:
+                if future.done() and not arm.reset_wall:
+                    arm.reset_wall = time.monotonic()
+        late = [arm.namespace for arm, _ in futures if not arm.reset_wall]
+        if late:
+            raise RuntimeError(f'plant reset did not answer in {", ".join(late)}')
 
     def close(self) -> None:
         self._runmod._stop_children(self.children)
-        self.executor.shutdown(timeout_sec=1.0)
-        self.node.destroy_node()
-        self.context.try_shutdown()
+        if self.executor is not None:
+            self.executor.shutdown(timeout_sec=1.0)
+        for arm in self.arms:
+            if arm.node is not None:
+                arm.node.destroy_node()
+        if self.context is not None:
+            self.context.try_shutdown()
 
 
-def _realtime(seconds: float, executor: str, log, bag: str | None = None,
-              nodes: tuple[str, ...] | None = None, network=None) -> dict:
-    graph = _Graph('realtime', executor, None, log, bag, nodes, network)
+def _bag_bytes(path: str | None) -> int | None:
+    if path is None:
+        return None
+    return sum(f.stat().st_size for f in Path(path).rglob('*') if f.is_file())
+
+
+def _realtime(seconds: float, executor: str, log, bags: list[str | None] | None = None,
+              nodes: tuple[str, ...] | None = None, network=None,
+              namespaces: list[str] | None = None) -> dict:
+    """``{'arms': [figures of each arm], 'totals': {...}}`` of a realtime run of the arms."""
+    graph = _Graph('realtime', executor, None, log, bags, nodes, network, namespaces)
     try:
-        graph.spin(30.0, until=lambda: int(graph.plant.get('tick', '0')) > 200)
-        if not graph.plant:
-            raise RuntimeError('no diagnostics from the plant within 30 s')
+        graph.spin(30.0 + 10.0 * len(graph.arms), until=lambda: all(
+            int(arm.plant.get('tick', '0')) > 200 for arm in graph.arms))
+        silent = [arm.namespace for arm in graph.arms if not arm.plant]
+        if silent:
+            raise RuntimeError(f'no diagnostics from the plant in {", ".join(silent)} '
+                               'within the warm-up')
         graph.spin(1.0)
         graph.reset()
         start_wall = time.monotonic()
-        cpu0 = graph.cpu()
+        cpu0 = [arm.cpu() for arm in graph.arms]
         log(f'realtime: measuring {seconds:g} s ...')
         graph.spin(seconds)
-        cpu1 = graph.cpu()
+        cpu1 = [arm.cpu() for arm in graph.arms]
         wall = time.monotonic() - start_wall
-        # the next periodic status covers the whole window since the reset
-        seen = graph.plant_wall
-        graph.spin(2.0, until=lambda: graph.plant_wall > seen)
-        p = graph.plant
-        summary = summary_from_plant(p)
-        ticks = int(p['tick'])
-        elapsed = wall + (graph.plant_wall - start_wall - wall)
-        return {
-            'rate_hz': ticks / elapsed,
-            'jitter_p50_ms': float(p['jitter_p50_ms']),
-            'jitter_p99_ms': float(p['jitter_p99_ms']),
-            'jitter_max_ms': float(p['jitter_max_ms']),
-            'latency_p50_ms': float(p['latency_p50_ms']),
-            'latency_p99_ms': float(p['latency_p99_ms']),
-            'late_commands': int(p['late_commands']),
-            'missed_deadlines': summary.missed_deadlines,
-            'missed_deadlines_per_hop': summary.missed,
-            'real_time_factor': summary.real_time_factor,
-            'stale_events': summary.stale_events,
-            'cpu_percent': {name: 100.0 * (cpu1[name] - cpu0[name]) / wall for name in cpu0},
-        }
+        # the next periodic status of each plant covers the whole window since its reset
+        seen = [arm.plant_wall for arm in graph.arms]
+        graph.spin(2.0, until=lambda: all(
+            arm.plant_wall > s for arm, s in zip(graph.arms, seen)))
+        arms = [_arm_figures(arm, c0, c1, wall) for arm, c0, c1 in
+                zip(graph.arms, cpu0, cpu1)]
     finally:
         graph.close()
+    for arm, figures in zip(graph.arms, arms):
+        if arm.bag is not None:
+            figures['bag_bytes'] = _bag_bytes(arm.bag)
+    return {'arms': arms, 'totals': _totals(arms)}
+
+
+def _arm_figures(arm: _Arm, cpu0: dict, cpu1: dict, wall: float) -> dict:
+    """The realtime figures of one arm from its plant's last diagnostics and /proc."""
+    from neuroarm_ros.cli import run as runmod
+    p = arm.plant
+    summary = summary_from_plant(p)
+    order = sorted(cpu0, key=lambda n: (n not in runmod.NODES, n))
+    cpu = {name: 100.0 * (cpu1[name] - cpu0[name]) / wall for name in order}
+    return {
+        'namespace': arm.namespace,
+        'rate_hz': int(p['tick']) / (arm.plant_wall - arm.reset_wall),
+        'jitter_p50_ms': float(p['jitter_p50_ms']),
+        'jitter_p99_ms': float(p['jitter_p99_ms']),
+        'jitter_max_ms': float(p['jitter_max_ms']),
+        'latency_p50_ms': float(p['latency_p50_ms']),
+        'latency_p99_ms': float(p['latency_p99_ms']),
+        'late_commands': int(p['late_commands']),
+        'missed_deadlines': summary.missed_deadlines,
+        'missed_deadlines_per_hop': summary.missed,
+        'real_time_factor': summary.real_time_factor,
+        'stale_events': summary.stale_events,
+        'cpu_percent': cpu,
+        'cpu_percent_nodes': sum(v for k, v in cpu.items() if k in runmod.NODES),
+        'cpu_percent_arm': sum(cpu.values()),
+    }
+
+
+def _totals(arms: list[dict]) -> dict:
+    """What the arms add up to, and the worst arm's figures."""
+    hops: dict[str, int] = {}
+    for arm in arms:
+        for hop, count in arm['missed_deadlines_per_hop'].items():
+            hops[hop] = hops.get(hop, 0) + count
+    return {
+        'arms': len(arms),
+        'missed_deadlines': sum(a['missed_deadlines'] for a in arms),
+        'missed_deadlines_per_hop': hops,
+        'stale_events': sum(a['stale_events'] for a in arms),
+        'cpu_percent': sum(a['cpu_percent_arm'] for a in arms),
+        'cpu_percent_nodes': sum(a['cpu_percent_nodes'] for a in arms),
+        'cpu_percent_arm_max': max(a['cpu_percent_arm'] for a in arms),
+        'rate_hz_min': min(a['rate_hz'] for a in arms),
+        'rate_hz_max': max(a['rate_hz'] for a in arms),
+        'jitter_p99_ms_max': max(a['jitter_p99_ms'] for a in arms),
+        'latency_p99_ms_max': max(a['latency_p99_ms'] for a in arms),
+    }
 
 
 def _lockstep_processes(duration: float, executor: str, log, bag: str | None = None) -> float:
-    graph = _Graph('lockstep', executor, duration, log, bag)
+    graph = _Graph('lockstep', executor, duration, log, [bag])
+    arm = graph.arms[0]
     try:
-        graph.spin(duration * 20 + 30.0, until=lambda: graph.finished_wall > 0)
-        if not graph.finished_wall:
+        graph.spin(duration * 20 + 30.0, until=lambda: arm.finished_wall > 0)
+        if not arm.finished_wall:
             raise RuntimeError('lockstep run did not finish')
-        return float(graph.plant['sim_time_s']) / float(graph.plant['wall_since_first_step_s'])
+        return float(arm.plant['sim_time_s']) / float(arm.plant['wall_since_first_step_s'])
     finally:
         graph.close()
 
@@ -325,18 +518,60 @@ def _meets(result: dict) -> dict:
             rate_hz=lo <= result['rate_hz'] <= hi,
             jitter_p99_ms=result['jitter_p99_ms'] <= TARGETS['jitter_p99_ms'],
             latency_p99_ms=result['latency_p99_ms'] <= TARGETS['latency_p99_ms'],
-            missed_deadlines=result['missed_deadlines'] <= TARGETS['missed_deadlines'])
+            missed_deadlines=result['missed_deadlines'] <= TARGETS['missed_deadlines'],
+            cpu_percent_arm=result['cpu_percent_arm'] <= TARGETS['cpu_percent_arm'])
     if 'lockstep_rtf' in result:
         meets['lockstep_rtf'] = result['lockstep_rtf'] >= TARGETS['lockstep_rtf']
     return meets
 
 
+def _one_arm(realtime: dict) -> dict:
+    """With one arm its figures are also at the top level, as before there were arms."""
+    if len(realtime['arms']) != 1:
+        return realtime
+    return {**realtime['arms'][0], **realtime}
+
+
+def _load_cpu(args) -> int:
+    """The core of ``--load``: ``--load-cpu``, else the first this process may run on.
+
+    Raises:
+        _Usage: a core this process may not run on.
+    """
+    allowed = sorted(os.sched_getaffinity(0))
+    cpu = allowed[0] if args.load_cpu is None else args.load_cpu
+    if cpu not in allowed:
+        raise _Usage(f'--load-cpu {cpu}: this process runs on CPUs '
+                     f'{", ".join(map(str, allowed))}')
+    return cpu
+
+
+class _Usage(ValueError):
+    """A combination of options that cannot be measured."""
+
+
+def _check_options(args) -> None:
+    if getattr(args, 'across_hosts', False) and (args.arms != 1 or args.load):
+        raise _Usage('--across-hosts measures one arm without --load')
+
+
+def _terminate(signum, _frame) -> None:
+    raise SystemExit(128 + signum)
+
+
 def run(args: argparse.Namespace) -> int:
     """Measure; print a table or one JSON object; 0 (targets are reported, not enforced)."""
+    import signal
     from neuroarm_ros import network
     plant_side = getattr(args, 'plant_side_of', None)
     setting = (network.Network('subnet', (plant_side,)) if plant_side
                else network.DEFAULT_NETWORK)
+    try:
+        _check_options(args)
+        load_cpu = _load_cpu(args) if args.load else None
+    except _Usage as exc:
+        print(f'neuroarm bench graph: error: {exc}', file=sys.stderr)
+        return 2
     for note in network.apply(setting):
         print(f'neuroarm bench graph: note: {note}', file=sys.stderr)
 
@@ -346,7 +581,8 @@ def run(args: argparse.Namespace) -> int:
 
     if plant_side:      # inside the plant's namespace of --across-hosts
         try:
-            result = _realtime(args.seconds, args.executor, log, None, ('plant',), setting)
+            result = _one_arm(_realtime(args.seconds, args.executor, log, None, ('plant',),
+                                        setting))
         except RuntimeError as exc:
             print(f'neuroarm bench graph: {exc}', file=sys.stderr)
             return 1
@@ -355,23 +591,44 @@ def run(args: argparse.Namespace) -> int:
 
     result: dict = {'executor': args.executor, 'seconds': args.seconds,
                     'lockstep_duration': args.lockstep_duration, 'record': args.record,
-                    'cpus': os.cpu_count(), 'load_average': os.getloadavg()[0]}
+                    'cpus': os.cpu_count(), 'load_average': os.getloadavg()[0],
+                    'load': {'on': False}}
+    namespaces = arm_namespaces(args.arms)
     scratch = tempfile.TemporaryDirectory(prefix='neuroarm-bench-') if args.record else None
-    bags = (os.path.join(scratch.name, 'realtime'), os.path.join(scratch.name, 'lockstep')) \
-        if scratch else (None, None)
+    if scratch:
+        bags = [os.path.join(scratch.name, 'realtime' + ns.replace('/', '-').rstrip('-'))
+                for ns in namespaces]
+        lockstep_bag = os.path.join(scratch.name, 'lockstep')
+    else:
+        bags, lockstep_bag = None, None
+    # SIGTERM ends the bench as Ctrl-C does: through the clean-up below, no process left
+    sigterm = (signal.signal(signal.SIGTERM, _terminate)
+               if threading.current_thread() is threading.main_thread() else None)
     try:
         if getattr(args, 'across_hosts', False):
             result.update(_across_hosts(args, log))
             result.pop('lockstep_duration')
             return _report(args, result)
         if not args.skip_realtime:
-            result.update(_realtime(args.seconds, args.executor, log, bags[0]))
-        log('lockstep: multi-process ...')
-        result['lockstep_rtf'] = _lockstep_processes(args.lockstep_duration, args.executor,
-                                                     log, bags[1])
-        log('lockstep: in-process ...')
-        result['lockstep_rtf_in_process'] = _lockstep_in_process(args.lockstep_duration,
-                                                                 args.executor)
+            if load_cpu is not None:
+                with CpuLoad(load_cpu) as load:
+                    log(f'load: a CPU-bound process (pid {load.pid}) on CPU {load_cpu}')
+                    realtime = _realtime(args.seconds, args.executor, log, bags,
+                                         namespaces=namespaces)
+                result['load'] = load.report()
+            else:
+                realtime = _realtime(args.seconds, args.executor, log, bags,
+                                     namespaces=namespaces)
+            result.update(_one_arm(realtime))
+        if args.no_lockstep:
+            result.pop('lockstep_duration')
+        else:
+            log('lockstep: multi-process ...')
+            result['lockstep_rtf'] = _lockstep_processes(args.lockstep_duration,
+                                                         args.executor, log, lockstep_bag)
+            log('lockstep: in-process ...')
+            result['lockstep_rtf_in_process'] = _lockstep_in_process(args.lockstep_duration,
+                                                                     args.executor)
     except _Refused as exc:
         print(f'neuroarm bench graph: refused: {exc}', file=sys.stderr)
         return 2
@@ -379,25 +636,52 @@ def run(args: argparse.Namespace) -> int:
         print(f'neuroarm bench graph: {exc}', file=sys.stderr)
         return 1
     finally:
+        if sigterm is not None:
+            signal.signal(signal.SIGTERM, sigterm)
         if scratch is not None:
             scratch.cleanup()
     return _report(args, result)
 
 
+def _arm_line(arm: dict) -> str:
+    """One arm in one line: rate, jitter, latency, missed deadlines, stale, CPU."""
+    hops = ', '.join(f'{hop.replace("_network", "")} {n}'
+                     for hop, n in arm['missed_deadlines_per_hop'].items())
+    cpu = ', '.join(f'{name} {pct:.0f}' for name, pct in arm['cpu_percent'].items())
+    return (f'arm {arm["namespace"]:6s} {arm["rate_hz"]:6.1f} Hz | jitter p99 '
+            f'{arm["jitter_p99_ms"]:.2f} ms | latency p99 {arm["latency_p99_ms"]:.2f} ms | '
+            f'missed {arm["missed_deadlines"]} ({hops}) | stale {arm["stale_events"]} | '
+            f'CPU {arm["cpu_percent_arm"]:.0f} % of a core ({cpu})')
+
+
 def _report(args, result: dict) -> int:
     """Print the table (or JSON) of ``result``; 0."""
-    result['meets_targets'] = _meets(result)
+    arms = result.get('arms', [])
+    for arm in arms:
+        arm['meets_targets'] = _meets(arm)
+    meets = {key: all(arm['meets_targets'][key] for arm in arms)
+             for key in (arms[0]['meets_targets'] if arms else ())}
+    meets.update(_meets({k: v for k, v in result.items() if k.startswith('lockstep_')}))
+    result['meets_targets'] = meets
     if args.json:
         print(json.dumps(result, sort_keys=True))
         return 0
-    rows = [(k, v) for k, v in result.items()
-            if k not in ('cpu_percent', 'meets_targets', 'missed_deadlines_per_hop')]
-    for key, value in rows:
+    per_arm = set(arms[0]) if arms else set()
+    skip = per_arm | {'arms', 'totals', 'meets_targets', 'load', 'missed_deadlines_per_hop'}
+    for key, value in result.items():
+        if key in skip:
+            continue
         print(f'{key:26s} {value:.4g}' if isinstance(value, float) else f'{key:26s} {value}')
-    for hop, count in result.get('missed_deadlines_per_hop', {}).items():
-        print(f'missed {hop:19s} {count}')
-    for name, pct in result.get('cpu_percent', {}).items():
-        print(f'cpu {name:22s} {pct:.1f} %')
+    load = result.get('load', {})
+    if load.get('on'):
+        print(f'{"load":26s} a CPU-bound process on CPU {load["cpu"]} (nice {load["niceness"]}, '
+              f'{load["cpu_percent"]:.0f} % of a core) during the realtime measurement')
+    for arm in arms:
+        print(_arm_line(arm))
+    totals = result.get('totals')
+    if totals and len(arms) > 1:
+        print(f'{"total":10s} missed {totals["missed_deadlines"]} | stale '
+              f'{totals["stale_events"]} | CPU {totals["cpu_percent"]:.0f} % of a core')
     missed = [k for k, ok in result['meets_targets'].items() if not ok]
     print('targets met' if not missed else f'targets missed: {", ".join(missed)}')
     return 0
