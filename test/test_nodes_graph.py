@@ -236,7 +236,7 @@ def _realtime_equals_pipeline(ros, arm, duration):
     assert ros.wait_for(lambda: plant.finished_sim, timeout=120.0)
     steps = int(round(duration / arm.dt))
     for name, count in (('motor_command', steps + 1), ('posture_state', steps + 1),
-                            ('motoneuron_state', steps + 1), ('joint_states', steps + 1),
+                        ('motoneuron_state', steps + 1), ('joint_states', steps + 1),
                         ('hand', steps + 1), ('muscle_states', steps + 1)):
         assert ros.wait_for(lambda: len(_by_stamp(probes[name])) >= count, 5.0), name
     got = _arrays({name: _by_stamp(p) for name, p in probes.items()}, steps, plant.dt_ns)

@@ -153,8 +153,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         'goes on after the goals, until Ctrl-C')
 
 
-def _check_params_file(path: str) -> None:
+def _check_params_file(path: str) -> dict:
     """Refuse a --params file that rcl could not parse (one line, before any node starts).
+
+    Returns the model config files it names (``body_config``, ``network_config``).
 
     Raises:
         UsageError: not YAML, or not ``node: {ros__parameters: {name: value}}`` sections.
@@ -177,6 +179,17 @@ def _check_params_file(path: str) -> None:
         if not isinstance(params, dict):
             raise UsageError(f'--params {path}: section {node!r} needs a ros__parameters '
                              'mapping of parameter names to values')
+    return {key: params[key] for params in (s['ros__parameters'] for s in doc.values())
+            for key in ('body_config', 'network_config') if params.get(key)}
+
+
+def _load_arm(configs: dict):
+    """The model the nodes will load (the shipped config, or the files --params names)."""
+    from neuroarm_ros.model import load_arm
+    try:
+        return load_arm(body=configs.get('body_config'), network=configs.get('network_config'))
+    except (OSError, ValueError) as exc:
+        raise UsageError(f'--params: {exc}') from None
 
 
 def plan_from_args(args: argparse.Namespace) -> RunPlan:
@@ -185,12 +198,14 @@ def plan_from_args(args: argparse.Namespace) -> RunPlan:
     Raises:
         UsageError: an unreachable goal or a bad goals file.
     """
-    from neuroarm_ros.model import load_arm
     from neuroarm_ros.nodes.common import StartupError
     from neuroarm_ros.nodes.goal_publisher import load_goals
-    arm = load_arm()
-    if args.params is not None:
-        _check_params_file(args.params)
+    from neuroarm_ros.nodes.pacing import realtime_refusal
+    configs = _check_params_file(args.params) if args.params is not None else {}
+    arm = _load_arm(configs)
+    refusal = realtime_refusal(args.mode, arm)
+    if refusal:
+        raise UsageError(refusal)
     goal = None
     if args.goal is not None:
         try:

@@ -48,5 +48,5 @@ class GoalEpoch:
                    arm.posture_origin(np.asarray(u, dtype=float)), float(t_set), elapsed)
 
     def since(self, t: float) -> float:
-        """s since the goal took effect: the t of kappa(t), delta(t) at time ``t``."""
+        """Seconds since the goal took effect: the t of kappa(t), delta(t) at time ``t``."""
         return t - self.t_set

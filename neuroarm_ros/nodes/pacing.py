@@ -3,8 +3,8 @@
 """When the plant steps: one pacer object for each timing mode (docs/TIMING.md).
 
 The plant has published tick k (state s_k) and steps to s_{k+1} with the motor command of
-tick :func:`~neuroarm_ros.nodes.tickjoin.command_tick` (k). Its pacer decides, from wall time and whether that command is
-here, what the plant does next (an :class:`Action`):
+tick :func:`~neuroarm_ros.nodes.tickjoin.command_tick` (k). Its pacer decides, from wall
+time and whether that command is here, what the plant does next (an :class:`Action`):
 
 * :class:`LockstepPacer`: step as soon as the command arrives; re-publish the waiting tick
   every ``resend`` ns; after ``timeout`` ns without it (once commands had come) the commands
@@ -14,7 +14,9 @@ here, what the plant does next (an :class:`Action`):
   counted once, against the hop that was late, and the plant waits and steps the moment the
   command arrives (:attr:`Action.STEP_LATE`: the plant re-phases its timer, the schedule
   slips and the run falls behind real time; :meth:`Pacer.real_time_factor` reports by how
-  much). A command that does not come within ``timeout`` ns of the tick's publication is an
+  much). A step that comes more than half a period after its deadline with the command
+  here in time is the plant's own miss (its timer or process was held up). A command that
+  does not come within ``timeout`` ns of the tick's publication is an
   outage: the commands are stale and the plant steps on with y = 0 at the timer's pace until
   one returns. So a realtime run never steps on a command of another tick, and computes what
   lockstep computes, however many deadlines it misses.
@@ -49,8 +51,8 @@ def realtime_refusal(mode: str, arm) -> str:
     if mode != 'realtime' or arm.delays.discrete:
         return ''
     return (f'realtime needs every loop delay >= 1 tick ({arm.dt * 1e3:g} ms); the network '
-            f'config has {arm.delays.describe(arm.dt)}: use --lockstep, or a network config '
-            'with delays (docs/TIMING.md)')
+            f'config has {arm.delays.describe(arm.dt)}: use lockstep (neuroarm run --mode '
+            'lockstep), or a network config with delays (docs/TIMING.md)')
 
 
 class Action(enum.Enum):

@@ -5,20 +5,30 @@
 Tick k: the plant holds state s_k at simulation time t_k = k dt and publishes, stamped t_k,
 ``joint_states`` (q, qd, effort = muscle torque T), ``hand``, ``muscle_states`` (a, F),
 ``clock`` and (at most ``marker_rate``) ``arm_markers``. It then steps to s_{k+1} with the
-motor command y stamped t_{command_tick(k)} held over the step (:meth:`Arm.plant_step`). When
-it steps is the business of its pacer (:mod:`neuroarm_ros.nodes.pacing`, docs/TIMING.md):
+motor command y of tick :func:`~neuroarm_ros.nodes.tickjoin.command_tick` (k) = k + 1 - e
+(e the efferent delay in ticks; before tick 0: tick 0) held over the step
+(:meth:`Arm.plant_step`). Commands that come early wait in a buffer for their step. When it
+steps is the business of its pacer (:mod:`neuroarm_ros.nodes.pacing`, docs/TIMING.md):
 
 * ``realtime``: a steady 200 Hz wall timer marks each tick's deadline. The plant steps at the
-  deadline if the tick's command is here; otherwise it counts a missed deadline (against the
-  posture or the motoneuron hop, told apart by the ``torque_command`` stamps it sees), waits
-  and steps as soon as the command arrives: the schedule slips, the real-time factor drops,
-  the numbers stay those of lockstep. No command for ``command_timeout`` (50 ms) after the
-  tick was published makes the commands stale: y = 0 (a silent motoneuron pool, the
-  activations decay) at the timer's pace until commands come back.
-* ``lockstep``: the plant steps to k+1 as soon as the command of tick k arrives. It
-  re-publishes tick k every ``resend_period`` while waiting (a late-joining node gets it);
-  after ``lockstep_timeout`` without the command, once commands had come, it treats commands
-  as stale and steps on with y = 0 at the real-time pace until a command arrives again.
+  deadline if the command of the step is here; otherwise it counts a missed deadline (against
+  the posture or the motoneuron hop, told apart by the arrival of the ``torque_command`` that
+  command uses), waits and steps as soon as the command arrives: the schedule slips, the
+  real-time factor drops, the numbers stay those of lockstep. A step more than half a period
+  late with its command here counts against the plant. No command for ``command_timeout``
+  (50 ms) after the tick was published makes the commands stale: y = 0 (a silent motoneuron
+  pool, the activations decay) at the timer's pace until commands come back. Realtime needs
+  every loop delay >= 1 tick (:func:`~neuroarm_ros.nodes.pacing.realtime_refusal`).
+* ``lockstep``: the plant steps as soon as the command of the step is here, and on while the
+  next one is too. It re-publishes its tick every ``resend_period`` while waiting (a
+  late-joining node gets it); after ``lockstep_timeout`` without the command, once commands
+  had come, it treats commands as stale and steps on with y = 0 at the real-time pace until a
+  command arrives again.
+
+Latency (diagnostics, per network): the wall time from publishing joint_states of tick j to
+the arrival of the output of the tick that uses it first, j + a (a the afferent delay):
+``torque_command`` (``latency_posture``: plant -> posture network -> plant) and
+``motor_command`` (``latency``: plant -> motoneuron network -> plant).
 
 The plant also watches the joint angles: a tick with a joint more than
 :data:`JOINT_RANGE_MARGIN` beyond its soft range (Table 1, k3..k6) counts as a joint-range
@@ -137,7 +147,8 @@ class Plant(ArmNode):
         self._last_reject = ''
         # timing statistics
         self.jitter = RingStats(16384)       # |timer period - nominal|, s
-        self.latency = RingStats(16384)      # joint_states k published -> command k arrived, s
+        self.latency = RingStats(16384)      # joint_states j published -> y_{j+a} arrived, s
+        self.latency_posture = RingStats(16384)   # joint_states j published -> N_{j+a}, s
         self._pub_wall = np.zeros(_HISTORY, dtype=np.int64)
         self._pub_tick = np.full(_HISTORY, -1, dtype=np.int64)
         self._diag_ticks = 0
@@ -406,8 +417,12 @@ class Plant(ArmNode):
     def _on_torque(self, msg: JointState) -> None:
         # (arrival, not the source timestamp: rclpy's EventsExecutor passes no message info)
         tick = stamp_ns(msg.header.stamp) // self.dt_ns
-        if self.needed - self._internal <= tick <= self.k + self._lead:
-            self._torque_walls.setdefault(tick, wall_ns())
+        if self.needed - self._internal <= tick <= self.k + self._lead \
+                and tick not in self._torque_walls:
+            now = self._torque_walls[tick] = wall_ns()
+            slot = (tick - self._afferent) % _HISTORY
+            if self._pub_tick[slot] == tick - self._afferent:
+                self.latency_posture.add((now - self._pub_wall[slot]) * 1e-9)
 
     def _reject(self, reason: str) -> None:
         self.rejected_commands += 1
@@ -459,6 +474,7 @@ class Plant(ArmNode):
         # timing statistics and late-command counts describe the run since the last reset
         self.jitter.clear()
         self.latency.clear()
+        self.latency_posture.clear()
         self.late_commands = 0
         self._publish_tick()
         if self._started:
@@ -505,8 +521,10 @@ class Plant(ArmNode):
             values.update(jitter_p50_ms=p50 * 1e3, jitter_p99_ms=p99 * 1e3,
                           jitter_max_ms=float(self.jitter.values().max(initial=0.0)) * 1e3)
         lat50, lat99 = self.latency.percentiles(50, 99)
+        post50, post99 = self.latency_posture.percentiles(50, 99)
         hand = self.outputs.hand
         values.update(latency_p50_ms=lat50 * 1e3, latency_p99_ms=lat99 * 1e3,
+                      latency_posture_p50_ms=post50 * 1e3, latency_posture_p99_ms=post99 * 1e3,
                       missed_deadlines=pacer.missed_deadlines,
                       **{f'missed_{hop}': n for hop, n in pacer.missed.items()},
                       late_commands=self.late_commands,

@@ -2,46 +2,52 @@
 # SPDX-License-Identifier: Apache-2.0
 """The posture network node: neural joint angles u (Eq. 10*) and torque command N (Eq. 11).
 
-Tick k (the plant's ``joint_states`` and ``hand`` stamped t_k, matched by stamp):
+Tick m, with the loop delays a (afferent), i (internal), e (efferent) in ticks
+(:mod:`neuroarm_ros.nodes.tickjoin`; every message stamped with the tick of its content):
 
-* T_fb = feedback_torque(T_k, y_k), y_k = the motor command the plant stepped with into
-  tick k, the ``motor_command`` stamped t_{command_tick(k - 1)} (:mod:`.pacing`). The network
-  waits for it, in both modes: it is released by the command, by a later ``joint_states``
-  tick (the plant stepped on without the loop: its commands were stale) or after
-  ``input_timeout`` of wall time; the last two use the freshest command and count
-  ``waited_out``. So realtime computes what lockstep computes (docs/TIMING.md);
-* publish ``posture_state`` = u_k stamped t_k (the state at that time);
-* u_{k+1} = posture_step(u_k, q_k, hand_k, T_fb, goal, t_k - t_goal_set, w, dt, origin,
-  t_goal_set - t_sequence, qd_k);
-* publish ``torque_command`` effort = N_k = torque_command(u_{k+1}, q_k, w, qd_k), stamped t_k
-  (qd_k, the joint_states velocity, is read only when the network's ``damping`` is set).
+* the plant's ``joint_states`` and ``hand`` of tick m - a (q, qd, T, x), and the
+  ``motor_command`` y_{m-a-e} the plant stepped with into that tick;
+  T_fb = feedback_torque(T, y). The network waits for y in both modes; it is released by
+  its arrival, by a joint_states tick so far on that the plant must have stepped without the
+  loop (its commands were stale: tick m + i + e or later), or after ``input_timeout`` of wall
+  time; the last two use the freshest command and count ``waited_out``. So realtime computes
+  what lockstep computes (docs/TIMING.md);
+* u_m = posture_step(u_{m-1}, q, x, T_fb, goal, t_{m-1} - t_set, w, dt, origin, elapsed, qd);
+* publish ``posture_state`` = u_m and ``torque_command`` effort = N_m =
+  torque_command(u_m, q, w, qd), both stamped t_m (qd, the joint_states velocity, is read
+  only when the network's ``damping`` is set).
 
-The network starts at u_0 = q_0. A goal (``goal``, PointStamped in frame ``shoulder``) takes
-effect at the first tick whose time is at or after its stamp (the goal publisher stamps a
-goal with the tick after the hand state it judged). A goal that arrives when that tick has
-already been computed (an unstamped goal, or a late one: counted ``late_goals``), or whose
-stamp lies more than 1 s of simulation ahead of the newest tick (a wall-clock stamp), takes
-effect at the next tick computed. The tick is recorded (``goal_tick`` in diagnostics,
-:attr:`PostureNetwork.goal_ticks`). t_goal_set is that tick's time and
-w = arm.weight(goal, hand at that tick) and origin = (g - alpha)(u at that tick), the delta
-term's origin (docs/MODEL.md "The delta term"). t_sequence, where the delta clock starts, is
-the time the first goal took effect: later goals continue its movement sequence (docs/MODEL.md
-"The delta clock"). Goals that are not finite, not reachable, in another frame, or that come
-faster than ``max_goal_rate`` (wall time) are refused with a warning and counted; the last
-valid goal stays. The network waits for its first goal before it computes its first tick
-(in both modes, so that a realtime run starts as a lockstep run does; the plant, without
-commands, goes stale and holds the rest posture with y = 0 meanwhile).
+The network starts at its origin tick o, the first joint_states tick it computes with a goal
+(0 at the start of a run): u_o = q_o, and N_o is published at once; inputs of ticks before o
+are those of tick o. It waits for its first goal before it computes anything, in both modes,
+so that a realtime run starts as a lockstep run does (the plant, without commands, goes
+stale and holds the rest posture with y = 0 meanwhile).
+
+A goal (``goal``, PointStamped in frame ``shoulder``) takes effect at the tick g of its stamp
+(the first tick at or after it): the step from g, computing u_{g+1}, is the first with it.
+It begins a :class:`~neuroarm_ros.model.goal_epoch.GoalEpoch`: t_set = t_g, w =
+arm.weight(goal, x seen by that step), origin = (g - alpha)(u_g), the delta term's origin
+(docs/MODEL.md "The delta term"), and the delta clock continuing the movement sequence of the
+first goal (docs/MODEL.md "The delta clock"). A goal that arrives when that step has been
+computed (an unstamped goal, or a late one: counted ``late_goals``), or whose stamp lies more
+than 1 s of simulation ahead of the newest tick (a wall-clock stamp), takes effect at the next
+step computed. The tick is recorded (``goal_tick`` in diagnostics,
+:attr:`PostureNetwork.goal_ticks`). Goals that are not finite, not reachable, in another
+frame, or that come faster than ``max_goal_rate`` (wall time) are refused with a warning and
+counted; the last valid goal stays.
 
 A gap of more than ``outage_timeout`` between the stamps of motor commands (simulation time:
 a pause of the plant is no outage) is an outage of the motoneuron network (the plant has
-stepped with y = 0): when commands return, the goal is applied anew at the next tick, as a
+stepped with y = 0): when commands return, the goal is applied anew at the next step, as a
 later goal of the same sequence (kappa(t) restarts, w and the origin are taken anew). Without
 this, an outage of more than about 0.4 s left the arm 10-22 cm off the goal, muscles
 saturated (docs/MODEL.md "Outages").
 
-A tick stamped earlier than the last one seen is a reset of the plant: u, the goal's time, its
-origin, the delta clock and the buffers start again (the goal is re-applied, its origin taken
-anew). A tick received twice (lockstep resend) is answered again with the same messages.
+A tick stamped earlier than the last one seen is a reset of the plant: u, the goal epoch and
+the buffers start again (the goal is re-applied, its origin taken anew). A joint_states tick
+received twice (lockstep resend) is answered with the last messages again; one later than the
+next tick needs, while that one has not come, means the ticks between were lost: the network
+goes on from the tick that uses it, u held, and counts them ``skipped``.
 """
 
 from __future__ import annotations
@@ -142,12 +148,12 @@ class PostureNetwork(ArmNode):
     # --- the goal epoch, as the diagnostics and tests read it --------------------------------
     @property
     def w(self) -> float:
-        """w of W = w I in force (w_up before the first goal)."""
+        """The w of W = w I in force (w_up before the first goal)."""
         return self.arm.network.w_up if self.epoch is None else self.epoch.w
 
     @property
     def origin(self) -> np.ndarray | None:
-        """The delta origin (g - alpha)(u) of the goal in force (None: no goal yet)."""
+        """The goal's delta origin, (g - alpha) of u when it took effect (None: no goal yet)."""
         return None if self.epoch is None else self.epoch.origin
 
     @property
