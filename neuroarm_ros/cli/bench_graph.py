@@ -5,8 +5,10 @@
 Realtime: the four nodes as processes on the default goal sequence (looping). After a
 warm-up the plant is reset (its timing statistics restart with it), then for ``--seconds`` of
 wall time the plant's own measurements are taken from its diagnostics: achieved tick rate,
-timer period jitter p50/p99/max, loop latency p50/p99 (wall time from publishing
-joint_states k to the arrival of the motor command stamped t_k), missed deadlines per hop
+timer period jitter p50/p99/max, the latency p50/p99 of each network (wall time from
+publishing joint_states j to the arrival of the network's output of tick j + a, the first
+that uses it: ``latency`` the motoneuron network's, ``latency_posture`` the posture
+network's), missed deadlines per hop
 (docs/TIMING.md "Realtime"), the run's real-time factor, stale events; and the CPU time of
 every process (/proc), in % of one core, and their sum for the arm. Lockstep: the
 real-time factor of a ``--lockstep-duration`` reach as processes and with all nodes in this
@@ -18,9 +20,9 @@ under ``--record`` and each measured from its own plant; the figures per arm and
 totals. ``--load``: a CPU-bound process (:class:`CpuLoad`) pinned to one core
 (``--load-cpu``) for the realtime measurement.
 
-Targets: 200 Hz +- 0.5 %, jitter p99 <= 1 ms, latency p99 <= 5 ms, no missed deadline,
-<= 50 % of one core an arm (its processes together), lockstep real-time factor >= 2
-multi-process; each arm is held to them.
+Targets: 200 Hz +- 0.5 %, jitter p99 <= 1 ms, latency p99 of each network <= 2.5 ms, no
+missed deadline, <= 50 % of one core an arm (its processes together), lockstep real-time
+factor >= 3 multi-process; each arm is held to them.
 
 ``--across-hosts`` (root): the realtime measurement with the plant in one network namespace
 and the networks and goal publisher in another ("two hosts", :mod:`neuroarm_ros.netns`),
@@ -49,8 +51,9 @@ __all__ = ['add_arguments', 'arm_namespaces', 'CpuLoad', 'HELP', 'run', 'TARGETS
 
 HELP = 'timing of the node graph: rate, jitter, loop latency, lockstep real-time factor'
 
-TARGETS = {'rate_hz': (199.0, 201.0), 'jitter_p99_ms': 1.0, 'latency_p99_ms': 5.0,
-           'missed_deadlines': 0, 'cpu_percent_arm': 50.0, 'lockstep_rtf': 2.0}
+TARGETS = {'rate_hz': (199.0, 201.0), 'jitter_p99_ms': 1.0, 'latency_p99_ms': 2.5,
+           'latency_posture_p99_ms': 2.5,
+           'missed_deadlines': 0, 'cpu_percent_arm': 50.0, 'lockstep_rtf': 3.0}
 
 _CLK_TCK = os.sysconf('SC_CLK_TCK')
 
@@ -364,6 +367,8 @@ def _arm_figures(arm: _Arm, cpu0: dict, cpu1: dict, wall: float) -> dict:
         'jitter_max_ms': float(p['jitter_max_ms']),
         'latency_p50_ms': float(p['latency_p50_ms']),
         'latency_p99_ms': float(p['latency_p99_ms']),
+        'latency_posture_p50_ms': float(p.get('latency_posture_p50_ms', 'nan')),
+        'latency_posture_p99_ms': float(p.get('latency_posture_p99_ms', 'nan')),
         'late_commands': int(p['late_commands']),
         'missed_deadlines': summary.missed_deadlines,
         'missed_deadlines_per_hop': summary.missed,
@@ -393,6 +398,7 @@ def _totals(arms: list[dict]) -> dict:
         'rate_hz_max': max(a['rate_hz'] for a in arms),
         'jitter_p99_ms_max': max(a['jitter_p99_ms'] for a in arms),
         'latency_p99_ms_max': max(a['latency_p99_ms'] for a in arms),
+        'latency_posture_p99_ms_max': max(a['latency_posture_p99_ms'] for a in arms),
     }
 
 
@@ -518,6 +524,8 @@ def _meets(result: dict) -> dict:
             rate_hz=lo <= result['rate_hz'] <= hi,
             jitter_p99_ms=result['jitter_p99_ms'] <= TARGETS['jitter_p99_ms'],
             latency_p99_ms=result['latency_p99_ms'] <= TARGETS['latency_p99_ms'],
+            latency_posture_p99_ms=(result['latency_posture_p99_ms']
+                                    <= TARGETS['latency_posture_p99_ms']),
             missed_deadlines=result['missed_deadlines'] <= TARGETS['missed_deadlines'],
             cpu_percent_arm=result['cpu_percent_arm'] <= TARGETS['cpu_percent_arm'])
     if 'lockstep_rtf' in result:
