@@ -105,6 +105,35 @@ def test_lockstep_processes_equal_the_pipeline(ros, arm_model, tmp_path):
     print(f'lockstep {duration} s in {wall:.1f} s wall (incl. start-up)')
 
 
+def test_realtime_and_lockstep_bags_of_one_goal_are_equal_tick_for_tick(
+        ros_domain_id, arm_model, tmp_path):
+    """``neuroarm run`` realtime and lockstep, both recorded: the bags agree to 1e-9.
+
+    Each is also the pipeline at the model's loop delays. The realtime run may miss
+    deadlines (it then waits, docs/TIMING.md); it must not go stale.
+    """
+    from neuroarm_ros.bag.analysis import load_run
+    duration = 1.0
+    steps = int(round(duration / arm_model.dt))
+    runs = {}
+    for mode in ('realtime', 'lockstep'):
+        bag = tmp_path / mode
+        proc = _run('--mode', mode, '--goal', *map(str, GOAL), '--duration', str(duration),
+                    '--bag', str(bag))
+        out, err = proc.communicate(timeout=120)
+        assert proc.returncode in (0, 3), err      # 3: the verdict failed for missed deadlines
+        assert 'stale events 0' in out, out
+        runs[mode] = load_run(bag)
+    ref = simulate_pipeline(arm_model, np.array(GOAL), duration)
+    for mode, run in runs.items():
+        ticks = np.round(run.joint_t / arm_model.dt).astype(int)
+        assert list(ticks) == list(range(steps + 1)), f'{mode}: ticks missing from the bag'
+        np.testing.assert_allclose(run.q, ref.q, rtol=0, atol=1e-9, err_msg=mode)
+        np.testing.assert_allclose(run.a, ref.a, rtol=0, atol=1e-9, err_msg=mode)
+    np.testing.assert_allclose(runs['realtime'].q, runs['lockstep'].q, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(runs['realtime'].hand, runs['lockstep'].hand, rtol=0, atol=1e-9)
+
+
 def test_in_process_run_takes_the_network_config_of_its_params(ros, tmp_path, damped_network):
     """--in-process with a network_config of damping 1: that file's pipeline, not the default."""
     damped = damped_network

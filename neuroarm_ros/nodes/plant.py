@@ -239,7 +239,10 @@ class Plant(ArmNode):
         The writer sees a subscription before the subscriber has matched the writer; stepping
         at once would lose the first ticks for it. So the gate opens ``_START_GRACE`` after
         the count was reached and once every reliable subscriber has acknowledged tick 0 (at
-        most ``_ACK_WAIT_MAX`` later), and tick 0 is published once more then.
+        most ``_ACK_WAIT_MAX`` later), and tick 0 is published once more then. With a posture
+        network on ``torque_command``, the gate also waits (as long) for its first torque
+        command: the network computes nothing before its first goal, so a realtime run
+        starts with the loop closed, at the tick a lockstep run starts at.
         """
         now = wall_ns()
         if self._pub_js.get_subscription_count() < self.p['start_subscribers']:
@@ -257,6 +260,9 @@ class Plant(ArmNode):
             self.get_logger().warning(
                 f'joint_states not acknowledged by every subscriber after '
                 f'{_ACK_WAIT_MAX * 1e-9:.0f} s: starting anyway')
+        if (not self._torque_walls and self.count_publishers('torque_command')
+                and waited < _ACK_WAIT_MAX):
+            return False          # the posture network has no goal yet: the loop is open
         self._started = True
         self._publish_tick()          # tick 0 once more, for the subscribers just matched
         return True
