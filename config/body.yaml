@@ -34,7 +34,7 @@ joints:  # Eq. 2-3, Ogihara & Yamazaki Table 1
     k4: {value: 1.0, unit: N m, source: paper Table 1}
     k5: {value: 3.35, unit: 1/rad, source: paper Table 1}
     k6: {value: 2.02, unit: rad, source: paper Table 1}
-    c: {value: 2.58, unit: N m s/rad, source: "paper Table 1 1.6; changed: MODEL.md Joint viscosity (the final approach underdamped, zeta 0.44-0.53; fit round 4)"}
+    c: {value: 4.76, unit: N m s/rad, source: "paper Table 1 1.6; fit round 5 with config/network.yaml, MODEL.md"}
   elbow:
     k1: {value: 1.0, unit: N m, source: paper Table 1}
     k2: {value: 3.96, unit: 1/rad, source: paper Table 1}
@@ -42,7 +42,7 @@ joints:  # Eq. 2-3, Ogihara & Yamazaki Table 1
     k4: {value: 1.0, unit: N m, source: paper Table 1}
     k5: {value: 3.14, unit: 1/rad, source: paper Table 1}
     k6: {value: 1.73, unit: rad, source: paper Table 1}
-    c: {value: 2.58, unit: N m s/rad, source: "paper Table 1 0.8; changed: MODEL.md Joint viscosity (fit round 4)"}
+    c: {value: 4.04, unit: N m s/rad, source: "paper Table 1 0.8; fit round 5 with config/network.yaml, MODEL.md"}
   wrist:
     k1: {value: 1.0, unit: N m, source: paper Table 1}
     k2: {value: 2.04, unit: 1/rad, source: paper Table 1}

@@ -1,27 +1,29 @@
-# Coefficients of the nervous model (Eq. 9-14) and of the integration (Sec. 3).
-# Every number: {value, unit, source}. Read in the units said here: docs/MODEL.md "Units".
-# Time functions (Sec. 3): delta(t) = delta * (t + 1)^delta_exponent, t = time since the
-# first goal of the movement sequence; kappa(t) = kappa * (t + 1)^kappa_exponent, t = time
-# since the current goal was set; in s (docs/MODEL.md "The delta clock").
+# Coefficients of the nervous model (Eq. 9-14), of the integration (Sec. 3) and the loop
+# delays: fit round 5 (docs/MODEL.md "Fit round 5"), fitted with the delays below and
+# reproduced by docs/science/round5_search.py. Every number: {value, unit, source}. Read in
+# the units said here: docs/MODEL.md "Units". Time functions (Sec. 3): delta(t) = delta *
+# (t + 1)^delta_exponent, kappa(t) = kappa * (t + 1)^kappa_exponent, t in s since the
+# current goal was set (delta_clock goal; docs/MODEL.md "The delta clock"). Round 4, fitted
+# without loop delays, stays reproducible: config/network_round4.yaml + body_round4.yaml.
 
 posture:  # Eq. 9-11, 10*
-  mu: {value: 0.0064, unit: rad s^-1 per (N m), source: "paper 0.01; changed: MODEL.md Coefficients (fit round 4)"}
-  delta: {value: 3093.0, unit: dimensionless (weights N m of Eq. 10), source: "paper 500; changed: MODEL.md Coefficients (smooth start of u)"}
-  delta_exponent: {value: -5.07, unit: dimensionless, source: "paper -2 (500/(t+1)^2); changed: MODEL.md Coefficients (with -2 the delta term holds the hand off the goal at 3 s)"}
-  kappa: {value: 800.0, unit: N m per position_unit^2, source: "paper Sec. 3 (the scale at t = 0; its exponent is changed, next)"}
-  kappa_exponent: {value: 5.918, unit: dimensionless, source: "paper -2 read as growth (Sec. 3: kappa must overtake delta); MODEL.md Coefficients"}
-  kappa_max: {value: 35110.0, unit: N m per position_unit^2, source: "chosen: reached at t = 0.89 s; mu kappa_max |J|^2 dt <= 0.93 (|J|^2 <= 0.83 m^2), below the RK4 limit 2.79 at 5 ms; MODEL.md Coefficients"}
+  mu: {value: 0.00274, unit: rad s^-1 per (N m), source: "paper 0.01; fit round 5, MODEL.md"}
+  delta: {value: 1780.0, unit: dimensionless (weights N m of Eq. 10), source: "paper 500; fit round 5, MODEL.md"}
+  delta_exponent: {value: -6.96, unit: dimensionless, source: "paper -2 (500/(t+1)^2); fit round 5, MODEL.md"}
+  delta_clock: {value: goal, unit: "goal | sequence", source: "paper Sec. 3: delta(t), kappa(t) from the goal at t = 0; fit round 5, MODEL.md 'The delta clock'"}
+  kappa: {value: 800.0, unit: N m per position_unit^2, source: "paper Sec. 3, as printed (the scale at t = 0; fitted 2130 buys no row: fit round 5, MODEL.md)"}
+  kappa_exponent: {value: 5.61, unit: dimensionless, source: "paper -2 read as growth (Sec. 3: kappa must overtake delta); fit round 5, MODEL.md"}
+  kappa_max: {value: 35110.0, unit: N m per position_unit^2, source: "chosen in fit round 4, kept in fit round 5 (MODEL.md): reached at t = 0.96 s; mu kappa_max |J|^2 dt <= 0.40 (|J|^2 <= 0.83 m^2), below the RK4 limit 2.79 at 5 ms"}
   position_unit: {value: 1.0, unit: m, source: "chosen: the unit of x and J in the kappa term; MODEL.md Units"}
-  w_up: {value: 10.0, unit: N m/rad, source: paper Sec. 3}
-  w_down: {value: 7.93, unit: N m/rad, source: "paper 4 (downward motion); changed: MODEL.md Coefficients (fit round 4); downward = goal below the hand when set"}
-  lambda: {value: 100.0, unit: dimensionless, source: paper Sec. 3}
-  delta_clock: {value: sequence, unit: "goal | sequence", source: "paper Sec. 3 gives delta(t), kappa(t) for one reach from t = 0; MODEL.md 'The delta clock'"}
+  w_up: {value: 14.7, unit: N m/rad, source: "paper 10 (Sec. 3); fit round 5, MODEL.md"}
+  w_down: {value: 14.9, unit: N m/rad, source: "paper 4 (downward motion); fit round 5, MODEL.md; downward = goal below the hand when set"}
+  lambda: {value: 20.2, unit: dimensionless, source: "paper 100 (Sec. 3); fit round 5, MODEL.md"}
   damping: {value: 0.0, unit: N m s/rad, source: "paper: Eq. 11 has no velocity term (0); b of N = W (u - q) - alpha(q) + g(q) - b qd, an option for experiments: MODEL.md 'A velocity term in N'"}
 
 motoneuron:  # Eq. 12-14
-  mu_prime: {value: 0.02, unit: s^-1 per unit of I_v gradient, source: paper Sec. 3}
-  xi: {value: 25.0, unit: dimensionless, source: "paper Sec. 3 (printed as gamma)"}
-  kappa_prime: {value: 27.2, unit: per (N m)^2, source: "paper 5; changed: MODEL.md Coefficients (tighter torque tracking by the motoneurons)"}
+  mu_prime: {value: 0.000313, unit: s^-1 per unit of I_v gradient, source: "paper 0.02 (Sec. 3); fit round 5, MODEL.md: the inner loop's gain under the delays"}
+  xi: {value: 25.0, unit: dimensionless, source: "paper Sec. 3, as printed (printed as gamma; fitted 37.1 buys no row: fit round 5, MODEL.md)"}
+  kappa_prime: {value: 25.2, unit: per (N m)^2, source: "paper 5 (Sec. 3); fit round 5, MODEL.md"}
 
 feedback:
   torque: {value: measured, unit: "measured | commanded", source: "chosen: MODEL.md Feedback"}
@@ -29,10 +31,10 @@ feedback:
 integration:
   dt: {value: 0.005, unit: s, source: "paper Sec. 3 (RK4, 5 ms)"}
 
-# Loop delays (docs/MODEL.md "Loop delays"), s, each a whole multiple of integration.dt.
-# 0: the path is continuous (the paper's joint integration); d >= 1 tick: the consumer sees
-# the signal of t - d dt, held over each RK4 step (neuroarm_ros/model/delays.py).
+# Loop delays (docs/MODEL.md "Loop delays"), s, each a whole multiple of integration.dt; 30 ms
+# in all, the delays fit round 5 was fitted with. 0 would be the paper's joint integration;
+# d >= 1 tick: the consumer sees the signal of t - d dt, held over each RK4 step.
 delays:
-  afferent: {value: 0.0, unit: s, source: "paper Sec. 3: Eq. 1, 6, 10*, 13 integrated jointly (no delay)"}
-  internal: {value: 0.0, unit: s, source: "paper Sec. 3: Eq. 1, 6, 10*, 13 integrated jointly (no delay)"}
-  efferent: {value: 0.0, unit: s, source: "paper Sec. 3: Eq. 1, 6, 10*, 13 integrated jointly (no delay)"}
+  afferent: {value: 0.015, unit: s, source: "paper 0 (Sec. 3: Eq. 1, 6, 10*, 13 integrated jointly); chosen: proprioceptive conduction to the networks: about half of the 20-25 ms short-latency stretch reflex loop (Exp Brain Res doi 10.1007/s00221-008-1647-7, REFERENCE.md); fit round 5 was fitted with it, MODEL.md"}
+  internal: {value: 0.005, unit: s, source: "paper 0 (Sec. 3); chosen: posture (cortical) -> motoneuron (spinal) network: fast corticospinal conduction, about 0.3 m at 60 m/s; one tick, the least the graph can carry; fit round 5 was fitted with it, MODEL.md"}
+  efferent: {value: 0.010, unit: s, source: "paper 0 (Sec. 3); chosen: motoneuron conduction plus electromechanical delay beyond the activation lag tau: 10-25 ms (REFERENCE.md), the short end; fit round 5 was fitted with it, MODEL.md"}

@@ -3,7 +3,8 @@
 """Measure the delta term's origin and clock (docs/MODEL.md "The delta term", "The delta clock").
 
 Each reading: the origin literal (0) or relative ((g - alpha)(u0)); the delta clock restarted
-with the goal (elapsed 0) or continued from the movement sequence (the shipped reading).
+with the goal (elapsed 0) or continued from the movement sequence (round 4's reading). The
+arm is fit round 4's (config/*_round4.yaml), whose evidence this is.
 
 Usage: .venv/bin/python docs/delta_origin.py (the chained reaches are judged by the criteria
 of neuroarm_ros.model.criteria).
@@ -14,12 +15,14 @@ from __future__ import annotations
 import numpy as np
 
 from neuroarm_ros.model import load_arm
+from neuroarm_ros.model.config import config_dir
 from neuroarm_ros.model.criteria import check_reach, random_goals, tally_misses
 from neuroarm_ros.model.pipeline import simulate_pipeline
 from neuroarm_ros.model.reference import (
     _integrate, final_state, held_state, HOLD, Q, simulate, simulate_batch, U)
 
-ARM = load_arm()
+ROUND4 = (config_dir() / 'body_round4.yaml', config_dir() / 'network_round4.yaml')
+ARM = load_arm(*ROUND4)
 
 
 def hand_drift(q, literal: bool, elapsed: float) -> float:
@@ -59,7 +62,7 @@ def chained(literal: bool, elapsed: float) -> tuple[float, dict[str, int]]:
 def downward_set(elapsed: float, kappa_too: bool = False) -> dict[str, int]:
     """Misses of 30 downward reaches: the ends of 3 s reaches from rest to 5 goals in front,
     each to 6 low goals. ``kappa_too``: kappa continued as well (kappa(t) shifted)."""
-    arm = load_arm() if kappa_too else ARM
+    arm = load_arm(*ROUND4) if kappa_too else ARM
     if kappa_too:
         kappa = arm.posture.kappa
         arm.posture.kappa = lambda t: kappa(t + elapsed)

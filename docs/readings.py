@@ -7,7 +7,8 @@ the two Fig. 3 scenarios and 20 random upper-workspace goals of each seed (SEEDS
 comma-separated list, default 1,2,3,4: 82 reaches) for 4 s with the coupled reference solver
 and counts the reaches that miss a criterion of :mod:`neuroarm_ros.model.criteria`. A row
 changes network coefficients and ``c``, the joints' viscosity of Eq. 3 (shoulder, elbow,
-wrist).
+wrist). The base ('shipped' in the row names) is fit round 4 (config/*_round4.yaml), whose
+evidence this is.
 """
 
 from __future__ import annotations
@@ -24,10 +25,11 @@ from round4_search import ROUND3, TABLE1_C, with_viscosity  # noqa: E402, I100
 
 from neuroarm_ros.model import load_arm  # noqa: E402
 from neuroarm_ros.model.arm import Arm  # noqa: E402
+from neuroarm_ros.model.config import config_dir  # noqa: E402
 from neuroarm_ros.model.criteria import check_reach, DURATION, random_goals  # noqa: E402
 from neuroarm_ros.model.reference import simulate_batch  # noqa: E402
 
-ARM = load_arm()
+ARM = load_arm(config_dir() / 'body_round4.yaml', config_dir() / 'network_round4.yaml')
 #: c of the shipped body (shoulder, elbow, wrist), N m s/rad.
 C = tuple(j.c for j in ARM.body.joints)
 PAPER = dict(delta=500.0, delta_exponent=-2.0, kappa=800.0, kappa_exponent=-2.0, w_up=10.0,

@@ -24,17 +24,18 @@ def test_bench_reference_json(capsys, solver):
     assert got['single_rtf'] == pytest.approx(0.1 / got['single_wall_s'])
     assert got['batch_rtf'] == pytest.approx(9 * 0.1 / got['batch_wall_s'])
     assert got['batch_threads'] == 1
-    assert got['delays_s'] == [0.0, 0.0, 0.0]                       # the shipped config
+    assert got['delays_s'] == [0.015, 0.005, 0.01]                  # the shipped config
     assert got['single_over_batch_reach'] == pytest.approx(
         got['single_1thread_cpu_s'] / got['batch_1thread_reach_cpu_s'])
 
 
 def test_bench_reference_with_delays(capsys):
     assert main(['bench', 'reference', '--json', '--duration', '0.05', '--batch', '3',
-                 '--repeat', '1', '--afferent-delay', '0.015', '--efferent-delay',
-                 '0.01']) == 0
+                 '--repeat', '1', '--afferent-delay', '0.02', '--efferent-delay',
+                 '0']) == 0
     got = json.loads(capsys.readouterr().out)
-    assert got['delays_s'] == pytest.approx([0.015, 0.0, 0.01])
+    # The internal delay not given: the shipped config's 5 ms.
+    assert got['delays_s'] == pytest.approx([0.02, 0.005, 0.0])
     assert got['batch_finite'] == 3
     assert main(['bench', 'reference', '--batch', '1', '--internal-delay', '0.0123']) == 2
     err = capsys.readouterr().err.strip().splitlines()

@@ -58,17 +58,19 @@ def test_bad_option_exits_2_with_one_line(argv, message):
 
 def test_reference_with_delays_and_ablation(capsys):
     assert main(['reference', '--goal', '0.45', '0.2', '--duration', '0.3', '--json',
-                 '--efferent-delay', '0.010', '--ablate', 'gravity']) == 0
+                 '--efferent-delay', '0.020', '--ablate', 'gravity']) == 0
     got = json.loads(capsys.readouterr().out)
-    assert got['delays'] == {'afferent': 0.0, 'internal': 0.0, 'efferent': 0.010}
+    # The paths not given keep the shipped delays (config/network.yaml: 15 and 5 ms).
+    assert got['delays'] == {'afferent': 0.015, 'internal': 0.005, 'efferent': 0.020}
     assert got['ablate'] == ['gravity']
     assert "intact arm's rest posture" in got['start_note']
     arm = ARM.ablated('gravity')
     traj = simulate(arm, (0.45, 0.2), 0.3, start=ARM.rest_posture(),
-                    delays=LoopDelays(efferent=2))
+                    delays=LoopDelays(3, 1, 4))
     np.testing.assert_allclose(got['start'], traj.hand[0], atol=1e-12)
-    # The hold ends with the arm free: the hand within millimetres of the rest posture's.
-    assert np.linalg.norm(traj.hand[0] - ARM.skeleton.hand(ARM.rest_posture())) < 0.005
+    # The hold ends with the arm free: the hand within millimetres of the rest posture's
+    # (measured 7.2 mm, gravity ablated).
+    assert np.linalg.norm(traj.hand[0] - ARM.skeleton.hand(ARM.rest_posture())) < 0.01
     assert got['final_error'] == pytest.approx(
         float(np.linalg.norm(traj.hand[-1] - (0.45, 0.2))), abs=1e-9)
     # Text output says which delays and ablation ran, and where the reach started.

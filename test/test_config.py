@@ -28,16 +28,27 @@ def test_shipped_config_loads_with_si_values():
     assert upper.inertia == pytest.approx(upper.mass * (0.322 * upper.length) ** 2)
     assert [j.k for j in body.joints][1] == (1.0, 3.96, 0.70, 1.0, 3.14, 1.73)
     assert len(body.muscles) == 8
+    assert [j.c for j in body.joints] == [4.76, 4.04, 0.5]      # fit round 5; wrist Table 1's
     net = load_network()
-    # Printed in the paper and kept: w_up, lambda, mu', xi, dt (MODEL.md Coefficients).
-    assert (net.w_up, net.lam, net.mu_prime, net.xi) == (10.0, 100.0, 0.02, 25.0)
+    # Fit round 5 (MODEL.md): w_up, lambda, mu' fitted; kappa, xi, dt as printed in the paper.
+    assert (net.w_up, net.lam, net.mu_prime, net.xi) == (14.7, 20.2, 0.000313, 25.0)
+    assert net.kappa == 800.0 and net.delta_clock == 'goal'
+    assert (net.afferent_delay, net.internal_delay, net.efferent_delay) == (0.015, 0.005, 0.010)
     assert net.feedback == 'measured' and net.position_unit == 1.0
     assert net.dt == 0.005
+    # Round 4 stays reproducible: w_up, lambda, mu' as printed, no loop delays.
+    body4 = load_body(CONFIG / 'body_round4.yaml')
+    assert [j.c for j in body4.joints] == [2.58, 2.58, 0.5]
+    net4 = load_network(CONFIG / 'network_round4.yaml')
+    assert (net4.w_up, net4.lam, net4.mu_prime, net4.xi) == (10.0, 100.0, 0.02, 25.0)
+    assert net4.delta_clock == 'sequence'
+    assert (net4.afferent_delay, net4.internal_delay, net4.efferent_delay) == (0.0, 0.0, 0.0)
     assert set(load_scenarios()) >= {'forward', 'upward', 'downward'}
 
 
 def test_every_number_has_unit_and_source():
-    for name in ('body.yaml', 'network.yaml', 'scenarios.yaml', 'fidelity.yaml'):
+    for name in ('body.yaml', 'network.yaml', 'body_round4.yaml', 'network_round4.yaml',
+                 'scenarios.yaml', 'fidelity.yaml'):
         data = yaml.safe_load((CONFIG / name).read_text())
         found = []
 

@@ -34,54 +34,55 @@ SMALL = dataclasses.replace(CFG, duration=0.3, hold=0.2, vertical_amplitudes=(0.
                             forward_amplitudes=(0.3,), rest_reaches=1, chains=1,
                             chain_links=1)
 
-#: What the shipped config measures at its default delays (0): (measured, failing, count).
+#: What the shipped config (fit round 5) measures at its default delays (afferent 15,
+#: internal 5, efferent 10 ms): (measured, failing, count); `neuroarm fidelity --set all --json`.
 PINS = {
-    ('fitted', 'reach.rest.final_error'): (0.0028, 0, 6),
-    ('fitted', 'reach.rest.speed_peaks'): ([1.0, 2.0], 1, 6),
-    ('fitted', 'reach.rest.movement_time'): ([1.28, 1.765], 6, 6),
-    ('fitted', 'reach.rest.peak_ratio'): ([2.1801, 3.2646], 6, 6),
-    ('fitted', 'reach.held.final_error'): (0.0015, 0, 13),
-    ('fitted', 'reach.held.speed_peaks'): ([1.0, 1.0], 0, 13),
-    ('fitted', 'reach.held.movement_time'): ([1.175, 2.15], 13, 13),
-    ('fitted', 'reach.held.peak_ratio'): ([2.2299, 3.0196], 13, 13),
-    ('fitted', 'reach.chained.final_error'): (0.0015, 0, 12),
-    ('fitted', 'reach.chained.speed_peaks'): ([1.0, 2.0], 3, 12),
-    ('fitted', 'reach.chained.movement_time'): ([1.055, 1.95], 12, 12),
-    ('fitted', 'reach.chained.peak_ratio'): ([2.0521, 3.3517], 11, 12),
-    ('fitted', 'asymmetry.peak_time'): (-0.0121, 5, 5),
-    ('fitted', 'asymmetry.upward_peak_time'): ([0.2583, 0.2845], 5, 5),
-    ('fitted', 'amplitude.growth'): (-0.025, 3, 10),
-    ('fitted', 'amplitude.mt_30cm'): ([1.21, 1.34], 2, 2),
-    ('fitted', 'amplitude.up_down'): (0.195, 5, 5),
-    ('fitted', 'thesis.curvature'): (0.0258, 3, 13),
-    ('fitted', 'thesis.gravity'): (0.0093, 1, 1),
-    ('fitted', 'thesis.passive'): (0.0067, 1, 1),
-    ('fitted', 'history.rms_path'): (0.1063, 6, 6),
-    ('fitted', 'equilibrium.early_speed'): (0.0028, 0, 19),
-    ('fitted', 'muscle.antagonist_burst'): (0.0, 9, 13),
-    ('held-out', 'reach.rest.final_error'): (0.0027, 0, 6),
+    ('fitted', 'reach.rest.final_error'): (0.002185, 0, 6),
+    ('fitted', 'reach.rest.speed_peaks'): ([1.0, 1.0], 0, 6),
+    ('fitted', 'reach.rest.movement_time'): ([1.065, 2.105], 6, 6),
+    ('fitted', 'reach.rest.peak_ratio'): ([2.196, 4.337], 6, 6),
+    ('fitted', 'reach.held.final_error'): (0.002041, 0, 13),
+    ('fitted', 'reach.held.speed_peaks'): ([1.0, 2.0], 10, 13),
+    ('fitted', 'reach.held.movement_time'): ([1.87, 2.25], 13, 13),
+    ('fitted', 'reach.held.peak_ratio'): ([2.695, 4.803], 13, 13),
+    ('fitted', 'reach.chained.final_error'): (0.000919, 0, 12),
+    ('fitted', 'reach.chained.speed_peaks'): ([1.0, 2.0], 6, 12),
+    ('fitted', 'reach.chained.movement_time'): ([0.835, 2.055], 9, 12),
+    ('fitted', 'reach.chained.peak_ratio'): ([2.074, 4.701], 10, 12),
+    ('fitted', 'asymmetry.peak_time'): (-0.004607, 5, 5),
+    ('fitted', 'asymmetry.upward_peak_time'): ([0.2333, 0.3171], 5, 5),
+    ('fitted', 'amplitude.growth'): (-0.17, 3, 10),
+    ('fitted', 'amplitude.mt_30cm'): ([1.87, 1.89], 2, 2),
+    ('fitted', 'amplitude.up_down'): (0.075, 0, 5),
+    ('fitted', 'thesis.curvature'): (0.07668, 0, 13),
+    ('fitted', 'thesis.gravity'): (0.07562, 0, 1),
+    ('fitted', 'thesis.passive'): (0.04875, 0, 1),
+    ('fitted', 'history.rms_path'): (1.13e-16, 0, 6),
+    ('fitted', 'equilibrium.early_speed'): (0.09015, 8, 19),
+    ('fitted', 'muscle.antagonist_burst'): (0.0, 8, 13),
+    ('held-out', 'reach.rest.final_error'): (0.002441, 0, 6),
     ('held-out', 'reach.rest.speed_peaks'): ([1.0, 1.0], 0, 6),
-    ('held-out', 'reach.rest.movement_time'): ([1.215, 1.45], 6, 6),
-    ('held-out', 'reach.rest.peak_ratio'): ([2.1592, 3.0801], 6, 6),
-    ('held-out', 'reach.held.final_error'): (0.0015, 0, 13),
-    ('held-out', 'reach.held.speed_peaks'): ([1.0, 1.0], 0, 13),
-    ('held-out', 'reach.held.movement_time'): ([1.23, 2.14], 13, 13),
-    ('held-out', 'reach.held.peak_ratio'): ([2.2771, 3.1358], 13, 13),
-    ('held-out', 'reach.chained.final_error'): (0.0014, 0, 12),
-    ('held-out', 'reach.chained.speed_peaks'): ([1.0, 2.0], 1, 12),
-    ('held-out', 'reach.chained.movement_time'): ([0.94, 1.815], 11, 12),
-    ('held-out', 'reach.chained.peak_ratio'): ([1.8712, 3.1923], 10, 12),
-    ('held-out', 'asymmetry.peak_time'): (-0.0075, 5, 5),
-    ('held-out', 'asymmetry.upward_peak_time'): ([0.251, 0.2713], 5, 5),
-    ('held-out', 'amplitude.growth'): (-0.005, 4, 10),
-    ('held-out', 'amplitude.mt_30cm'): ([1.24, 1.375], 2, 2),
-    ('held-out', 'amplitude.up_down'): (0.225, 5, 5),
-    ('held-out', 'thesis.curvature'): (0.0288, 1, 13),
-    ('held-out', 'thesis.gravity'): (0.0084, 1, 1),
-    ('held-out', 'thesis.passive'): (0.0105, 1, 1),
-    ('held-out', 'history.rms_path'): (0.1069, 6, 6),
-    ('held-out', 'equilibrium.early_speed'): (0.0034, 0, 19),
-    ('held-out', 'muscle.antagonist_burst'): (0.0, 9, 13),
+    ('held-out', 'reach.rest.movement_time'): ([1.05, 1.8], 6, 6),
+    ('held-out', 'reach.rest.peak_ratio'): ([2.248, 4.271], 6, 6),
+    ('held-out', 'reach.held.final_error'): (0.002638, 0, 13),
+    ('held-out', 'reach.held.speed_peaks'): ([1.0, 2.0], 10, 13),
+    ('held-out', 'reach.held.movement_time'): ([0.95, 2.235], 12, 13),
+    ('held-out', 'reach.held.peak_ratio'): ([2.329, 4.704], 13, 13),
+    ('held-out', 'reach.chained.final_error'): (0.002741, 0, 12),
+    ('held-out', 'reach.chained.speed_peaks'): ([1.0, 2.0], 7, 12),
+    ('held-out', 'reach.chained.movement_time'): ([0.88, 2.215], 8, 12),
+    ('held-out', 'reach.chained.peak_ratio'): ([2.09, 4.845], 10, 12),
+    ('held-out', 'asymmetry.peak_time'): (-0.01907, 4, 5),
+    ('held-out', 'asymmetry.upward_peak_time'): ([0.2169, 0.3037], 5, 5),
+    ('held-out', 'amplitude.growth'): (-1.01, 4, 10),
+    ('held-out', 'amplitude.mt_30cm'): ([1.91, 1.915], 2, 2),
+    ('held-out', 'amplitude.up_down'): (1.125, 1, 5),
+    ('held-out', 'thesis.curvature'): (0.09374, 0, 13),
+    ('held-out', 'thesis.gravity'): (0.08462, 0, 1),
+    ('held-out', 'thesis.passive'): (0.04052, 0, 1),
+    ('held-out', 'history.rms_path'): (1.11e-16, 0, 6),
+    ('held-out', 'equilibrium.early_speed'): (0.08807, 8, 19),
+    ('held-out', 'muscle.antagonist_burst'): (0.0, 8, 13),
 }
 #: Absolute tolerance of a pin, by the measurement's last name part.
 TOLERANCE = {
@@ -109,7 +110,10 @@ def test_shipped_scorecard_is_pinned(shipped):
         assert row.measured == pytest.approx(measured, abs=tol), key
         assert (row.failing, row.count) == (failing, count), key
         assert row.passed == (failing == 0), key
-    assert misses(shipped) == 65          # of 94 rows: 23 + 12 x 2 delay levels a set
+    # Of 94 rows (23 + 12 x 2 delay levels a set): fitted 30, held-out 31; round 4
+    # (config/*_round4.yaml, its zero delays) misses 65, 34 and 31.
+    assert misses(shipped) == 61
+    assert shipped.to_dict()['misses_by_set'] == {'fitted': 30, 'held-out': 31}
 
 
 def test_every_claim_has_a_row_on_each_set_and_delay_level(shipped):
@@ -125,10 +129,16 @@ def test_every_claim_has_a_row_on_each_set_and_delay_level(shipped):
             'amplitude.mt_30cm', 'amplitude.up_down', 'thesis.curvature', 'thesis.gravity',
             'thesis.passive', 'history.rms_path', 'equilibrium.early_speed',
             'muscle.antagonist_burst'} <= names
-    # With the shipped delays (0) the three levels are one run: equal rows.
+    # With the shipped delays the levels differ (the delays act on the reach rows) ...
     by = {}
     for r in shipped.rows:
         by.setdefault((r.goal_set, r.name), []).append(r.measured)
+    assert any(len({json.dumps(m) for m in ms}) > 1 for ms in by.values())
+    # ... and with zero delays the three levels are one run: equal rows.
+    plain = scorecard(ARM, delays=LoopDelays(), goal_set='held-out', config=SMALL)
+    by = {}
+    for r in plain.rows:
+        by.setdefault(r.name, []).append(r.measured)
     assert all(len({json.dumps(m) for m in ms}) == 1 for ms in by.values())
 
 

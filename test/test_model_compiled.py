@@ -11,12 +11,15 @@ import pytest
 
 from neuroarm_ros.model import Arm, compiled, load_arm, ModelError
 from neuroarm_ros.model import reference
+from neuroarm_ros.model.config import config_dir
 from neuroarm_ros.model.reference import (
     coupled_rate, held_state, resolve_solver, simulate, simulate_batch)
 
 __all__: list[str] = []
 
 ARM = load_arm()
+#: Fit round 4 (config/*_round4.yaml): the delta clock of the movement sequence.
+ROUND4 = load_arm(config_dir() / 'body_round4.yaml', config_dir() / 'network_round4.yaml')
 #: Variants whose constants reach the kernel by other paths: the commanded-torque feedback,
 #: positions in dm, a different body (Table 1's k1, k4 and c scaled), the damping term of N.
 VARIANTS = {
@@ -77,11 +80,16 @@ def test_stage_coefficients_are_the_posture_networks_time_functions():
     k = 123
     t = k * ARM.dt
     for stage, tt in enumerate((t, t + 0.5 * ARM.dt, t + ARM.dt)):
-        assert c[k, stage, 0] == ARM.posture.delta(tt)
-        assert c[k, stage, 1] == ARM.posture.kappa(tt)
-    later = compiled.stage_coefficients(ARM, 600, elapsed=3.0)      # a later goal
-    assert later[k, 0, 0] == ARM.posture.delta(t + 3.0)
-    assert later[k, 0, 1] == ARM.posture.kappa(t)
+        # Equal to round-off: the array power may differ from the scalar one by an ulp.
+        assert c[k, stage, 0] == pytest.approx(ARM.posture.delta(tt), rel=1e-14, abs=0)
+        assert c[k, stage, 1] == pytest.approx(ARM.posture.kappa(tt), rel=1e-14, abs=0)
+    # A later goal: the shipped delta clock ('goal') starts delta with it, as kappa ...
+    later = compiled.stage_coefficients(ARM, 600, elapsed=3.0)
+    assert np.array_equal(later, c)
+    # ... round 4's ('sequence') goes on from the sequence's first goal.
+    later = compiled.stage_coefficients(ROUND4, 600, elapsed=3.0)
+    assert later[k, 0, 0] == pytest.approx(ROUND4.posture.delta(t + 3.0), rel=1e-14, abs=0)
+    assert later[k, 0, 1] == pytest.approx(ROUND4.posture.kappa(t), rel=1e-14, abs=0)
 
 
 def _states(traj: reference.Trajectory) -> np.ndarray:
@@ -115,8 +123,9 @@ def test_held_state_equals_numpy_solver():
     q = np.array([0.6, 1.4, 0.2])
     fast = held_state(ARM, q, solver='compiled')
     slow = held_state(ARM, q, solver='numpy')
-    # Clamped at q, then free for the last RELEASE s: near q, nearly still.
-    assert np.abs(fast[:3] - q).max() < 0.05 and np.abs(fast[3:6]).max() < 0.05
+    # Clamped at q, then free for the last RELEASE s: near q, nearly still (measured
+    # 0.103 rad, the wrist, and 0.025 rad/s; round 4: under 0.05 and 0.05).
+    assert np.abs(fast[:3] - q).max() < 0.15 and np.abs(fast[3:6]).max() < 0.05
     assert np.max(np.abs(fast - slow)) < 1e-9
 
 
@@ -126,7 +135,15 @@ def test_chained_start_equals_numpy_solver():
     slow = simulate(ARM, (0.4, -0.3), 1.0, start=first, solver='numpy')
     assert fast.elapsed == slow.elapsed == 1.0                # the delta clock goes on
     assert np.max(np.abs(_states(fast) - _states(slow))) < 1e-9
+    # The shipped delta clock ('goal') does not depend on the elapsed time; round 4's does.
     restarted = simulate(ARM, (0.4, -0.3), 1.0, start=first, solver='compiled', elapsed=0.0)
+    assert np.max(np.abs(_states(restarted) - _states(fast))) < 1e-12
+    first = simulate(ROUND4, (0.55, 0.0), 1.0, solver='numpy')
+    fast = simulate(ROUND4, (0.4, -0.3), 1.0, start=first, solver='compiled')
+    slow = simulate(ROUND4, (0.4, -0.3), 1.0, start=first, solver='numpy')
+    assert np.max(np.abs(_states(fast) - _states(slow))) < 1e-9
+    restarted = simulate(ROUND4, (0.4, -0.3), 1.0, start=first, solver='compiled',
+                         elapsed=0.0)
     assert np.max(np.abs(_states(restarted) - _states(fast))) > 1e-3
 
 

@@ -1,6 +1,6 @@
 # Copyright 2026 The neuroarm_ros authors
 # SPDX-License-Identifier: Apache-2.0
-"""config/network_delayed.yaml + body_delayed.yaml (fit round 5): reaching with a 30 ms loop.
+"""The shipped config (fit round 5, docs/MODEL.md): reaching with a 30 ms loop.
 
 What it meets is held here on a goal set the fit never saw (random seed 5), at zero, the
 config's and 1.5x the config's loop delays: every reach ends on its goal in one speed bell
@@ -21,7 +21,8 @@ from neuroarm_ros.model.fidelity import misses, scorecard
 from neuroarm_ros.model.metrics import reach_metrics
 from neuroarm_ros.model.reference import simulate_batch
 
-ARM = load_arm(config_dir() / 'body_delayed.yaml', config_dir() / 'network_delayed.yaml')
+ARM = load_arm()
+ROUND4 = load_arm(config_dir() / 'body_round4.yaml', config_dir() / 'network_round4.yaml')
 
 
 def test_the_loop_delays_are_physiological():
@@ -44,9 +45,7 @@ def test_held_out_reaches_end_on_their_goal_in_one_bell(factor):
 
 
 def test_scorecard_is_pinned():
-    # Measured: `neuroarm fidelity --body config/body_delayed.yaml --network
-    # config/network_delayed.yaml --set all --json`; round 4 (config/network.yaml) at these
-    # delays: 44 and 43 (docs/MODEL.md "Fit round 5").
+    # Measured: `neuroarm fidelity --set all --json` (docs/FIDELITY.md).
     common = {'reach.rest.final_error', 'reach.rest.speed_peaks', 'reach.held.final_error',
               'reach.chained.final_error', 'history.rms_path', 'thesis.curvature',
               'thesis.gravity', 'thesis.passive'}
@@ -62,3 +61,16 @@ def test_scorecard_is_pinned():
         early = rows[('equilibrium.early_speed', 'default')].measured
         assert early == pytest.approx(0.089, abs=0.005)
         assert rows[('amplitude.mt_30cm', 'default')].measured[0] == pytest.approx(1.89, abs=0.05)
+
+
+def test_round4_misses_more_rows_at_the_shipped_delays():
+    # Why round 5 ships: round 4 (config/*_round4.yaml, fitted without delays, its delta
+    # clock 'sequence') at the shipped 30 ms loop. Measured: `neuroarm fidelity --set all
+    # --body config/body_round4.yaml --network config/network_round4.yaml --afferent-delay
+    # 0.015 --internal-delay 0.005 --efferent-delay 0.010`: 43 and 42 rows (round 5: 30, 31).
+    for goal_set, count in (('fitted', 43), ('held-out', 42)):
+        card = scorecard(ROUND4, delays=ARM.delays, goal_set=goal_set)
+        assert misses(card) == count, goal_set
+        rows = {(r.name, r.delay): r for r in card.rows}
+        # Every reach swings: none of them ends on its goal.
+        assert not rows[('reach.rest.final_error', 'default')].passed

@@ -26,6 +26,9 @@ from neuroarm_ros.model.state import A, Q, QD, U, V
 __all__: list[str] = []
 
 ARM = load_arm()
+#: The shipped arm with its loop closed without delays (the paper's joint integration).
+ZERO = Arm(ARM.body, dataclasses.replace(ARM.network, afferent_delay=0.0, internal_delay=0.0,
+                                         efferent_delay=0.0))
 GOAL = (0.45, 0.20)
 #: The variants whose feedback and N reach the held signals by other paths: the commanded
 #: torque (T_fb from the command applied d_eff ticks before), the damping term b qd of N.
@@ -159,8 +162,8 @@ def test_chained_reach_with_delays_equals_numpy():
 
 def test_zero_delays_are_the_undelayed_solver():
     fast = simulate(ARM, GOAL, 1.0, solver='compiled', delays=LoopDelays())
-    assert ARM.delays == LoopDelays()                  # the shipped config: the paper's
-    assert np.array_equal(_states(fast), _states(simulate(ARM, GOAL, 1.0, solver='compiled')))
+    assert ZERO.delays == LoopDelays()                 # the paper's joint integration
+    assert np.array_equal(_states(fast), _states(simulate(ZERO, GOAL, 1.0, solver='compiled')))
     slow = simulate(ARM, GOAL, 1.0, solver='numpy', delays=LoopDelays())
     assert np.max(np.abs(_states(fast) - _states(slow))) < 1e-9
 
@@ -177,29 +180,29 @@ def test_pipeline_equals_reference_at_its_delays(triple):
     assert np.max(np.abs(_states(pipe) - _states(fast))) < 1e-9
 
 
-def test_pipeline_at_default_delays_is_the_shipped_one_tick_per_hop_loop():
-    # The loop as shipped before the delays existed: each hop takes the messages of the
-    # hop before in the same tick, the posture network the plant state of the last tick.
+def test_pipeline_at_zero_delays_is_the_one_tick_per_hop_loop():
+    # The loop as the graph ran before the delays existed: each hop takes the messages of
+    # the hop before in the same tick, the posture network the plant state of the last tick.
     q = np.array([0.5, 1.2, 0.1])
     goal = np.array([0.5, 0.1])
-    x0 = reference.initial_state(ARM, q)
+    x0 = reference.initial_state(ZERO, q)
     plant = reference.PlantState(x0[Q], x0[QD], x0[A])
     u, v = x0[U], x0[V]
-    y = ARM.motor_command(v)
-    w = ARM.weight(goal, ARM.skeleton.hand(plant.q))
-    origin = ARM.posture_origin(u)
+    y = ZERO.motor_command(v)
+    w = ZERO.weight(goal, ZERO.skeleton.hand(plant.q))
+    origin = ZERO.posture_origin(u)
     steps = 100
     rec = [x0]
     for k in range(steps):
-        out = ARM.plant_outputs(plant)
-        t_fb = ARM.feedback_torque(out.T, y)
-        u = ARM.posture_step(u, plant.q, out.hand, t_fb, goal, k * ARM.dt, w, origin=origin,
-                             elapsed=reference.HOLD, qd=plant.qd)
-        n = ARM.torque_command(u, plant.q, w, plant.qd)
-        v = ARM.motoneuron_step(v, n, t_fb)
-        y = ARM.motor_command(v)
-        plant = ARM.plant_step(plant, y)
+        out = ZERO.plant_outputs(plant)
+        t_fb = ZERO.feedback_torque(out.T, y)
+        u = ZERO.posture_step(u, plant.q, out.hand, t_fb, goal, k * ZERO.dt, w, origin=origin,
+                              elapsed=reference.HOLD, qd=plant.qd)
+        n = ZERO.torque_command(u, plant.q, w, plant.qd)
+        v = ZERO.motoneuron_step(v, n, t_fb)
+        y = ZERO.motor_command(v)
+        plant = ZERO.plant_step(plant, y)
         rec.append(np.concatenate((plant.q, plant.qd, plant.a, u, v)))
-    pipe = simulate_pipeline(ARM, goal, steps * ARM.dt, start=q)
+    pipe = simulate_pipeline(ZERO, goal, steps * ZERO.dt, start=q)
     assert pipe.delays == LoopDelays(1, 0, 0)
     np.testing.assert_allclose(_states(pipe), np.array(rec), rtol=0, atol=1e-12)

@@ -15,6 +15,9 @@ from neuroarm_ros.model.pipeline import pipeline_delays, simulate_pipeline
 from neuroarm_ros.model.reference import simulate
 
 ARM = load_arm()
+#: The shipped arm with its loop closed without delays (the paper's joint integration).
+ZERO = Arm(ARM.body, dataclasses.replace(ARM.network, afferent_delay=0.0, internal_delay=0.0,
+                                         efferent_delay=0.0))
 GOAL = np.array([0.45, 0.20])
 
 
@@ -53,16 +56,22 @@ def test_an_efferent_delay_holds_the_command_of_d_ticks_before():
 
 
 def test_zero_delays_are_the_paper_s_joint_integration():
-    plain = simulate(ARM, GOAL, 0.5, solver='numpy')
+    plain = simulate(ZERO, GOAL, 0.5, solver='numpy')
+    assert ZERO.delays == LoopDelays()
     zero = simulate(ARM, GOAL, 0.5, solver='numpy', delays=LoopDelays())
     np.testing.assert_array_equal(_all(plain), _all(zero))
+    # The shipped delays (config/network.yaml, s) in ticks: afferent 15, internal 5,
+    # efferent 10 ms; simulate uses them unless told otherwise.
     assert ARM.delays == LoopDelays.from_seconds(
         ARM.dt, ARM.network.afferent_delay, ARM.network.internal_delay,
-        ARM.network.efferent_delay)
+        ARM.network.efferent_delay) == LoopDelays(3, 1, 2)
+    shipped = simulate(ARM, GOAL, 0.5, solver='numpy', delays=LoopDelays(3, 1, 2))
+    np.testing.assert_array_equal(_all(simulate(ARM, GOAL, 0.5, solver='numpy')),
+                                  _all(shipped))
 
 
 def test_a_delay_changes_the_reach():
-    plain = simulate(ARM, GOAL, 0.5, solver='numpy')
+    plain = simulate(ARM, GOAL, 0.5, solver='numpy', delays=LoopDelays())
     late = simulate(ARM, GOAL, 0.5, solver='numpy', delays=LoopDelays(2, 1, 2))
     assert np.abs(plain.hand - late.hand).max() > 1e-4
 

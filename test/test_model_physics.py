@@ -125,9 +125,10 @@ def test_passive_torque_restores_toward_range_and_damps():
     lo, hi = ARM.soft_range[:, 0], ARM.soft_range[:, 1]
     assert np.all(ARM.passive.alpha(lo - 0.2) > 1.0)      # pushes up below the range
     assert np.all(ARM.passive.alpha(hi + 0.2) < -1.0)     # pushes down above it
-    # Eq. 3 with c of config/body.yaml (Table 1's, shoulder and elbow refitted: MODEL.md).
-    np.testing.assert_allclose(ARM.passive.beta(np.ones(3)), [2.58, 2.58, 0.5])
-    np.testing.assert_allclose(ARM.passive.beta(np.array([-2.0, 0.0, 3.0])), [-5.16, 0.0, 1.5])
+    # Eq. 3 with c of config/body.yaml (Table 1's, shoulder and elbow refitted: fit round 5,
+    # MODEL.md).
+    np.testing.assert_allclose(ARM.passive.beta(np.ones(3)), [4.76, 4.04, 0.5])
+    np.testing.assert_allclose(ARM.passive.beta(np.array([-2.0, 0.0, 3.0])), [-9.52, 0.0, 1.5])
 
 
 def test_elastic_energy_is_integral_of_minus_alpha():

@@ -8,6 +8,7 @@ rate (reference.coupled_rate, central differences) at x* with delta and kappa at
 values gives the linear modes of the final approach. Printed: the slow oscillatory mode
 (|lambda| < 20 rad/s) -- its natural frequency |lambda| and damping ratio zeta = -Re/|lambda|
 -- and the overshoot of a second-order step with that zeta, exp(-pi zeta / sqrt(1 - zeta^2)).
+The base is fit round 4 (config/*_round4.yaml, printed 'shipped'), whose evidence this is.
 """
 
 from __future__ import annotations
@@ -18,9 +19,10 @@ import numpy as np
 import round4_search
 
 from neuroarm_ros.model import Arm, load_arm
+from neuroarm_ros.model.config import config_dir
 from neuroarm_ros.model.reference import coupled_rate, final_state, simulate
 
-BASE = load_arm()
+BASE = load_arm(config_dir() / 'body_round4.yaml', config_dir() / 'network_round4.yaml')
 GOALS = [(0.46, -0.257), (0.55, 0.0), (0.45, 0.25), (0.35, 0.30), (0.554, 0.385)]
 
 

@@ -9,6 +9,7 @@ runs a reach from rest; at 0.7 s the motoneurons stop: the plant holds the last 
 v = 0. Printed: the hand's distance from the goal after 10 s, as the node graph behaved before
 (the goal kept) and as the posture_network node does now (the goal applied anew when the
 commands return: kappa(t) restarts, the delta clock goes on, w and the origin taken anew).
+The arm is fit round 4's (config/*_round4.yaml), whose evidence this is.
 """
 
 from __future__ import annotations
@@ -16,9 +17,10 @@ from __future__ import annotations
 import numpy as np
 
 from neuroarm_ros.model import load_arm
+from neuroarm_ros.model.config import config_dir
 from neuroarm_ros.model.pipeline import pipeline_tick, PipelineState
 
-ARM = load_arm()
+ARM = load_arm(config_dir() / 'body_round4.yaml', config_dir() / 'network_round4.yaml')
 HOLD = 0.05          # s: the plant's command_timeout
 
 

@@ -6,8 +6,8 @@ Each row is a coefficient set scored by the fidelity benchmark (``neuroarm fidel
 the fitted and the held-out goal sets at every delay level, with the loop delays given:
 the paper as printed (Sec. 3, Table 1; the kappa cap never acts there, kappa decays), the
 one-character reading kappa(t) = 800 (t+1)^+2 with everything else as printed, round 4
-(config/network.yaml, config/body.yaml: fitted without loop delays) and round 5
-(config/network_delayed.yaml, config/body_delayed.yaml), each with the per-goal delta clock.
+(config/network_round4.yaml, config/body_round4.yaml: fitted without loop delays) and round 5
+(config/network.yaml, config/body.yaml: shipped), each with the per-goal delta clock.
 ``--reversions`` adds round 5 with one coefficient at a time set back to the paper's value:
 what each departure buys. Departures: how many of the searched coefficients differ from
 the paper by more than 1 %, and their summed |log ratio| (|difference| / 2 for exponents).
@@ -56,8 +56,8 @@ def main(argv=None) -> int:
               else LoopDelays(*(int(x) for x in args.delays.split(','))))
     rows = {'paper as printed': dict(PAPER),
             'paper, kappa (t+1)^+2': dict(PAPER, kappa_exponent=2.0),
-            'round 4': from_config('body.yaml', 'network.yaml'),
-            'round 5': from_config('body_delayed.yaml', 'network_delayed.yaml')}
+            'round 4': from_config('body_round4.yaml', 'network_round4.yaml'),
+            'round 5': from_config('body.yaml', 'network.yaml')}
     if args.reversions:
         for k in NAMES:
             rows[f'round 5, {k} as printed'] = dict(rows['round 5'], **{k: PAPER[k]})

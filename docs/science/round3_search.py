@@ -11,7 +11,7 @@ neuroarm_ros.model.criteria) over the two Fig. 3 reaches, 20 random upper-worksp
 of each seed (default 1,2,3,4) and the downward scenario chained from the forward reach,
 with a soft penalty for how near the misses are (it breaks ties and guides the search).
 Free: the coefficients in FREE, in log scale (the exponents linear); w_down, lambda and xi
-stay as printed. Starts from config/network.yaml. Uses the compiled solver (~0.3 s an
+stay as printed. Starts from config/network_round4.yaml (body_round4.yaml). Uses the compiled solver (~0.3 s an
 evaluation). Prints every improvement as JSON; the final line is the best found.
 """
 
@@ -25,12 +25,13 @@ import time
 import numpy as np
 
 from neuroarm_ros.model import Arm, load_arm
+from neuroarm_ros.model.config import config_dir
 from neuroarm_ros.model.criteria import check_reach, DURATION, random_goals
 from neuroarm_ros.model.metrics import reach_metrics, tangential_speed
 from neuroarm_ros.model.reference import final_state, simulate, simulate_batch
 
-#: The shipped arm: the base of the search, and the joint ranges the criteria judge by.
-ARM = load_arm()
+#: Fit round 4's arm: the base of the search, and the joint ranges the criteria judge by.
+ARM = load_arm(config_dir() / 'body_round4.yaml', config_dir() / 'network_round4.yaml')
 
 FREE = ('delta', 'delta_exponent', 'kappa', 'kappa_exponent', 'kappa_max', 'w_up', 'mu',
         'mu_prime', 'kappa_prime')

@@ -4,8 +4,8 @@
 
 Run from the repository root::
 
-    .venv/bin/python docs/science/round4_search.py            # evaluate shipped vs round 3
-    .venv/bin/python docs/science/round4_search.py SECONDS    # search again from the shipped
+    .venv/bin/python docs/science/round4_search.py            # evaluate round 4 vs round 3
+    .venv/bin/python docs/science/round4_search.py SECONDS    # search again from round 4
 
 With Table 1's c the final approach is a spring with damping ratio 0.44-0.53
 (final_modes.py): the last misses of round 3 were overshoot lobes and slow finishes that no
@@ -29,7 +29,7 @@ import numpy as np
 import round3_search
 
 from neuroarm_ros.model import Arm, load_arm
-from neuroarm_ros.model.config import load_scenarios
+from neuroarm_ros.model.config import config_dir, load_scenarios
 from neuroarm_ros.model.criteria import check_reach, DURATION, random_goals, tally_misses
 from neuroarm_ros.model.reference import simulate, simulate_batch
 
@@ -53,9 +53,14 @@ def with_viscosity(arm: Arm, c, **network) -> Arm:
                dataclasses.replace(arm.network, **network))
 
 
+def round4_arm() -> Arm:
+    """Fit round 4's model (config/*_round4.yaml): the result of this search."""
+    return load_arm(config_dir() / 'body_round4.yaml', config_dir() / 'network_round4.yaml')
+
+
 def round3_arm() -> Arm:
     """The model shipped before this round: Table 1's c, round 3's network."""
-    return with_viscosity(load_arm(), TABLE1_C, **ROUND3)
+    return with_viscosity(round4_arm(), TABLE1_C, **ROUND3)
 
 
 def goal_set(arm: Arm, seeds) -> np.ndarray:
@@ -130,10 +135,10 @@ def search(base: Arm, seconds: float) -> dict:
 
 
 def main() -> None:
-    """Evaluate the shipped model and round 3's (or a new search's result)."""
-    arms = {'shipped (round 4)': load_arm(), 'round 3 (Table 1 c)': round3_arm()}
+    """Evaluate round 4's model and round 3's (or a new search's result)."""
+    arms = {'round 4': round4_arm(), 'round 3 (Table 1 c)': round3_arm()}
     if len(sys.argv) > 1:
-        found = search(arms['shipped (round 4)'], float(sys.argv[1]))
+        found = search(arms['round 4'], float(sys.argv[1]))
         print('found', json.dumps(found))
         return
     for name, arm in arms.items():

@@ -10,8 +10,8 @@ searched coefficients (a Pareto sweep over that weight trades fidelity for faith
 The delta clock is per goal ('goal'). The searched coefficients, in log space except the
 exponents: mu, delta, its exponent, kappa, its exponent, w_up, w_down, lambda, mu', xi,
 kappa' and the viscosity c of shoulder and elbow, from :data:`START`. Run (about 1.5 s a
-candidate here; config/network_delayed.yaml is this run's best, rounded to 3 digits, with
-kappa and xi set back to the paper's):
+candidate here; the shipped config/network.yaml and body.yaml are this run's best, rounded
+to 3 digits, with kappa and xi set back to the paper's):
 
     .venv/bin/python docs/science/round5_search.py --generations 50 --popsize 14 --out best.json
 

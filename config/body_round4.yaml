@@ -1,5 +1,5 @@
-# The body of config/body.yaml with the joint viscosity c of fit round 5 (shoulder, elbow),
-# for config/network_delayed.yaml (docs/MODEL.md "Fit round 5").
+# Fit round 4's body (docs/science/round4.md): config/body.yaml with the joint viscosity c of
+# fit round 4 (shoulder, elbow), for config/network_round4.yaml (docs/MODEL.md "Fit round 5").
 # Body of the neuro-musculo-skeletal arm: segments, passive joints (Table 1), muscles.
 # Every number: {value, unit, source}. Loaded and validated by neuroarm_ros.model.config.
 # Frame: sagittal plane, origin at the shoulder joint, x forward, z up (REP 103), metres.
@@ -36,7 +36,7 @@ joints:  # Eq. 2-3, Ogihara & Yamazaki Table 1
     k4: {value: 1.0, unit: N m, source: paper Table 1}
     k5: {value: 3.35, unit: 1/rad, source: paper Table 1}
     k6: {value: 2.02, unit: rad, source: paper Table 1}
-    c: {value: 4.76, unit: N m s/rad, source: "paper Table 1 1.6; fit round 5 with config/network_delayed.yaml (MODEL.md Fit round 5)"}
+    c: {value: 2.58, unit: N m s/rad, source: "paper Table 1 1.6; changed: MODEL.md Joint viscosity (the final approach underdamped, zeta 0.44-0.53; fit round 4)"}
   elbow:
     k1: {value: 1.0, unit: N m, source: paper Table 1}
     k2: {value: 3.96, unit: 1/rad, source: paper Table 1}
@@ -44,7 +44,7 @@ joints:  # Eq. 2-3, Ogihara & Yamazaki Table 1
     k4: {value: 1.0, unit: N m, source: paper Table 1}
     k5: {value: 3.14, unit: 1/rad, source: paper Table 1}
     k6: {value: 1.73, unit: rad, source: paper Table 1}
-    c: {value: 4.04, unit: N m s/rad, source: "paper Table 1 0.8; fit round 5 with config/network_delayed.yaml (MODEL.md Fit round 5)"}
+    c: {value: 2.58, unit: N m s/rad, source: "paper Table 1 0.8; changed: MODEL.md Joint viscosity (fit round 4)"}
   wrist:
     k1: {value: 1.0, unit: N m, source: paper Table 1}
     k2: {value: 2.04, unit: 1/rad, source: paper Table 1}
