@@ -67,7 +67,7 @@ def test_settled_hand_moves_on_then_timeout_ends_the_sequence(ros, rig):
     assert ros.wait_for(lambda: len(node.reaches) == 1, 5.0)
     assert node.reaches[0].reached and abs(node.reaches[0].error - 0.003) < 1e-9
     assert 'reach 1/2 (0.450, 0.200) m: reached' in node.reaches[0].describe(2)
-    for _ in range(220):                    # 1.1 s far from goal 2: timed out
+    for _ in range(260):                    # 1.3 s far from goal 2 (goal_lead 0.2 s on)
         hand.publish(_hand(0.20, -0.70, ns))
         ns += DT
         time.sleep(0.001)

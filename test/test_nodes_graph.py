@@ -36,21 +36,22 @@ def arm():
     return load_arm()
 
 
-def _delayed_arm():
-    """The model with physiological loop delays (afferent 15, internal 5, efferent 10 ms)."""
-    return load_arm(config_dir() / 'body_delayed.yaml', config_dir() / 'network_delayed.yaml')
+def _zero_delay_arm():
+    """The model of fit round 4, with the paper's zero loop delays (lockstep only)."""
+    return load_arm(config_dir() / 'body_round4.yaml', config_dir() / 'network_round4.yaml')
 
 
 @pytest.fixture(scope='module')
-def rt_arm():
-    """A model realtime accepts: every loop delay >= 1 tick."""
-    return _delayed_arm()
+def rt_arm(arm):
+    """A model realtime accepts: every loop delay >= 1 tick (the shipped one)."""
+    assert arm.delays.discrete
+    return arm
 
 
-@pytest.fixture(scope='module', params=['default', 'delayed'])
+@pytest.fixture(scope='module', params=['shipped delays', 'zero delays'])
 def any_arm(request, arm):
-    """The shipped model, and the model with loop delays of several ticks per hop."""
-    return arm if request.param == 'default' else _delayed_arm()
+    """The shipped model (delays of several ticks per hop), and one with zero delays."""
+    return arm if request.param == 'shipped delays' else _zero_delay_arm()
 
 
 #: Realtime tests wait this long (wall s) before commands count as stale or the posture

@@ -92,7 +92,7 @@ def test_lockstep_steps_on_the_command_each_step_uses(ros, arm):
     assert ros.wait_for(lambda: pub.get_subscription_count() > 0, 5.0)
     y = np.linspace(0.1, 0.8, 8)
     first = command_tick(0, arm.delays)
-    pub.publish(_command(arm.muscle_names, y, 9 * DT))      # too far ahead: ignored
+    pub.publish(_command(arm.muscle_names, y, 100 * DT))    # too far ahead: ignored
     names = list(arm.muscle_names)
     order = names[::-1]                                        # reordered by name
     pub.publish(_command(order, y[::-1], first * DT))

@@ -91,8 +91,9 @@ class ArmNode(Node):
                 raise StartupError(message) from None
         refusal = realtime_refusal(self.p['mode'], arm)
         if refusal:
+            message = f'{self.get_name()}: {refusal}'
             self.destroy_node()
-            raise StartupError(f'{self.get_name()}: {refusal}')
+            raise StartupError(message)
         self.arm = arm
         arm.reachable((0.0, 0.0))    # build the workspace raster now, not at the first goal
         self.dt = float(arm.dt)

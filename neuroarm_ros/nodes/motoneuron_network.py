@@ -34,14 +34,12 @@ from neuroarm_ros.nodes.convert import JointStateReader, JointStateWriter
 from neuroarm_ros.nodes.diagnostics import InputCounters
 from neuroarm_ros.nodes.qos import SIGNAL_QOS
 from neuroarm_ros.nodes.simtime import stamp_ns
-from neuroarm_ros.nodes.tickjoin import input_delays, REPEAT, TickJoin
+from neuroarm_ros.nodes.tickjoin import input_delays, lead_max, REPEAT, RESET, TickJoin
 
 __all__ = ['MotoneuronNetwork', 'main']
 
 #: Ticks of one input kept waiting for the tick that needs them.
 _KEEP = 256
-#: Ticks a torque command may be ahead of the newest joint_states (else: from before a reset).
-_LEAD_MAX = 64
 
 
 class MotoneuronNetwork(ArmNode):
@@ -68,13 +66,14 @@ class MotoneuronNetwork(ArmNode):
         self.skipped = 0
         #: ticks from y_m to the afferent signal of the step it drove ends: a + e
         self._feedback_delay = input_delays(arm.delays)['posture_network']['motor_command']
+        self.join = TickJoin(input_delays(self.arm.delays)[self.NAME], _KEEP)
+        self._lead_max = lead_max(self.arm.delays)      # further ahead: from before a reset
         self._restart()
 
     def _restart(self) -> None:
         """Start again: v = 0, empty buffers (start-up, plant reset)."""
         self.v = np.zeros(len(self.arm.muscle_names))
         self.y = self.arm.motor_command(self.v)
-        self.join = TickJoin(input_delays(self.arm.delays)[self.NAME], _KEEP)
         self._ys: dict[int, np.ndarray] = {}     # this node's y_m, for the feedback term
         self.t_ns = 0
 
@@ -84,10 +83,10 @@ class MotoneuronNetwork(ArmNode):
         if torque is None:
             return
         tick = ns // self.dt_ns
-        if tick < self.join.latest:
+        kind = self.join.clock(tick)      # a reset restarts the join itself
+        if kind == RESET:
             self.resets += 1
             self._restart()
-        kind = self.join.clock(tick)
         if kind == REPEAT:
             if self._ys:
                 self._pub_state.publish(self._state_out.msg)     # a resend: answer again
@@ -105,7 +104,7 @@ class MotoneuronNetwork(ArmNode):
             return
         tick = ns // self.dt_ns
         join = self.join
-        if join.next is None or tick > join.latest + _LEAD_MAX:
+        if join.next is None or tick > join.latest + self._lead_max:
             return     # from before a reset
         if not join.put('torque_command', tick, n):
             return     # a resend of one already used

@@ -62,7 +62,7 @@ from neuroarm_ros.nodes.pacing import Action, HOPS, LockstepPacer, RealtimePacer
 from neuroarm_ros.nodes.params import ParamSpec
 from neuroarm_ros.nodes.qos import CLOCK_QOS, GOAL_QOS, MARKER_QOS, SIGNAL_QOS
 from neuroarm_ros.nodes.simtime import set_stamp, stamp_ns, wall_ns
-from neuroarm_ros.nodes.tickjoin import command_tick, input_delays
+from neuroarm_ros.nodes.tickjoin import command_tick, input_delays, lead_max
 
 __all__ = ['JOINT_RANGE_MARGIN', 'Plant', 'main']
 
@@ -163,7 +163,7 @@ class Plant(ArmNode):
         self._afferent = d['motoneuron_network']['joint_states']
         self._internal = d['motoneuron_network']['torque_command']
         #: ticks a network output may be ahead of the plant's tick (else: from before a reset)
-        self._lead = self._afferent + 1
+        self._lead = lead_max(arm.delays)
         self._started = False
         self._gate_since = 0
         self._restart()
@@ -375,19 +375,23 @@ class Plant(ArmNode):
             self._reject(str(exc))
             return
         tick = ns // self.dt_ns
-        if tick > self.k + self._lead or tick <= self._cmd_tick:
-            return     # from before a reset, or a duplicate (resend)
-        self._cmd_tick = tick
-        slot = (tick - self._afferent) % _HISTORY
-        if self._pub_tick[slot] == tick - self._afferent:
-            self.latency.add((now - self._pub_wall[slot]) * 1e-9)
+        if tick > self.k + self._lead:
+            return     # from before a reset
+        first = tick > self._cmd_tick      # commands come in order: not a resend
+        self._cmd_tick = max(self._cmd_tick, tick)
+        if first:
+            slot = (tick - self._afferent) % _HISTORY
+            if self._pub_tick[slot] == tick - self._afferent:
+                self.latency.add((now - self._pub_wall[slot]) * 1e-9)
         if tick < self.needed:
-            if tick <= self._stale_tick:
+            if first and tick <= self._stale_tick:
                 # a command of a tick the plant stepped past while the commands were stale
                 self.late_commands += 1
                 if self.pacer.commands_back(now):
                     self.get_logger().info('motor commands are back')
-            return      # else one no step uses (y_0 with no efferent delay)
+            return      # else one no step uses (y_0 with no efferent delay), or a resend
+        if tick in self._cmds:
+            return      # a resend
         self._cmds[tick] = np.clip(y, 0.0, 1.0)
         self._cmd_walls[tick] = now
         if tick == self.needed:

@@ -67,14 +67,12 @@ from neuroarm_ros.nodes.diagnostics import InputCounters
 from neuroarm_ros.nodes.params import ParamSpec
 from neuroarm_ros.nodes.qos import GOAL_QOS, SIGNAL_QOS
 from neuroarm_ros.nodes.simtime import stamp_ns, wall_ns
-from neuroarm_ros.nodes.tickjoin import input_delays, REPEAT, TickJoin
+from neuroarm_ros.nodes.tickjoin import input_delays, lead_max, REPEAT, RESET, TickJoin
 
 __all__ = ['PostureNetwork', 'main']
 
 #: Ticks of one input kept waiting for the tick that needs them.
 _KEEP = 256
-#: Ticks a motor command may be ahead of the newest joint_states (else: from before a reset).
-_LEAD_MAX = 64
 #: ns of simulation: a goal stamped further ahead of the newest tick is not in simulation
 #: time (a wall-clock stamp) and takes effect at the next tick.
 _GOAL_LEAD_MAX = 1_000_000_000
@@ -127,6 +125,8 @@ class PostureNetwork(ArmNode):
         self.waited_out = 0
         self.resets = 0
         self.outages = 0
+        self.join = TickJoin(input_delays(self.arm.delays)[self.NAME], _KEEP)
+        self._lead_max = lead_max(self.arm.delays)      # further ahead: from before a reset
         self._restart()
 
     def _restart(self) -> None:
@@ -139,7 +139,6 @@ class PostureNetwork(ArmNode):
             self._next_goal_tick = -1
         self.goal = None
         self.goal_ticks = []
-        self.join = TickJoin(input_delays(self.arm.delays)[self.NAME], _KEEP)
         self._arrived: dict[int, int] = {}        # joint_states tick -> wall ns it came
         self._cmd_ns: int | None = None           # stamp of the latest motor command
         self._y_newest = np.zeros(len(self.arm.muscle_names))
@@ -175,10 +174,10 @@ class PostureNetwork(ArmNode):
         if read is None:
             return
         tick = ns // self.dt_ns
-        if tick < self.join.latest:
+        kind = self.join.clock(tick)      # a reset restarts the join itself
+        if kind == RESET:
             self.resets += 1
             self._restart()
-        kind = self.join.clock(tick)
         if kind == REPEAT:
             self._resend()
             return
@@ -210,7 +209,7 @@ class PostureNetwork(ArmNode):
         if y is None:
             return
         tick = ns // self.dt_ns
-        if tick > self.join.latest + _LEAD_MAX:
+        if tick > self.join.latest + self._lead_max:
             return      # from before a reset
         if (self._cmd_ns is not None and self.goal is not None
                 and ns - self._cmd_ns > self.p['outage_timeout'] * 1e9):

@@ -33,7 +33,10 @@ from __future__ import annotations
 from neuroarm_ros.model.delays import LoopDelays
 from neuroarm_ros.model.pipeline import pipeline_delays
 
-__all__ = ['command_tick', 'input_delays', 'TickJoin']
+__all__ = ['command_tick', 'input_delays', 'lead_max', 'NEW', 'REPEAT', 'RESET', 'TickJoin']
+
+#: Messages of one topic kept in case a reset of the plant makes them the new run's.
+_EARLY = 8
 
 #: What a joint_states tick is to a network node (:meth:`TickJoin.clock`).
 NEW, REPEAT, RESET = 'new', 'repeat', 'reset'
@@ -48,6 +51,17 @@ def input_delays(delays: LoopDelays) -> dict[str, dict[str, int]]:
         'motoneuron_network': {'joint_states': d.afferent, 'torque_command': d.internal},
         'plant': {'motor_command': d.efferent},
     }
+
+
+def lead_max(delays: LoopDelays) -> int:
+    """Ticks a network output may be ahead of the newest plant state a node has seen.
+
+    A network's tick m needs the plant's state of m - a, and the plant runs at most a loop
+    ahead of a node's newest state (lockstep: its commands were computed that far ahead);
+    twice the loop, and 2 ticks more for the order of arrival. Anything further ahead is
+    from before a reset of the plant.
+    """
+    return 2 * pipeline_delays(delays).total + 2
 
 
 def command_tick(k: int, delays: LoopDelays) -> int:
@@ -70,7 +84,7 @@ class TickJoin:
         self.restart()
 
     def restart(self) -> None:
-        """Forget everything (start-up, a reset of the plant)."""
+        """Forget everything (start-up, a reset of the plant), but what came early."""
         #: the node's first tick (None: no joint_states yet)
         self.origin: int | None = None
         #: the next tick to compute (None: none yet)
@@ -78,6 +92,10 @@ class TickJoin:
         #: the newest joint_states tick seen (-1: none)
         self.latest = -1
         self._buf: dict[str, dict[int, object]] = {topic: {} for topic in self.delays}
+        #: messages older than any tick to come needs, newest few per topic: after a reset
+        #: of the plant the other nodes' first messages may come before its first tick
+        self._early: dict[str, dict[int, object]] = getattr(
+            self, '_early', {topic: {} for topic in self.delays})
 
     def clock(self, tick: int) -> str:
         """Classify a joint_states tick: ``NEW``, ``REPEAT`` (resend) or ``RESET`` (earlier).
@@ -85,7 +103,11 @@ class TickJoin:
         On ``RESET`` the buffers are gone (:meth:`restart`); the tick is then new.
         """
         if tick < self.latest:
+            early = self._early
             self.restart()
+            for topic, buf in early.items():      # the new run's, sent before its tick came
+                self._buf[topic].update((t, v) for t, v in buf.items() if t <= tick)
+                buf.clear()
             kind = RESET
         elif tick == self.latest:
             return REPEAT
@@ -103,6 +125,10 @@ class TickJoin:
     def put(self, topic: str, tick: int, value) -> bool:
         """Buffer ``value`` of ``topic`` stamped ``tick``; False if no tick to come needs it."""
         if self.next is not None and tick < self.need(topic, self.next):
+            early = self._early[topic]
+            early[tick] = value
+            if len(early) > _EARLY:
+                del early[min(early)]
             return False
         buf = self._buf[topic]
         buf[tick] = value
