@@ -11,6 +11,7 @@ from pathlib import Path
 import pytest
 
 from neuroarm_ros.cli.main import main
+from neuroarm_ros.nodes.pacing import HOPS
 
 __all__: list[str] = []
 
@@ -99,11 +100,11 @@ def test_bench_graph_two_arms_recorded_under_load(capfd, ros_domain_id):
         assert arm['cpu_percent_nodes'] == pytest.approx(
             sum(arm['cpu_percent'][n] for n in NODES))
         assert arm['cpu_percent_arm'] == pytest.approx(sum(arm['cpu_percent'].values()))
-        assert set(arm['missed_deadlines_per_hop']) == {'posture_network',
-                                                        'motoneuron_network'}
+        assert set(arm['missed_deadlines_per_hop']) == set(HOPS)
         assert arm['bag_bytes'] > 0
         assert set(arm['meets_targets']) == {'rate_hz', 'jitter_p99_ms', 'latency_p99_ms',
-                                             'missed_deadlines', 'cpu_percent_arm'}
+                                             'latency_posture_p99_ms', 'missed_deadlines',
+                                             'cpu_percent_arm'}
     totals = got['totals']
     assert totals['arms'] == 2
     assert totals['missed_deadlines'] == sum(a['missed_deadlines'] for a in got['arms'])
