@@ -74,11 +74,11 @@ def test_real_time_factor_is_simulation_over_wall_time_since_the_first_step():
     assert pacer.real_time_factor(30 * MS, 3 * PERIOD) == pytest.approx(0.5)
 
 
-def test_realtime_step_more_than_half_a_period_late_counts_against_the_plant():
+def test_realtime_step_more_than_a_period_late_counts_against_the_plant():
     """The command was here in time, but the plant's timer fired late: the plant's miss."""
     pacer = _realtime()
     assert pacer.on_command(1 * MS, HOPS[2]) is Action.WAIT
-    assert pacer.on_timer(7 * MS, True, HOPS[2]) is Action.STEP        # 2 ms late: jitter
+    assert pacer.on_timer(9 * MS, True, HOPS[2]) is Action.STEP        # 4 ms late: jitter
     assert pacer.missed_deadlines == 0
-    assert pacer.on_timer(20 * MS, True, HOPS[2]) is Action.STEP       # 8 ms late
+    assert pacer.on_timer(20 * MS, True, HOPS[2]) is Action.STEP       # 6 ms late
     assert pacer.missed == {HOPS[0]: 0, HOPS[1]: 0, HOPS[2]: 1}

@@ -11,6 +11,7 @@ refused parameter or configuration, a clean shutdown on Ctrl-C or SIGTERM.
 
 from __future__ import annotations
 
+import gc
 import os
 import signal
 import sys
@@ -154,6 +155,9 @@ def run_node(node_class: type[ArmNode], args: list[str] | None = None) -> int:
         return 2
     executor = make_executor()
     executor.add_node(node)
+    # what start-up made (modules, the model, the workspace raster) lives as long as the
+    # process: out of the garbage collector's sight, so its passes stay short
+    gc.freeze()
     try:
         # spin_once in a loop: rclpy's EventsExecutor hangs in spin_until_future_complete
         # without a timeout (rclpy 7.1.6)

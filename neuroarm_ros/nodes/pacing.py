@@ -14,8 +14,8 @@ time and whether that command is here, what the plant does next (an :class:`Acti
   counted once, against the hop that was late, and the plant waits and steps the moment the
   command arrives (:attr:`Action.STEP_LATE`: the plant re-phases its timer, the schedule
   slips and the run falls behind real time; :meth:`Pacer.real_time_factor` reports by how
-  much). A step that comes more than half a period after its deadline with the command
-  here in time is the plant's own miss (its timer or process was held up). A command that
+  much). A step that comes more than a period after its deadline with the command here in
+  time is the plant's own miss (its timer or process was held up: a tick lost). A command that
   does not come within ``timeout`` ns of the tick's publication is an
   outage: the commands are stale and the plant steps on with y = 0 at the timer's pace until
   one returns. So a realtime run never steps on a command of another tick, and computes what
@@ -33,8 +33,9 @@ __all__ = ['Action', 'HOPS', 'LockstepPacer', 'Pacer', 'RealtimePacer', 'realtim
 #: What a missed deadline is counted against, named by the node that was late: the posture
 #: network had not sent the ``torque_command`` the tick's motor command uses by the deadline
 #: (the plant -> posture hop or its computation); or it had and the motoneuron network had
-#: not sent the ``motor_command``; or both had and the plant itself stepped more than half a
-#: period after the deadline (its timer or its process was held up).
+#: not sent the ``motor_command``; or both had and the plant itself stepped more than a
+#: period after the deadline, when the next tick's was due too (its timer or its process was
+#: held up: a tick lost to real time).
 HOPS = ('posture_network', 'motoneuron_network', 'plant')
 
 #: A deadline that never passes (before the schedule starts; lockstep).
@@ -272,8 +273,8 @@ class RealtimePacer(Pacer):
         self.last_interval = now - self._last_timer if self._last_timer else 0
         self._last_timer = now
         if have_command:
-            if not self._due and now - self._deadline > self.period_ns // 2:
-                self.missed[late_hop] += 1      # the command was here, the step is late
+            if not self._due and now - self._deadline > self.period_ns:
+                self.missed[late_hop] += 1      # the command was here, a tick is lost
             self._next_tick(now)
             return Action.STEP
         if not self.stale and not self._due:

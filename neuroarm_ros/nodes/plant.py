@@ -14,8 +14,8 @@ steps is the business of its pacer (:mod:`neuroarm_ros.nodes.pacing`, docs/TIMIN
   deadline if the command of the step is here; otherwise it counts a missed deadline (against
   the posture or the motoneuron hop, told apart by the arrival of the ``torque_command`` that
   command uses), waits and steps as soon as the command arrives: the schedule slips, the
-  real-time factor drops, the numbers stay those of lockstep. A step more than half a period
-  late with its command here counts against the plant. No command for ``command_timeout``
+  real-time factor drops, the numbers stay those of lockstep. A step more than a period late
+  with its command here counts against the plant. No command for ``command_timeout``
   (50 ms) after the tick was published makes the commands stale: y = 0 (a silent motoneuron
   pool, the activations decay) at the timer's pace until commands come back. Realtime needs
   every loop delay >= 1 tick (:func:`~neuroarm_ros.nodes.pacing.realtime_refusal`).
@@ -287,7 +287,8 @@ class Plant(ArmNode):
         """What a missed deadline of the current tick counts against (:data:`HOPS`).
 
         The posture hop if the ``torque_command`` its motor command uses had not come by the
-        deadline, else the motoneuron hop if the motor command had not, else the plant.
+        deadline, else the motoneuron hop if the motor command had not, else the plant (its
+        own step was more than a period late).
         """
         deadline = self.pacer.deadline
         needed = self.needed
