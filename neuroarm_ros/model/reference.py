@@ -22,6 +22,7 @@ from neuroarm_ros.model import compiled
 from neuroarm_ros.model.arm import Arm, PlantState
 from neuroarm_ros.model.delays import LoopDelays
 from neuroarm_ros.model.errors import ModelError
+from neuroarm_ros.model.goal_epoch import GoalEpoch
 from neuroarm_ros.model.integrate import rk4_step
 from neuroarm_ros.model.state import A, Q, QD, SIZE, U, V
 
@@ -296,10 +297,9 @@ def _run(arm: Arm, x: np.ndarray, goal: np.ndarray, duration: float, stride: int
          solver: str, elapsed: float, delays: LoopDelays) -> Trajectory:
     """Set ``goal`` in state x at t = 0 and integrate: w and the delta origin from x."""
     steps = int(round(duration / arm.dt))
-    w = arm.weight(goal, arm.skeleton.hand(x[..., Q]))
-    origin = arm.posture.origin(x[..., U])
-    rec = _integrate(arm, x, goal, w, steps, stride, solver, origin=origin, elapsed=elapsed,
-                     delays=delays)
+    epoch = GoalEpoch.begin(arm, goal, arm.skeleton.hand(x[..., Q]), x[..., U], 0.0)
+    rec = _integrate(arm, x, goal, epoch.w, steps, stride, solver, origin=epoch.origin,
+                     elapsed=elapsed, delays=delays)
     times = np.arange(rec.shape[0]) * arm.dt * stride
     q, qd, a, v = rec[..., Q], rec[..., QD], rec[..., A], rec[..., V]
     return Trajectory(times, q, qd, a, rec[..., U], v, arm.motor_command(v),
