@@ -5,7 +5,7 @@
 Used by the tests (bags of known content for the analysis) and by ``neuroarm bag
 synth``. The messages are those the node graph publishes (same topics, types,
 names, frame and stamps: tick k stamped k * dt); the numbers come from the model
-library's one-tick-per-hop pipeline (what lockstep must equal) or its reference
+library's pipeline of stamped ticks (what the graph must equal) or its reference
 solver. Bag times are a wall-clock start plus the simulation time.
 """
 
@@ -41,7 +41,7 @@ def simulate_run(arm, goals: Sequence[Sequence[float]], reach_duration: float,
         arm: A :class:`neuroarm_ros.model.Arm`.
         goals: Goal points [x, z] m.
         reach_duration: Simulated seconds per goal.
-        solver: ``'pipeline'`` (one tick per hop, as lockstep) or ``'reference'``.
+        solver: ``'pipeline'`` (stamped ticks, as the graph) or ``'reference'``.
 
     Returns:
         One model Trajectory a goal (time from its goal).

@@ -6,7 +6,7 @@
 * ``repair PATH``: after the recorder was killed, rebuild the MCAP summary/footer from
   the complete chunks on disk and write metadata.yaml (as ``ros2 bag reindex``).
 * ``synth PATH``: a bag of the graph's topics computed by the model library (the
-  one-tick-per-hop pipeline lockstep equals), for trying the analysis without ROS.
+  pipeline of stamped ticks the graph equals), for trying the analysis without ROS.
 """
 
 from __future__ import annotations

@@ -25,7 +25,7 @@ What a delay of d ticks means (dt = the RK4 step, t_k = k dt):
 A signal at tick j is the producer's output computed from the states at tick j: the
 afferent signals from q_j, qd_j, a_j (and the command the plant applied over the step that
 ended at t_j); N_j from u_j and the afferent q the posture network saw then (q_{j-d_aff});
-y_j from v_j. The one-tick-per-hop pipeline and the node graph use the same definition
+y_j from v_j. The pipeline of stamped ticks and the node graph use the same definition
 (:mod:`neuroarm_ros.model.pipeline`), so with every delay >= 1 tick they compute what the
 reference computes.
 """

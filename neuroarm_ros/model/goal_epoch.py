@@ -11,7 +11,7 @@ A goal x0 set at time t_set fixes, until the next goal:
   with ``delta_clock: sequence`` delta runs from the first goal of the movement sequence,
   ``elapsed`` s before t_set (docs/MODEL.md "The delta clock").
 
-The reference solver, the one-tick-per-hop pipeline, the posture network node and the
+The reference solver, the pipeline of stamped ticks, the posture network node and the
 synthetic bags all begin an epoch through :meth:`GoalEpoch.begin`, so they agree on it.
 """
 

@@ -1,6 +1,6 @@
 # Copyright 2026 The neuroarm_ros authors
 # SPDX-License-Identifier: Apache-2.0
-"""The one-tick-per-hop pipeline: what the node graph computes in lockstep, in one process.
+"""The pipeline of stamped ticks: what the node graph computes, in one process.
 
 Each part advances by one RK4 step per tick with the other parts' signals held at the
 values of the message of the tick its path's delay names (docs/MODEL.md "Loop delays",
@@ -22,7 +22,9 @@ Ticks before 0 are tick 0 (the arm was held in its initial state).
 The goal in force is a :class:`GoalEpoch`: w, o = (g - alpha)(u at t_set), the delta
 origin (docs/MODEL.md "The delta term"), and e, the delta clock at t_set ("The delta clock").
 
-The node graph in lockstep must equal :func:`simulate_pipeline` to 1e-9.
+The node graph computes exactly this, message for message (every message stamped with the
+tick of its content, neuroarm_ros/nodes/tickjoin.py): in lockstep, and in realtime however
+many deadlines it misses, it equals :func:`simulate_pipeline` to 1e-9.
 """
 
 from __future__ import annotations
@@ -115,7 +117,7 @@ def pipeline_tick(arm: Arm, s: PipelineState, epoch: GoalEpoch) -> np.ndarray:
 
 def simulate_pipeline(arm: Arm, goal, duration: float, start=None,
                       delays: LoopDelays | None = None, switches=()) -> Trajectory:
-    """Simulate a reach (or a goal sequence) with the one-tick-per-hop pipeline.
+    """Simulate a reach (or a goal sequence) with the pipeline of stamped ticks.
 
     The record is that of the reference (:class:`Trajectory`, ``goal`` the first goal).
 
