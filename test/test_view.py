@@ -338,3 +338,80 @@ def test_page_draws_moves_reaches_a_click_and_shows_a_refusal(graph):
         assert 'the arm will refuse it' in driver.find_element('id', 'message').text
     finally:
         driver.quit()
+
+
+_COUNT_FRAMES = """
+const v = window.neuroarmView;
+if (!window.framesAsked) {
+  window.framesAsked = 0;
+  const ask = window.requestAnimationFrame.bind(window);
+  window.requestAnimationFrame = (f) => { window.framesAsked += 1; return ask(f); };
+}
+return {events: v.events, frames: v.frames, asked: window.framesAsked, idle: v.idle(),
+        draws: Object.assign({}, v.draws), dirty: v.dirty,
+        width: document.getElementById('plane').width};
+"""
+
+_INJECT = """
+const v = window.neuroarmView, [dx, times] = arguments;
+for (let i = 0; i < times; i++) {
+  const snap = JSON.parse(JSON.stringify(v.snap));
+  snap.samples = [];
+  snap.joints = snap.joints.map(([x, z], k) => [x + (k > 1 ? dx : 0), z]);
+  v.onSnapshot(snap);
+}
+"""
+
+
+def test_page_draws_only_what_new_data_change(graph):
+    """No data, no frame; a frame repaints only the panels, and the part of the plane, changed.
+
+    The plant is paused, so the only data are the snapshots the test hands the page itself.
+    """
+    driver = _browser()
+    _, server = graph
+    assert _get(server, '/api/arms')['page_rate'] == 30.0
+    try:
+        driver.set_page_load_timeout(30)
+        driver.get(server.url)
+        assert _wait(lambda: (driver.execute_script(
+            'return window.neuroarmView.snap') or {}).get('joints'), 60.0)
+        assert _post(server, '/api/pause', {'pause': True})['ok']
+        assert _wait(lambda: driver.execute_script(
+            'return window.neuroarmView.snap.status.paused') == 'True', 30.0)
+        count = lambda: driver.execute_script(_COUNT_FRAMES)     # noqa: E731
+
+        def settled() -> bool:      # nothing waits to be drawn, and no event for 1 s
+            before = count()
+            time.sleep(1.0)
+            after = count()
+            return after['idle'] and after['events'] == before['events']
+        assert _wait(settled, 60.0, interval=0.0)
+        quiet = count()
+        time.sleep(1.0)
+        still = count()
+        assert still['asked'] == quiet['asked'] and still['frames'] == quiet['frames']
+        assert still['draws'] == quiet['draws']
+
+        # The same picture again (no new sample): nothing is drawn.
+        driver.execute_script(_INJECT, 0.0, 3)
+        assert _wait(lambda: count()['idle'], 10.0)
+        same = count()
+        assert same['events'] == still['events'] + 3
+        assert same['draws'] == still['draws'] and same['frames'] == still['frames']
+        assert same['asked'] - still['asked'] <= 1
+
+        # The forearm moves 1 cm, ten times at once: one frame, which repaints only the plane,
+        # and of the plane only the box around the old and the new forearm.
+        driver.execute_script(_INJECT, 0.01, 10)
+        assert _wait(lambda: count()['idle'], 10.0)
+        moved = count()
+        assert moved['asked'] - same['asked'] == 1
+        assert moved['frames'] == same['frames'] + 1
+        assert moved['draws']['plane'] == same['draws']['plane'] + 1
+        assert {k: v for k, v in moved['draws'].items() if k != 'plane'} == \
+            {k: v for k, v in same['draws'].items() if k != 'plane'}
+        x0, y0, x1, y1 = moved['dirty']
+        assert 0 < (x1 - x0) * (y1 - y0) < 0.5 * moved['width'] ** 2
+    finally:
+        driver.quit()

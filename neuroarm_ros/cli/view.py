@@ -6,7 +6,9 @@ Joins the graph of ``--domain`` (default ``ROS_DOMAIN_ID``) and serves the page 
 ``http://127.0.0.1:PORT/`` (``--port``, default 8080) and the Foxglove WebSocket protocol on
 ``ws://127.0.0.1:PORT`` (``--foxglove-port``, default 8765; ``--no-foxglove``), both on the
 loopback interface only; ``NEUROARM_VIEW_PORT`` and ``NEUROARM_FOXGLOVE_PORT`` change the
-defaults, also for ``neuroarm run --view``. It runs at a lower CPU priority than the graph
+defaults, also for ``neuroarm run --view``. The page gets at most ``--page-rate`` events a
+second (default 30, ``NEUROARM_VIEW_RATE``) and draws at most one frame an event; Foxglove
+clients get every message. It runs at a lower CPU priority than the graph
 (nice 5), until Ctrl-C or SIGTERM. A port in use is one line and exit status 2.
 """
 
@@ -19,7 +21,7 @@ import sys
 import threading
 import time
 
-from neuroarm_ros.cli.args import nonnegative_int, one_line_errors
+from neuroarm_ros.cli.args import nonnegative_int, one_line_errors, positive_float
 
 __all__ = ['HELP', 'add_arguments', 'run']
 
@@ -27,6 +29,11 @@ HELP = 'the live view of a running graph: a browser page and a Foxglove server'
 
 #: How much the view lowers its own CPU priority (nice), so that it never delays the loop.
 VIEW_NICE = 5
+
+#: Events a second the page gets by default (it draws at most one frame an event), and the
+#: most it may ask for.
+PAGE_RATE = 30.0
+MAX_PAGE_RATE = 60.0
 
 #: Seconds after which an empty graph is pointed out.
 NO_ARM_HINT_S = 5.0
@@ -39,13 +46,24 @@ def _port(text: str) -> int:
     return value
 
 
-def _env_port(name: str, default: int) -> int:
-    """The port in environment variable ``name``, or ``default`` (a bad value: one line)."""
+def _rate(text: str) -> float:
+    value = positive_float(text)
+    if value > MAX_PAGE_RATE:
+        raise argparse.ArgumentTypeError(f'at most {MAX_PAGE_RATE:g} events a second, '
+                                         f'got {text!r}')
+    return value
+
+
+def _env(name: str, default, kind):
+    """The value of environment variable ``name`` read by ``kind``, or ``default``.
+
+    A bad value is one line and an exit.
+    """
     text = os.environ.get(name)
     if not text:
         return default
     try:
-        return _port(text)
+        return kind(text)
     except argparse.ArgumentTypeError as exc:
         raise SystemExit(f'neuroarm view: error: {name}: {exc}') from None
 
@@ -58,15 +76,20 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help='the arm shown first (default /; the page lists every arm)')
     parser.add_argument('--domain', type=_domain_id, metavar='ID',
                         help='ROS domain id of the graph (default: $ROS_DOMAIN_ID or 0)')
-    parser.add_argument('--port', type=_port, default=_env_port('NEUROARM_VIEW_PORT', 8080),
+    parser.add_argument('--port', type=_port, default=_env('NEUROARM_VIEW_PORT', 8080, _port),
                         help='port of the page on 127.0.0.1 (default $NEUROARM_VIEW_PORT or '
                         '8080; 0: any free)')
     parser.add_argument('--foxglove-port', type=_port, metavar='PORT',
-                        default=_env_port('NEUROARM_FOXGLOVE_PORT', 8765),
+                        default=_env('NEUROARM_FOXGLOVE_PORT', 8765, _port),
                         help='port of the Foxglove WebSocket server (default '
                         '$NEUROARM_FOXGLOVE_PORT or 8765)')
     parser.add_argument('--no-foxglove', action='store_true',
                         help='do not serve the Foxglove protocol')
+    parser.add_argument('--page-rate', type=_rate, metavar='HZ',
+                        default=_env('NEUROARM_VIEW_RATE', PAGE_RATE, _rate),
+                        help='events a second to the page at most, and so its frames a second '
+                        f'(default $NEUROARM_VIEW_RATE or {PAGE_RATE:g}; Foxglove clients get '
+                        'every message)')
 
 
 def run(args: argparse.Namespace) -> int:
@@ -91,7 +114,7 @@ def run(args: argparse.Namespace) -> int:
         try:
             server = ViewServer(namespace=args.namespace, http_port=args.port,
                                 foxglove_port=None if args.no_foxglove else args.foxglove_port,
-                                domain_id=args.domain)
+                                domain_id=args.domain, page_rate=args.page_rate)
         except PortInUseError as exc:
             print(f'neuroarm view: error: {exc} (choose another with --port / '
                   '--foxglove-port)', file=sys.stderr)

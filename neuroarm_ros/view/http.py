@@ -8,8 +8,10 @@ Routes (JSON unless said otherwise):
 * ``GET /api/arms``: the arms found in the graph and the one shown by default;
 * ``GET /api/config?ns=NS``: names, segment lengths and the workspace raster of an arm;
 * ``GET /api/state?ns=NS&after=SEQ``: one snapshot (:meth:`ArmView.snapshot`);
-* ``GET /api/events?ns=NS``: the snapshots as server-sent events, up to 30 a second (two
-  a second while nothing moves), each with the hand samples new since the previous one;
+* ``GET /api/events?ns=NS``: the snapshots as server-sent events, up to ``event_rate`` a
+  second (30 by default), each with the hand samples new since the previous one; nothing
+  while nothing changes (a paused or stalled graph) but a comment line every
+  ``KEEPALIVE_PERIOD`` seconds;
 * ``POST /api/goal`` ``{"ns", "x", "z"}``, ``POST /api/reset`` ``{"ns"}``,
   ``POST /api/pause`` ``{"ns", "pause"}``: steer the arm.
 
@@ -38,11 +40,12 @@ STATIC_DIR = Path(__file__).resolve().parent / 'static'
 _TYPES = {'.html': 'text/html; charset=utf-8', '.js': 'text/javascript; charset=utf-8',
           '.css': 'text/css; charset=utf-8', '.png': 'image/png', '.svg': 'image/svg+xml'}
 
-#: Seconds between two server-sent events while the arm moves (30 a second: smooth, and
-#: cheap for the browser).
-EVENT_PERIOD = 1.0 / 30.0
-#: Seconds between two events while nothing new comes (a paused or stalled graph).
-QUIET_PERIOD = 0.5
+#: Server-sent events a second while the arm moves (smooth, and cheap for the browser:
+#: the page draws at most one frame an event).
+EVENT_RATE = 30.0
+#: Seconds between two comment lines of an event stream while nothing changes (a client gone
+#: is noticed by the next write).
+KEEPALIVE_PERIOD = 5.0
 
 
 class Backend(Protocol):
@@ -74,13 +77,24 @@ class PageServer(ThreadingHTTPServer):
     daemon_threads = True
     allow_reuse_address = True     # TIME_WAIT sockets; a second listener still fails
 
-    def __init__(self, backend: Backend, port: int, host: str = '127.0.0.1'):
+    def __init__(self, backend: Backend, port: int, host: str = '127.0.0.1',
+                 event_rate: float = EVENT_RATE):
         """Bind ``host:port`` (0: a free port); :meth:`start` serves in a thread.
+
+        Args:
+            backend: what the routes ask (the view).
+            port: the port (0: a free one).
+            host: the address to listen on (the loopback interface).
+            event_rate: server-sent events a second at most, for each page.
 
         Raises:
             OSError: the port cannot be bound (in use).
         """
+        if not (math.isfinite(event_rate) and event_rate > 0):
+            raise ValueError(f'event_rate must be a positive number of events a second, '
+                             f'got {event_rate!r}')
         self.backend = backend
+        self.event_rate = float(event_rate)
         self.stopping = threading.Event()
         super().__init__((host, port), _Handler)
         self.host = host
@@ -187,16 +201,23 @@ class _Handler(BaseHTTPRequestHandler):
         self.end_headers()
         self.close_connection = True
         after = 0
-        sent = 0.0
+        last: dict[str, Any] | None = None
+        written = time.monotonic()
+        period = 1.0 / self.server.event_rate
         self.wfile.write(b'retry: 1000\n\n')
         while not self.server.stopping.is_set():
             snap = self.server.backend.snapshot(namespace, after)
             now = time.monotonic()
-            if snap['seq'] != after or now - sent >= QUIET_PERIOD:
-                after, sent = snap['seq'], now
+            picture = {k: v for k, v in snap.items() if k != 'samples'}
+            if picture != last:         # new samples (a new seq), or anything else new
+                after, last, written = snap['seq'], picture, now
                 self.wfile.write(b'data: ' + json.dumps(snap).encode() + b'\n\n')
                 self.wfile.flush()
-            self.server.stopping.wait(EVENT_PERIOD)
+            elif now - written >= KEEPALIVE_PERIOD:
+                written = now
+                self.wfile.write(b': idle\n\n')
+                self.wfile.flush()
+            self.server.stopping.wait(period)
 
     # --- POST -------------------------------------------------------------------------------
     def do_POST(self) -> None:   # noqa: N802 - http.server's name

@@ -20,7 +20,7 @@ from rclpy.executors import ExternalShutdownException, ShutdownException
 from rclpy.signals import SignalHandlerOptions
 
 from neuroarm_ros.view.goals import goal_refusal
-from neuroarm_ros.view.http import PageServer
+from neuroarm_ros.view.http import EVENT_RATE, PageServer
 from neuroarm_ros.view.link import GraphLink
 
 __all__ = ['PortInUseError', 'ViewServer']
@@ -44,7 +44,8 @@ class ViewServer:
 
     def __init__(self, namespace: str = '/', http_port: int = 8080,
                  foxglove_port: int | None = 8765, context: Context | None = None,
-                 domain_id: int | None = None, arm=None, host: str = '127.0.0.1'):
+                 domain_id: int | None = None, arm=None, host: str = '127.0.0.1',
+                 page_rate: float = EVENT_RATE):
         """Bind the ports, join the graph and start serving.
 
         Args:
@@ -55,16 +56,19 @@ class ViewServer:
             domain_id: the ROS domain of its own context (default ``ROS_DOMAIN_ID``).
             arm: the model to draw with (default the shipped configuration).
             host: the address to listen on (the loopback interface).
+            page_rate: events a second to a page at most, and so its frames a second
+                (the Foxglove side relays every message).
 
         Raises:
             PortInUseError: a port cannot be bound.
+            ValueError: ``page_rate`` is not a positive number.
         """
         from neuroarm_ros.model import load_arm
         self.namespace = namespace
         self.arm = arm if arm is not None else load_arm()
         self._configs: dict[str, dict] = {}
         try:
-            self.page = PageServer(self, http_port, host)
+            self.page = PageServer(self, http_port, host, page_rate)
         except OSError as exc:
             raise PortInUseError(f'cannot serve the page on {host}:{http_port}: '
                                  + _reason(exc)) from None
@@ -139,9 +143,9 @@ class ViewServer:
         return view
 
     def arms(self) -> dict[str, Any]:
-        """The arms found, the default one and the two addresses."""
+        """The arms found, the default one, the page's event rate and the two addresses."""
         return {'arms': self.link.namespaces, 'default': self.namespace,
-                'page': self.page.url,
+                'page': self.page.url, 'page_rate': self.page.event_rate,
                 'foxglove': self.foxglove.url if self.foxglove else None}
 
     def config(self, namespace: str) -> dict[str, Any]:
