@@ -87,3 +87,11 @@ def test_view_port_in_use_is_one_line_and_exit_2(ros_domain_id):
     assert proc.returncode == 2
     lines = err.strip().splitlines()
     assert len(lines) == 1 and f'127.0.0.1:{port}' in lines[0] and 'in use' in lines[0], err
+
+
+def test_view_page_rate_out_of_range_is_one_line_and_exit_2():
+    proc = _neuroarm('view', '--page-rate', '0', env=_env())
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 2
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and '--page-rate' in lines[0] and "'0' must be > 0" in lines[0], err
