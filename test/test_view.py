@@ -301,10 +301,10 @@ def test_page_draws_moves_reaches_a_click_and_shows_a_refusal(graph):
         frames = driver.execute_script('return window.neuroarmView.frames')
         upper = np.mean(rest['joints'][:2], axis=0)        # middle of the upper arm
         assert _wait(lambda: _orange(driver.execute_script(_PIXEL, *upper)), 10.0)
+
+        _click(driver, *CLICK_GOAL)           # the arm rests at tick 0 until its first goal
         assert _wait(lambda: driver.execute_script('return window.neuroarmView.frames')
                      > frames + 5, 10.0)                   # drawn frame after frame
-
-        _click(driver, *CLICK_GOAL)
         click = driver.execute_script('return window.neuroarmView.lastClick')
         assert np.hypot(click[0] - CLICK_GOAL[0], click[1] - CLICK_GOAL[1]) < 0.005
         goal_t = []

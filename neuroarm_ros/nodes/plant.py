@@ -240,9 +240,9 @@ class Plant(ArmNode):
         at once would lose the first ticks for it. So the gate opens ``_START_GRACE`` after
         the count was reached and once every reliable subscriber has acknowledged tick 0 (at
         most ``_ACK_WAIT_MAX`` later), and tick 0 is published once more then. With a posture
-        network on ``torque_command``, the gate also waits (as long) for its first torque
-        command: the network computes nothing before its first goal, so a realtime run
-        starts with the loop closed, at the tick a lockstep run starts at.
+        network on ``torque_command``, the gate also waits for its first torque command: the
+        network computes nothing before its first goal, so the arm rests at tick 0 until it
+        has one, and a realtime run starts with the loop closed, as a lockstep run does.
         """
         now = wall_ns()
         if self._pub_js.get_subscription_count() < self.p['start_subscribers']:
@@ -260,8 +260,7 @@ class Plant(ArmNode):
             self.get_logger().warning(
                 f'joint_states not acknowledged by every subscriber after '
                 f'{_ACK_WAIT_MAX * 1e-9:.0f} s: starting anyway')
-        if (not self._torque_walls and self.count_publishers('torque_command')
-                and waited < _ACK_WAIT_MAX):
+        if not self._torque_walls and self.count_publishers('torque_command'):
             return False          # the posture network has no goal yet: the loop is open
         self._started = True
         self._publish_tick()          # tick 0 once more, for the subscribers just matched
@@ -563,6 +562,8 @@ class Plant(ArmNode):
             return OK, 'finished', values
         if self.paused:
             return OK, 'paused', values
+        if not self._started:
+            return OK, 'at rest, waiting for the loop (a goal, the networks, the recorder)', values
         return OK, 'running', values
 
     def publish_diagnostics(self, periodic: bool = False) -> None:
