@@ -19,9 +19,9 @@ Tick m, with the loop delays a (afferent), i (internal), e (efferent) in ticks
 
 The network starts at its origin tick o, the first joint_states tick it computes with a goal
 (0 at the start of a run): u_o = q_o, and N_o is published at once; inputs of ticks before o
-are those of tick o. It waits for its first goal before it computes anything, in both modes,
-so that a realtime run starts as a lockstep run does (the plant, without commands, goes
-stale and holds the rest posture with y = 0 meanwhile).
+are those of tick o. It waits for its first goal before it computes anything, in both modes;
+the plant waits for its first torque command (the arm rests at tick 0), so a realtime run
+starts as a lockstep run does.
 
 A goal (``goal``, PointStamped in frame ``shoulder``) takes effect at the tick g of its stamp
 (the first tick at or after it): the step from g, computing u_{g+1}, is the first with it.
