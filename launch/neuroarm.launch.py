@@ -21,11 +21,13 @@ from launch.conditions import IfCondition
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
 
+from neuroarm_ros import interface
 from neuroarm_ros import network as net
 
 __all__ = ['generate_launch_description']
 
-NODES = ('posture_network', 'motoneuron_network', 'goal_publisher', 'plant')
+#: The graph's nodes in start order, from the one declaration of the interface.
+NODES = interface.NODE_NAMES
 
 
 def _network_environment(context) -> list:
@@ -71,7 +73,8 @@ def generate_launch_description() -> LaunchDescription:
         actions.append(Node(package='neuroarm_ros', executable=name, name=name,
                             namespace=namespace, parameters=[params, mode],
                             output='screen'))
-    actions.append(Node(package='neuroarm_ros', executable='bag_recorder', name='bag_recorder',
+    recorder = interface.RECORDER
+    actions.append(Node(package='neuroarm_ros', executable=recorder, name=recorder,
                         namespace=namespace, output='screen',
                         condition=IfCondition(LaunchConfiguration('record'))))
     return LaunchDescription(actions)

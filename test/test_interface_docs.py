@@ -1,26 +1,31 @@
 # Copyright 2026 The neuroarm_ros authors
 # SPDX-License-Identifier: Apache-2.0
-"""docs/INTERFACE.md against the code: topics, QoS, services and parameters of the nodes."""
+"""docs/INTERFACE.md and the code against neuroarm_ros/interface.py, the one declaration.
+
+Topics, QoS, services and parameters of the nodes; the recorder's topics, the bag analysis'
+topics, ``neuroarm run``'s nodes and overrides, the console scripts.
+"""
 
 from __future__ import annotations
 
+import importlib
 import json
 from pathlib import Path
 import re
+import subprocess
+import sys
 
 import pytest
 from rclpy.qos import DurabilityPolicy, ReliabilityPolicy
 
+from neuroarm_ros import interface
 from neuroarm_ros.model import load_arm
 from neuroarm_ros.nodes.bag_recorder import GRAPH_TOPICS
-from neuroarm_ros.nodes.goal_publisher import GoalPublisher
-from neuroarm_ros.nodes.motoneuron_network import MotoneuronNetwork
-from neuroarm_ros.nodes.plant import Plant
-from neuroarm_ros.nodes.posture_network import PostureNetwork
 
 ROOT = Path(__file__).resolve().parents[1]
 INTERFACE = ROOT / 'docs' / 'INTERFACE.md'
-CLASSES = (Plant, PostureNetwork, MotoneuronNetwork, GoalPublisher)
+CLASSES = tuple(getattr(importlib.import_module(n.module), n.cls)
+                for n in interface.GRAPH_NODES)
 #: What rclpy gives every node, not part of the graph's interface.
 INFRASTRUCTURE_TOPICS = {'/rosout', '/parameter_events'}
 INFRASTRUCTURE_PARAMS = {'use_sim_time', 'start_type_description_service'}
@@ -85,9 +90,129 @@ def test_topic_table_is_what_the_nodes_publish(nodes):
         assert source == expected, topic
 
 
+def _kind_text(kind: interface.QosKind) -> str:
+    return (f'{"reliable" if kind.reliable else "best effort"}, '
+            f'{"transient local" if kind.latched else "volatile"}, depth {kind.depth}')
+
+
+def _from_text(publishers: tuple[str, ...]) -> str:
+    return 'every node' if set(publishers) == set(interface.NODE_NAMES) else \
+        ', '.join(sorted(publishers))
+
+
+def test_topic_table_is_interface_py():
+    """Row by row, in order: name, type, publishing nodes and QoS of interface.TOPICS."""
+    rows = _table('## Topics')
+    assert [row[0] for row in rows] == [t.name for t in interface.TOPICS]
+    for row, topic in zip(rows, interface.TOPICS):
+        name, kind, source, qos, _ = row
+        assert kind == topic.type, name
+        assert source == _from_text(topic.publishers), name
+        assert qos == _kind_text(interface.qos_kind(topic.qos)), name
+    text = ' '.join(INTERFACE.read_text().split())
+    needs, uses = re.search(r'`neuroarm analyze` needs (.*?), and uses (.*?) when', text).groups()
+    by_use = {use: {t.name for t in interface.TOPICS if t.analysis == use}
+              for use in (interface.ANALYSIS_REQUIRED, interface.ANALYSIS_OPTIONAL)}
+    assert set(re.findall(r'`(\w+)`', needs)) == by_use[interface.ANALYSIS_REQUIRED]
+    assert set(re.findall(r'`(\w+)`', uses)) == by_use[interface.ANALYSIS_OPTIONAL]
+    assert 'All topics are recorded' in text and all(t.recorded for t in interface.TOPICS)
+
+
+def test_nodes_publish_what_interface_py_declares(nodes):
+    """Every publisher of the four nodes is a table topic of its type, QoS and publishers."""
+    from neuroarm_ros.nodes.qos import PROFILES
+    published: dict[str, set[str]] = {}
+    for name, node in nodes.items():
+        for pub in node.publishers:
+            if pub.topic_name in INFRASTRUCTURE_TOPICS:
+                continue
+            rel = pub.topic_name.lstrip('/')
+            topic = interface.topic(rel)
+            kind = pub.msg_type.__module__.split('.')[0] + '/msg/' + pub.msg_type.__name__
+            assert kind == topic.type, rel
+            assert pub.qos_profile == PROFILES[topic.qos], rel
+            assert _qos_text(pub.qos_profile) == _kind_text(interface.qos_kind(topic.qos))
+            published.setdefault(rel, set()).add(name)
+    assert published == {t.name: set(t.publishers) for t in interface.TOPICS}
+
+
 def test_topic_table_is_the_recorders(nodes):
     rows = _table('## Topics')
     assert {row[0]: row[1] for row in rows} == {t: k for t, (k, _) in GRAPH_TOPICS.items()}
+    assert GRAPH_TOPICS['goal'][1] == 'latched' and GRAPH_TOPICS['clock'][1] == 'best_effort'
+    assert {k for _, k in GRAPH_TOPICS.values()} == {'latched', 'best_effort', 'reliable'}
+
+
+def test_analysis_and_synthetic_bags_read_the_table():
+    from neuroarm_ros.bag import analysis, synthetic
+    assert analysis.EXPECTED_TOPICS == {
+        'goal': 'geometry_msgs/msg/PointStamped', 'hand': 'geometry_msgs/msg/PointStamped',
+        'joint_states': 'sensor_msgs/msg/JointState',
+        'muscle_states': 'sensor_msgs/msg/JointState'}
+    assert set(analysis.OPTIONAL_TOPICS) == {
+        'arm_markers', 'posture_state', 'torque_command', 'motor_command', 'motoneuron_state'}
+    every = {t.name: t.type for t in interface.TOPICS}
+    assert {**analysis.EXPECTED_TOPICS, **analysis.OPTIONAL_TOPICS}.items() <= every.items()
+    assert synthetic._TYPES == {t: k for t, (k, _) in GRAPH_TOPICS.items()}
+
+
+@pytest.mark.parametrize('module', ['neuroarm_ros.interface', 'neuroarm_ros.bag.analysis',
+                                    'neuroarm_ros.bag.synthetic'])
+def test_imports_no_rclpy(module):
+    """The table, the analysis and the synthetic bags load without rclpy and the nodes."""
+    code = (f'import sys, {module}; bad = [m for m in sys.modules if m.split(".")[0] == '
+            '"rclpy" or m.startswith("neuroarm_ros.nodes")]; assert not bad, bad')
+    proc = subprocess.run([sys.executable, '-c', code], cwd=ROOT, capture_output=True,
+                          text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+
+
+def test_console_scripts_are_the_node_table():
+    """setup.py (which cannot import the package) names every node's module as its script."""
+    text = (ROOT / 'setup.py').read_text()
+    scripts = dict(re.findall(r"'(\w+) = (neuroarm_ros\.[\w.]+):main'", text))
+    for node in (*interface.GRAPH_NODES, interface.RECORDER_NODE):
+        assert scripts.get(node.name) == node.module, node.name
+    assert set(scripts) - {'neuroarm'} == {*interface.NODE_NAMES, interface.RECORDER}
+
+
+def test_node_table_names_the_node_classes():
+    for info, cls in zip(interface.GRAPH_NODES, CLASSES):
+        assert cls.NAME == info.name
+    from neuroarm_ros.nodes.bag_recorder import BagRecorder
+    assert interface.RECORDER_NODE.cls == BagRecorder.__name__
+    assert interface.NODE_NAMES[-1] == 'plant', 'the plant starts last'
+
+
+def test_run_arguments_spell_the_table_overrides():
+    """node_arguments spells run_overrides (which --in-process passes as Parameters)."""
+    from neuroarm_ros.cli.run import node_arguments, NODES, overrides, RECORDER, RunPlan
+    assert NODES == interface.NODE_NAMES and RECORDER == interface.RECORDER
+    plan = RunPlan('lockstep', '/arm2', None, (0.45, 0.2), None, 2.5, True, True, 'b1',
+                   'warn', view=True)
+    assert node_arguments(plan, 'plant') == [
+        '--ros-args', '-r', '__ns:=/arm2', '-p', 'mode:=lockstep', '-p', 'duration:=2.5',
+        '-p', 'start_subscribers:=4']
+    assert node_arguments(plan, 'goal_publisher')[-2:] == ['-p', 'goal:=[0.45, 0.2]']
+    assert node_arguments(plan, RECORDER)[-2:] == ['-p', 'bag:=b1']
+    assert overrides(plan, 'plant') == {'mode': 'lockstep', 'duration': 2.5,
+                                        'start_subscribers': 4}
+    assert node_arguments(plan._replace(record=False, view=False), 'plant')[-2:] == [
+        '-p', 'duration:=2.5']
+    assert interface.run_overrides('plant', mode='realtime', record=True) == {
+        'mode': 'realtime', 'start_subscribers': 3}
+    assert interface.run_overrides('posture_network', mode='realtime', record=True,
+                                   duration=1.0) == {'mode': 'realtime'}
+
+
+def test_readme_names_only_graph_topics():
+    """README.md has no topic table; the topics its commands name are graph topics."""
+    text = (ROOT / 'README.md').read_text()
+    named = set(re.findall(r'inspect (?:echo|hz|info) /?(\w+)', text))
+    named |= set(re.findall(r"probe\(\w+, '/?(\w+)'", text))
+    assert named, 'the README names no topic any more: drop or adapt this test'
+    assert named <= {t.name for t in interface.TOPICS}
+    assert '| topic |' not in text, 'a topic table in the README: hold it to interface.py'
 
 
 def test_services_of_the_plant(nodes):
@@ -105,6 +230,7 @@ def test_parameter_table_is_what_the_nodes_declare(nodes):
         for name in re.findall(r'[a-z_]+', names):
             documented.setdefault(node, {})[name] = default
     common = documented.pop('all')
+    assert set(documented) <= set(interface.NODE_NAMES), 'a parameter of an unknown node'
     for name, node in nodes.items():
         declared = {k: v.value for k, v in node._parameters.items()
                     if k not in INFRASTRUCTURE_PARAMS}
@@ -126,7 +252,7 @@ def test_foxglove_layout_uses_topics_that_exist():
     from neuroarm_ros.view.foxglove_server import HAND_SPEED_TOPIC
     layout = json.loads((ROOT / 'docs' / 'foxglove_layout.json').read_text())
     used = set(re.findall(r'"(/[a-z_/]+)[."]', json.dumps(layout['configById'])))
-    known = {'/' + t for t in GRAPH_TOPICS} | {HAND_SPEED_TOPIC}
+    known = {'/' + t.name for t in interface.TOPICS} | {HAND_SPEED_TOPIC}
     assert {'/arm_markers', '/joint_states', '/muscle_states', '/diagnostics',
             HAND_SPEED_TOPIC} <= used
     assert used - {'/goal_pose', '/clicked_point'} <= known

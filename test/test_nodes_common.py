@@ -11,7 +11,9 @@ import numpy as np
 import pytest
 from rclpy.parameter import Parameter
 from sensor_msgs.msg import JointState
+import yaml
 
+from neuroarm_ros import interface
 from neuroarm_ros.model import load_arm
 from neuroarm_ros.model.config import config_dir
 from neuroarm_ros.nodes.common import COMMON_PARAMS, StartupError
@@ -116,6 +118,37 @@ def test_every_parameter_has_one_default_in_nodes_yaml(cls):
     defaults = node_defaults(cls.NAME)
     declared = {spec.name for spec in COMMON_PARAMS + cls.PARAMS}
     assert declared == set(defaults), 'config/nodes.yaml and the node table disagree'
+
+
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """A YAML loader that refuses a key given twice in one mapping (safe_load keeps the last)."""
+
+    def construct_mapping(self, node, deep=False):
+        keys = [self.construct_object(k, deep=deep) for k, _ in node.value]
+        twice = sorted({k for k in keys if keys.count(k) > 1})
+        assert not twice, f'config/nodes.yaml line {node.start_mark.line + 1}: {twice} twice'
+        return super().construct_mapping(node, deep=deep)
+
+
+def test_nodes_yaml_holds_exactly_one_default_for_every_param_spec():
+    """Each ParamSpec of each node has one default in config/nodes.yaml, and nothing else is.
+
+    Common parameters in the ``/**`` section, a node's own in its section, never both; no
+    section of a node the graph does not have; no parameter no node declares.
+    """
+    text = (config_dir() / 'nodes.yaml').read_text(encoding='utf-8')
+    doc = yaml.load(text, Loader=_UniqueKeyLoader)
+    sections = {name: (section or {}).get('ros__parameters') for name, section in doc.items()}
+    assert {cls.NAME for cls in NODE_CLASSES} == set(interface.NODE_NAMES)
+    assert set(sections) == {'/**', *interface.NODE_NAMES}
+    assert all(isinstance(params, dict) for params in sections.values()), sections
+    common = [spec.name for spec in COMMON_PARAMS]
+    assert sorted(sections['/**']) == sorted(common) and len(set(common)) == len(common)
+    for cls in NODE_CLASSES:
+        own = [spec.name for spec in cls.PARAMS]
+        assert len(set(own)) == len(own), f'{cls.NAME}: a ParamSpec given twice'
+        assert not set(own) & set(common), f'{cls.NAME}: shadows a common parameter'
+        assert sorted(sections[cls.NAME]) == sorted(own), cls.NAME
 
 
 @pytest.mark.parametrize('cls', NODE_CLASSES)

@@ -8,7 +8,8 @@ goal was set to the next goal (or the end of the data). The metrics come from
 :mod:`neuroarm_ros.model.metrics`, the one implementation ``neuroarm reference``
 uses too, on the hand samples of the reach with time measured from the goal.
 
-Only rosbags, numpy and the pure-numpy metrics are imported (no rclpy).
+Only rosbags, numpy, the pure-numpy metrics and the rclpy-free topic table
+(:mod:`neuroarm_ros.interface`) are imported (no rclpy).
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ import numpy as np
 
 from neuroarm_ros.bag.errors import BagContentError
 from neuroarm_ros.bag.reader import read_messages, TopicMessages
+from neuroarm_ros.interface import ANALYSIS_OPTIONAL, ANALYSIS_REQUIRED, TOPICS
 from neuroarm_ros.model.metrics import minimum_jerk_path, reach_metrics, tangential_speed
 
 __all__ = [
@@ -36,21 +38,10 @@ __all__ = [
 ]
 
 #: Topics the analysis needs (relative names) and their types.
-EXPECTED_TOPICS = {
-    'goal': 'geometry_msgs/msg/PointStamped',
-    'hand': 'geometry_msgs/msg/PointStamped',
-    'joint_states': 'sensor_msgs/msg/JointState',
-    'muscle_states': 'sensor_msgs/msg/JointState',
-}
+EXPECTED_TOPICS = {t.name: t.type for t in TOPICS if t.analysis == ANALYSIS_REQUIRED}
 
 #: Topics it uses when present.
-OPTIONAL_TOPICS = {
-    'arm_markers': 'visualization_msgs/msg/MarkerArray',
-    'posture_state': 'sensor_msgs/msg/JointState',
-    'torque_command': 'sensor_msgs/msg/JointState',
-    'motor_command': 'sensor_msgs/msg/JointState',
-    'motoneuron_state': 'sensor_msgs/msg/JointState',
-}
+OPTIONAL_TOPICS = {t.name: t.type for t in TOPICS if t.analysis == ANALYSIS_OPTIONAL}
 
 JOINTS = ('shoulder', 'elbow', 'wrist')
 

@@ -19,18 +19,21 @@ import numpy as np
 
 from neuroarm_ros.bag.metadata import make_qos
 from neuroarm_ros.bag.writer import BagWriter, jazzy_typestore
+from neuroarm_ros.interface import qos_kind, topic, TOPICS
 
 __all__ = ['simulate_run', 'write_run_bag']
 
 _JS = 'sensor_msgs/msg/JointState'
 _PS = 'geometry_msgs/msg/PointStamped'
-_TYPES = {
-    'goal': _PS, 'joint_states': _JS, 'hand': _PS, 'muscle_states': _JS,
-    'posture_state': _JS, 'torque_command': _JS, 'motor_command': _JS,
-    'motoneuron_state': _JS, 'clock': 'rosgraph_msgs/msg/Clock',
-    'arm_markers': 'visualization_msgs/msg/MarkerArray',
-    'diagnostics': 'diagnostic_msgs/msg/DiagnosticArray',
-}
+#: The recorded topics of the graph and their types (what a recorder's bag holds).
+_TYPES = {t.name: t.type for t in TOPICS if t.recorded}
+
+
+def _offered_qos(rel: str):
+    """The QoS the graph's publisher of ``rel`` offers, as bag metadata."""
+    kind = qos_kind(topic(rel).qos)
+    return make_qos(depth=kind.depth, reliability=1 if kind.reliable else 2,
+                    durability=1 if kind.latched else 2)
 
 
 def simulate_run(arm, goals: Sequence[Sequence[float]], reach_duration: float,
@@ -100,7 +103,6 @@ def write_run_bag(path: str | Path, arm, trajectories: Sequence, *, namespace: s
     wall0 = time.time_ns() if wall_start_ns is None else wall_start_ns
     ns = '/' + namespace.strip('/') if namespace.strip('/') else ''
     wanted = list(_TYPES) if topics is None else list(topics)
-    qos = {'goal': make_qos(depth=1, durability=1), 'clock': make_qos(depth=1, reliability=2)}
 
     def stamp(sec: float):
         s, n = divmod(int(round(sec * 1e9)), 1_000_000_000)
@@ -116,7 +118,7 @@ def write_run_bag(path: str | Path, arm, trajectories: Sequence, *, namespace: s
     with BagWriter(path, storage=storage, flush_interval=None, compression=compression,
                    custom_data=custom) as bag:
         handles = {rel: bag.add_topic(f'{ns}/{rel}', _TYPES[rel],
-                                      offered_qos=[qos.get(rel, make_qos())])
+                                      offered_qos=[_offered_qos(rel)])
                    for rel in wanted}
 
         def put(rel, sec, msg):

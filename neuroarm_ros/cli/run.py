@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import argparse
 import collections
+import importlib
 import importlib.util
 import os
 from pathlib import Path
@@ -36,18 +37,19 @@ import threading
 import time
 from typing import NamedTuple, TextIO
 
+from neuroarm_ros import interface
 from neuroarm_ros import network as net
 from neuroarm_ros.cli.args import finite_float, one_line_errors, positive_float
 from neuroarm_ros.cli.verdict import EXIT_STATUS_HELP, EXIT_VERDICT, summary_from_plant, verdict
 
-__all__ = ['HELP', 'NODES', 'RunPlan', 'add_arguments', 'node_arguments', 'plan_from_args',
-           'run']
+__all__ = ['HELP', 'NODES', 'RECORDER', 'RunPlan', 'add_arguments', 'node_arguments',
+           'overrides', 'plan_from_args', 'run']
 
 HELP = 'run the arm graph: plant, networks, goal publisher and recorder'
 
 #: The graph's nodes, in start order (the plant last, so the networks are listening).
-NODES = ('posture_network', 'motoneuron_network', 'goal_publisher', 'plant')
-RECORDER = 'bag_recorder'
+NODES = interface.NODE_NAMES
+RECORDER = interface.RECORDER
 
 #: Seconds between SIGINT and SIGKILL when stopping the children.
 STOP_GRACE = 1.5
@@ -234,24 +236,29 @@ def plan_from_args(args: argparse.Namespace) -> RunPlan:
                    tuple(getattr(args, 'nodes', NODES)), bool(getattr(args, 'view', False)))
 
 
+def overrides(plan: RunPlan, name: str) -> dict[str, object]:
+    """The parameters ``plan`` sets on node ``name`` (:func:`interface.run_overrides`)."""
+    return interface.run_overrides(
+        name, mode=plan.mode, duration=plan.duration, goal=plan.goal,
+        goals_file=plan.goals_file, bag=plan.bag, record=plan.record, view=plan.view)
+
+
+def _param_text(value: object) -> str:
+    """A parameter value as ``-p name:=value`` spells it (floats exactly, by repr)."""
+    if isinstance(value, (list, tuple)):
+        return '[' + ', '.join(repr(v) for v in value) + ']'
+    if isinstance(value, float):
+        return repr(value)
+    return str(value)
+
+
 def node_arguments(plan: RunPlan, name: str) -> list[str]:
     """The ``--ros-args`` of node ``name`` for ``plan``."""
     argv = ['--ros-args', '-r', f'__ns:={plan.namespace}']
     if plan.params:
         argv += ['--params-file', plan.params]
-    argv += ['-p', f'mode:={plan.mode}']
-    if name == 'plant' and plan.duration is not None:
-        argv += ['-p', f'duration:={float(plan.duration)!r}']
-    if name == 'plant' and (plan.record or plan.view):
-        # the networks, and the recorder and the view, each a joint_states subscriber
-        argv += ['-p', f'start_subscribers:={2 + plan.record + plan.view}']
-    if name == 'goal_publisher':
-        if plan.goal is not None:
-            argv += ['-p', f'goal:=[{plan.goal[0]!r}, {plan.goal[1]!r}]']
-        if plan.goals_file is not None:
-            argv += ['-p', f'goals_file:={plan.goals_file}']
-    if name == RECORDER and plan.bag:
-        argv += ['-p', f'bag:={plan.bag}']
+    for key, value in overrides(plan, name).items():
+        argv += ['-p', f'{key}:={_param_text(value)}']
     return argv
 
 
@@ -420,7 +427,7 @@ def _check_boundary(plan: RunPlan, reporter: Reporter) -> None:
 
 
 def _recorder_available() -> bool:
-    return importlib.util.find_spec(f'neuroarm_ros.nodes.{RECORDER}') is not None
+    return importlib.util.find_spec(interface.RECORDER_NODE.module) is not None
 
 
 class _Stop:
@@ -481,6 +488,7 @@ def _run_processes(plan: RunPlan, reporter: Reporter, stop: _Stop) -> int:
             names.insert(0, RECORDER)
         else:
             reporter.line('neuroarm run: recorder not installed; running without recording')
+            plan = plan._replace(record=False)      # the plant must not wait for it
     watchdog = subprocess.Popen([sys.executable, '-c', _WATCHDOG], stdin=subprocess.PIPE,
                                 text=True, start_new_session=True)
     children: list[Child] = []
@@ -493,7 +501,7 @@ def _run_processes(plan: RunPlan, reporter: Reporter, stop: _Stop) -> int:
     status = 0
     try:
         for name in names:
-            argv = [sys.executable, '-m', f'neuroarm_ros.nodes.{name}',
+            argv = [sys.executable, '-m', interface.node_info(name).module,
                     *node_arguments(plan, name), '--log-level', plan.log_level]
             child = Child(name, argv, env, reporter)
             children.append(child)
@@ -551,16 +559,14 @@ def _run_in_process(plan: RunPlan, reporter: Reporter, stop: _Stop) -> int:
     from rclpy.parameter import Parameter
 
     from neuroarm_ros.nodes.common import make_executor, StartupError
-    from neuroarm_ros.nodes.goal_publisher import GoalPublisher
-    from neuroarm_ros.nodes.motoneuron_network import MotoneuronNetwork
-    from neuroarm_ros.nodes.plant import Plant
-    from neuroarm_ros.nodes.posture_network import PostureNetwork
-    classes = {'plant': Plant, 'posture_network': PostureNetwork,
-               'motoneuron_network': MotoneuronNetwork, 'goal_publisher': GoalPublisher}
+    classes = {}
+    for name in plan.nodes:
+        info = interface.node_info(name)
+        classes[name] = getattr(importlib.import_module(info.module), info.cls)
     recorder = None
     if plan.record:
         if _recorder_available():
-            argv = [sys.executable, '-m', f'neuroarm_ros.nodes.{RECORDER}',
+            argv = [sys.executable, '-m', interface.RECORDER_NODE.module,
                     *node_arguments(plan, RECORDER), '--log-level', plan.log_level]
             recorder = Child(RECORDER, argv, _child_env(plan.network), reporter)
         else:
@@ -579,17 +585,13 @@ def _run_in_process(plan: RunPlan, reporter: Reporter, stop: _Stop) -> int:
             argv = ['--ros-args']
             if plan.params:
                 argv += ['--params-file', plan.params]
-            overrides = [Parameter('mode', value=plan.mode)]
-            if name == 'plant' and plan.duration is not None:
-                overrides.append(Parameter('duration', value=float(plan.duration)))
-            if name == 'goal_publisher' and plan.goal is not None:
-                overrides.append(Parameter('goal', value=list(plan.goal)))
-            if name == 'goal_publisher' and plan.goals_file is not None:
-                overrides.append(Parameter('goals_file', value=plan.goals_file))
+            # the same overrides as the processes get (with the recorder only if it runs)
+            values = overrides(plan._replace(record=recorder is not None), name)
+            params = [Parameter(key, value=value) for key, value in values.items()]
             try:
                 # Each node loads the arm of its own body_config / network_config.
                 nodes.append(classes[name](None, context=context, namespace=plan.namespace,
-                                           cli_args=argv, parameter_overrides=overrides))
+                                           cli_args=argv, parameter_overrides=params))
             except StartupError as exc:
                 reporter.line(f'neuroarm run: {name}: {exc}')
                 return 2

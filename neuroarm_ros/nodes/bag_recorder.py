@@ -37,24 +37,21 @@ from rclpy.signals import SignalHandlerOptions
 from neuroarm_ros.bag.errors import BagError
 from neuroarm_ros.bag.metadata import make_qos
 from neuroarm_ros.bag.writer import BagWriter, DEFAULT_FLUSH_INTERVAL, STORAGES
+from neuroarm_ros.interface import qos_kind, RECORDER, TOPICS
 
 __all__ = ['BagRecorder', 'GRAPH_TOPICS', 'default_bag_path', 'main']
 
-#: The graph's topics (relative names) and types, and whether the publisher latches
-#: (transient local) or is best effort; see the topic table of docs/INTERFACE.md.
+
+def _kind(qos: str) -> str:
+    """How the recorder subscribes to a topic of QoS kind ``qos``."""
+    kind = qos_kind(qos)
+    return 'latched' if kind.latched else 'reliable' if kind.reliable else 'best_effort'
+
+
+#: The graph's recorded topics (relative names) and types, and whether the publisher
+#: latches (transient local) or is best effort; from :data:`neuroarm_ros.interface.TOPICS`.
 GRAPH_TOPICS: dict[str, tuple[str, str]] = {
-    'goal': ('geometry_msgs/msg/PointStamped', 'latched'),
-    'joint_states': ('sensor_msgs/msg/JointState', 'reliable'),
-    'hand': ('geometry_msgs/msg/PointStamped', 'reliable'),
-    'muscle_states': ('sensor_msgs/msg/JointState', 'reliable'),
-    'posture_state': ('sensor_msgs/msg/JointState', 'reliable'),
-    'torque_command': ('sensor_msgs/msg/JointState', 'reliable'),
-    'motor_command': ('sensor_msgs/msg/JointState', 'reliable'),
-    'motoneuron_state': ('sensor_msgs/msg/JointState', 'reliable'),
-    'clock': ('rosgraph_msgs/msg/Clock', 'best_effort'),
-    'arm_markers': ('visualization_msgs/msg/MarkerArray', 'reliable'),
-    'diagnostics': ('diagnostic_msgs/msg/DiagnosticArray', 'reliable'),
-}
+    t.name: (t.type, _kind(t.qos)) for t in TOPICS if t.recorded}
 
 
 def default_bag_path() -> Path:
@@ -79,7 +76,7 @@ class BagRecorder(Node):
 
     def __init__(self, **kwargs) -> None:
         """Declare parameters, open the bag and subscribe to the configured topics."""
-        super().__init__('bag_recorder', **kwargs)
+        super().__init__(RECORDER, **kwargs)
         self._declare()
         p = self._params()
         self.writer = BagWriter(

@@ -17,7 +17,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 import numpy as np
 
 from neuroarm_ros.nodes.convert import MessageRejected
-from neuroarm_ros.nodes.qos import DIAGNOSTICS_QOS
+from neuroarm_ros.nodes.qos import topic_qos
 from neuroarm_ros.nodes.simtime import set_stamp, wall_ns
 
 __all__ = ['Diagnostics', 'ERROR', 'InputCounters', 'OK', 'RingStats', 'WARN', 'parse_status']
@@ -137,7 +137,8 @@ class Diagnostics:
     def __init__(self, node, name: str | None = None):
         """Create the publisher on ``node``; the status is named after the node."""
         self._node = node
-        self._pub = node.create_publisher(DiagnosticArray, 'diagnostics', DIAGNOSTICS_QOS)
+        self._pub = node.create_publisher(DiagnosticArray, 'diagnostics',
+                                          topic_qos('diagnostics'))
         self.name = name or node.get_fully_qualified_name().lstrip('/')
         self.hardware_id = node.get_namespace()
 

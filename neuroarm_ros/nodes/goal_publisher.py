@@ -32,7 +32,7 @@ from neuroarm_ros.nodes.common import ArmNode, run_node, StartupError
 from neuroarm_ros.nodes.convert import FRAME, MessageRejected, point_from_msg
 from neuroarm_ros.nodes.diagnostics import OK
 from neuroarm_ros.nodes.params import ParamSpec
-from neuroarm_ros.nodes.qos import GOAL_QOS, SIGNAL_QOS
+from neuroarm_ros.nodes.qos import topic_qos
 from neuroarm_ros.nodes.simtime import set_stamp, stamp_ns
 
 __all__ = ['GoalPublisher', 'Reach', 'load_goals', 'main']
@@ -125,8 +125,8 @@ class GoalPublisher(ArmNode):
             except StartupError:
                 self.destroy_node()
                 raise
-        self._pub = self.create_publisher(PointStamped, 'goal', GOAL_QOS)
-        self.create_subscription(PointStamped, 'hand', self._on_hand, SIGNAL_QOS)
+        self._pub = self.create_publisher(PointStamped, 'goal', topic_qos('goal'))
+        self.create_subscription(PointStamped, 'hand', self._on_hand, topic_qos('hand'))
         self._msg = PointStamped()
         self._msg.header.frame_id = FRAME
         self.reaches: list[Reach] = []

@@ -2,43 +2,57 @@
 # SPDX-License-Identifier: Apache-2.0
 """Quality-of-service profiles of the neuroarm topics, one place for all nodes.
 
-* Signals of the loop (joint_states, hand, muscle_states, posture_state, torque_command,
-  motor_command, motoneuron_state): reliable, volatile, keep last 100. Reliable because
-  lockstep waits for every command; a reliable writer drops what its history cannot hold
-  before a reader acknowledges it, and 100 samples (0.5 s at 200 Hz, 50 ms of a lockstep
-  burst) keep a recorder loss-free through scheduling stalls on a loaded machine.
+The kinds, their policies and which topic has which kind are declared in
+:mod:`neuroarm_ros.interface`; this module makes the rclpy profiles of them (keep last):
+
+* ``signal`` (joint_states, hand, muscle_states, posture_state, torque_command,
+  motor_command, motoneuron_state): reliable, volatile. Reliable because lockstep waits
+  for every command; a reliable writer drops what its history cannot hold before a reader
+  acknowledges it, and a depth of 0.5 s at 200 Hz (50 ms of a lockstep burst) keeps a
+  recorder loss-free through scheduling stalls on a loaded machine.
 * ``goal``: reliable, transient local, depth 1, so a late subscriber gets the current goal.
 * ``clock``: best effort, keep last 1, as rclpy's TimeSource and rclcpp's ClockQoS expect.
-* ``arm_markers`` and ``diagnostics``: reliable, keep last 1 / 10.
+* ``marker`` (arm_markers) and ``diagnostics``: reliable, volatile.
 """
 
 from __future__ import annotations
 
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-__all__ = ['CLOCK_QOS', 'DIAGNOSTICS_QOS', 'GOAL_QOS', 'MARKER_QOS', 'SIGNAL_QOS']
+from neuroarm_ros.interface import QOS_KINDS, QosKind, topic
+
+__all__ = ['CLOCK_QOS', 'DIAGNOSTICS_QOS', 'GOAL_QOS', 'MARKER_QOS', 'PROFILES', 'SIGNAL_QOS',
+           'profile', 'topic_qos']
+
+
+def profile(kind: QosKind) -> QoSProfile:
+    """The rclpy profile of a QoS kind of :mod:`neuroarm_ros.interface` (keep last)."""
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=kind.depth,
+                      reliability=(ReliabilityPolicy.RELIABLE if kind.reliable
+                                   else ReliabilityPolicy.BEST_EFFORT),
+                      durability=(DurabilityPolicy.TRANSIENT_LOCAL if kind.latched
+                                  else DurabilityPolicy.VOLATILE))
+
+
+#: The profile of each QoS kind, by kind name.
+PROFILES: dict[str, QoSProfile] = {kind.name: profile(kind) for kind in QOS_KINDS}
 
 #: The loop's signals: every tick matters (lockstep waits for each command).
-SIGNAL_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
-                        reliability=ReliabilityPolicy.RELIABLE,
-                        durability=DurabilityPolicy.VOLATILE)
+SIGNAL_QOS = PROFILES['signal']
 
 #: The goal: latched, so a node started later still gets the goal in force.
-GOAL_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
-                      reliability=ReliabilityPolicy.RELIABLE,
-                      durability=DurabilityPolicy.TRANSIENT_LOCAL)
+GOAL_QOS = PROFILES['goal']
 
 #: Simulation time, as gazebo_ros and rclpy's TimeSource use it.
-CLOCK_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
-                       reliability=ReliabilityPolicy.BEST_EFFORT,
-                       durability=DurabilityPolicy.VOLATILE)
+CLOCK_QOS = PROFILES['clock']
 
 #: Visualisation: only the newest picture matters.
-MARKER_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
-                        reliability=ReliabilityPolicy.RELIABLE,
-                        durability=DurabilityPolicy.VOLATILE)
+MARKER_QOS = PROFILES['marker']
 
 #: Diagnostics at 1 Hz (plus event-driven updates).
-DIAGNOSTICS_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
-                             reliability=ReliabilityPolicy.RELIABLE,
-                             durability=DurabilityPolicy.VOLATILE)
+DIAGNOSTICS_QOS = PROFILES['diagnostics']
+
+
+def topic_qos(name: str) -> QoSProfile:
+    """The profile of the graph topic ``name`` (relative), from the topic table."""
+    return PROFILES[topic(name).qos]
