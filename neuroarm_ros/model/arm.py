@@ -14,6 +14,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from neuroarm_ros.model import compiled_step
 from neuroarm_ros.model.config import (
     BodyConfig, JOINTS, load_body, load_network, NetworkConfig)
 from neuroarm_ros.model.delays import LoopDelays
@@ -84,6 +85,9 @@ class Arm:
         self.soft_range = np.stack((self.passive.k3, self.passive.k6), axis=-1)   # (3, 2)
         self._rest = None
         self._workspace: dict = {}
+        #: The compiled single-sample steps (model/compiled_step.py), None: numpy. Off for
+        #: every arm with NEUROARM_COMPILED_STEPS=0, or without numba.
+        self.steps = compiled_step.steps_for(self)
 
     # --- plant: Eq. 1-6 ---------------------------------------------------------------------
     def plant_rate(self, q: np.ndarray, qd: np.ndarray, a: np.ndarray,
@@ -96,6 +100,9 @@ class Arm:
     def plant_step(self, state: PlantState, y: np.ndarray, dt: float | None = None) -> PlantState:
         """One RK4 step of Eq. 1 and 6 over ``dt`` with the motor command y held."""
         dt = self.dt if dt is None else dt
+        if self.steps is not None and np.ndim(state.q) == 1 and np.ndim(y) == 1:
+            x = self.steps.plant_step(state.q, state.qd, state.a, y, dt)
+            return PlantState(x[0:3], x[3:6], x[6:14])
 
         def f(_t: float, x: np.ndarray) -> np.ndarray:
             return np.concatenate(self.plant_rate(x[..., 0:3], x[..., 3:6], x[..., 6:14], y),
@@ -107,6 +114,8 @@ class Arm:
 
     def plant_outputs(self, state: PlantState) -> PlantOutputs:
         """Hand point, muscle forces and torques, joint points of a plant state."""
+        if self.steps is not None and np.ndim(state.q) == 1:
+            return PlantOutputs(*self.steps.plant_outputs(state.q, state.qd, state.a))
         forces = self.muscles.forces(state.a, state.q, state.qd)
         return PlantOutputs(self.skeleton.hand(state.q), forces, self.muscles.torque(forces),
                             self.skeleton.joint_points(state.q))
@@ -245,6 +254,9 @@ class Arm:
         ``qd``: the joint velocities held with q (the damping term of N; None: still).
         """
         dt = self.dt if dt is None else dt
+        if self.steps is not None and goal is not None and np.ndim(u) == 1 and np.ndim(q) == 1:
+            return self.steps.posture_step(u, q, hand, t_fb, goal, t_goal, w, dt, origin,
+                                           elapsed, qd)
         q_torque = self.posture.held_torque(q, qd)            # q and qd are held
 
         def f(t: float, x: np.ndarray) -> np.ndarray:

@@ -40,8 +40,8 @@ except ImportError:  # pragma: no cover - exercised only where numba is missing
     numba = None
 
 __all__ = ['AVAILABLE', 'LANES', 'ONE_LANE_COST', 'SUPPORTS_DELAYS', 'integrate',
-           'kernel_parameters', 'rates', 'set_threads', 'stage_coefficients', 'threads',
-           'vexp', 'vsincos', 'warm_up']
+           'kernel_parameters', 'muscle_force', 'rates', 'set_threads', 'stage_coefficients',
+           'threads', 'vexp', 'vsincos', 'warm_up']
 
 #: Whether the compiled path can be used.
 AVAILABLE = numba is not None
@@ -240,6 +240,20 @@ def _command(v):
 
 
 @_jit(inline='always', error_model='numpy')
+def muscle_force(g_0, g_1, g_2, fmax, len0, opt, vmax, q0, q1, q2, qd0, qd1, qd2, a):
+    """Return a muscle's force Fbar k(xi) h(eta) a of Eq. 5, N.
+
+    g_0..g_2: its moment-arm row G_i; fmax, len0, opt: Fbar_i, L_i at q = 0 and its optimal
+    length; vmax: v_max; q, qd: the joint angles and velocities; a: its activation.
+    """
+    xi = (len0 + (q0 * g_0 + q1 * g_1 + q2 * g_2)) / opt
+    eta = (qd0 * g_0 + qd1 * g_1 + qd2 * g_2) / vmax
+    sn, _ = vsincos(3.72 * (xi - 0.66))
+    k = max(0.32 + 0.71 * vexp(-1.11 * (xi - 1.0)) * sn, 0.0)
+    return fmax * k * (2.0 / (1.0 + vexp(-6.0 * eta))) * a          # 1 + tanh(3 eta)
+
+
+@_jit(inline='always', error_model='numpy')
 def _pick(first, a, b):
     """Return a if ``first`` else b, both already computed (a select, not a branch)."""
     return a if first else b
@@ -279,11 +293,8 @@ def _plant_rate(width, buf, body, joints, muscles, network, held_y):
             qd2 = buf[(_QD + 2) * lanes + lane]
             y = buf[(_Y + i) * lanes + lane]
             ai = buf[(_A + i) * lanes + lane]
-            xi = (len0 + (q0 * g_0 + q1 * g_1 + q2 * g_2)) / opt
-            eta = (qd0 * g_0 + qd1 * g_1 + qd2 * g_2) / vmax
-            sn, _ = vsincos(3.72 * (xi - 0.66))
-            k = max(0.32 + 0.71 * vexp(-1.11 * (xi - 1.0)) * sn, 0.0)
-            f = fmax * k * (2.0 / (1.0 + vexp(-6.0 * eta))) * ai        # 1 + tanh(3 eta)
+            f = muscle_force(g_0, g_1, g_2, fmax, len0, opt, vmax, q0, q1, q2, qd0, qd1, qd2,
+                             ai)
             buf[_T * lanes + lane] -= f * g_0
             buf[(_T + 1) * lanes + lane] -= f * g_1
             buf[(_T + 2) * lanes + lane] -= f * g_2

@@ -1,0 +1,155 @@
+# Copyright 2026 The neuroarm_ros authors
+# SPDX-License-Identifier: Apache-2.0
+"""The compiled single steps (model/compiled_step.py) compute what the numpy steps compute."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from neuroarm_ros.model import Arm, compiled_step, load_arm, PlantState
+from neuroarm_ros.model.compiled_step import CompiledSteps
+from neuroarm_ros.model.config import config_dir, load_network
+from neuroarm_ros.model.pipeline import simulate_pipeline
+
+__all__: list[str] = []
+
+pytestmark = pytest.mark.skipif(not compiled_step.AVAILABLE, reason='numba is not installed')
+
+ARM = load_arm()
+ROUND4 = load_arm(config_dir() / 'body_round4.yaml', config_dir() / 'network_round4.yaml')
+ARMS = {
+    'shipped': ARM,                                  # delta_clock goal
+    'round4': ROUND4,                                # delta_clock sequence
+    'round4 goal clock': Arm(ROUND4.body, dataclasses.replace(ROUND4.network,
+                                                              delta_clock='goal')),
+    'no gravity': ARM.ablated('gravity'),
+    'no passive': ARM.ablated('passive'),
+    'round4 no gravity': ROUND4.ablated('gravity'),
+}
+
+
+def _numpy(arm: Arm) -> Arm:
+    """The same model with the compiled steps switched off."""
+    twin = Arm(arm.body, arm.network, arm.ablate)
+    twin.steps = None
+    return twin
+
+
+def _close(fast: np.ndarray, slow: np.ndarray, rtol: float) -> None:
+    """Equal to ``rtol`` relative, or absolute where the numbers are O(1) or smaller."""
+    assert fast.shape == slow.shape
+    np.testing.assert_allclose(fast, slow, rtol=rtol, atol=rtol)
+
+
+def _samples(arm: Arm, n: int, seed: int):
+    """Random plant states, commands, networks' inputs, goals and times (small and large)."""
+    rng = np.random.default_rng(seed)
+    low, high = arm.soft_range.T + [[0.1], [-0.1]]      # postures within Table 1's ranges
+    for k in range(n):
+        q = rng.uniform(low, high)
+        state = PlantState(q, rng.normal(0.0, 3.0, 3), rng.uniform(0.0, 1.0, 8))
+        y = rng.uniform(0.0, 1.0, 8)
+        u = np.clip(q + rng.normal(0.0, 0.1, 3), low, high)
+        hand = arm.skeleton.hand(q)
+        t_fb = rng.normal(0.0, 10.0, 3)
+        goal = rng.uniform([0.2, -0.3], [0.65, 0.4])
+        # t small, around 1 s (where kappa reaches kappa_max) and later (kappa capped).
+        t = (rng.uniform(0.0, 0.05), rng.uniform(0.5, 1.5), rng.uniform(1.5, 4.0))[k % 3]
+        origin = rng.normal(0.0, 5.0, 3) if k % 2 else None
+        elapsed = rng.uniform(0.0, 3.0) if k % 4 >= 2 else 0.0
+        qd = state.qd if k % 5 else None
+        yield state, y, u, hand, t_fb, goal, t, arm.weight(goal, hand), origin, elapsed, qd
+
+
+def _check_steps(arm: Arm, n: int = 60, seed: int = 1) -> None:
+    slow = _numpy(arm)
+    assert arm.steps is not None and slow.steps is None
+    for state, y, u, hand, t_fb, goal, t, w, origin, elapsed, qd in _samples(arm, n, seed):
+        fast_p = arm.plant_step(state, y)
+        slow_p = slow.plant_step(state, y)
+        for a, b in zip(fast_p, slow_p):
+            _close(a, b, 1e-12)
+        fast_o = arm.plant_outputs(state)
+        slow_o = slow.plant_outputs(state)
+        for name, a, b in zip(fast_o._fields, fast_o, slow_o):
+            scale = 1e-12 * max(1.0, np.abs(b).max())      # forces are hundreds of N
+            np.testing.assert_allclose(a, b, rtol=1e-12, atol=scale, err_msg=name)
+        args = (u, state.q, hand, t_fb, goal, t, w)
+        fast_u = arm.posture_step(*args, origin=origin, elapsed=elapsed, qd=qd)
+        slow_u = slow.posture_step(*args, origin=origin, elapsed=elapsed, qd=qd)
+        assert np.all(np.isfinite(slow_u))
+        _close(fast_u, slow_u, 1e-12)
+        assert not np.array_equal(fast_u, u)            # the step moved u
+
+
+@pytest.mark.parametrize('name', ARMS)
+def test_single_steps_equal_numpy(name):
+    _check_steps(ARMS[name], seed=len(name))
+
+
+def test_single_steps_equal_numpy_with_damping(damped_network):
+    arm = Arm(ARM.body, load_network(damped_network))
+    assert arm.network.damping == 1.0
+    _check_steps(arm, seed=5)
+    # The damping term reaches the compiled step: without qd the result differs.
+    state, _, u, hand, t_fb, goal, t, w, _, _, _ = next(_samples(arm, 1, seed=9))
+    args = (u, state.q, hand, t_fb, goal, t, w)
+    assert not np.allclose(arm.posture_step(*args, qd=state.qd), arm.posture_step(*args))
+
+
+@pytest.mark.parametrize('name', ['shipped', 'round4', 'round4 goal clock'])
+def test_clock_options_reach_the_compiled_step(name):
+    """kappa_max caps kappa, and the delta clock follows elapsed only with 'sequence'."""
+    arm = ARMS[name]
+    slow = _numpy(arm)
+    assert arm.posture.kappa(3.0) == arm.network.kappa_max
+    state, _, u, hand, t_fb, goal, _, w, origin, _, qd = next(_samples(arm, 1, seed=3))
+    for t in (0.0, 0.004, 0.9, 3.0, 6.0):
+        for elapsed in (0.0, 2.5):
+            args = (u, state.q, hand, t_fb, goal, t, w)
+            _close(arm.posture_step(*args, origin=origin, elapsed=elapsed, qd=qd),
+                   slow.posture_step(*args, origin=origin, elapsed=elapsed, qd=qd), 1e-12)
+    args = (u, state.q, hand, t_fb, goal, 0.2, w)
+    moved = not np.array_equal(arm.posture_step(*args, elapsed=0.0),
+                               arm.posture_step(*args, elapsed=2.5))
+    assert moved == (arm.network.delta_clock == 'sequence')
+
+
+@pytest.mark.parametrize('name', ['shipped', 'round4'])
+def test_one_second_of_the_pipeline_equals_numpy(name):
+    """200 ticks of every hop (a goal switch half way): compiled and numpy agree to 1e-9."""
+    arm = ARMS[name]
+    switches = [(100, (0.35, 0.25))]
+    fast = simulate_pipeline(arm, (0.5, 0.1), 1.0, switches=switches)
+    slow = simulate_pipeline(_numpy(arm), (0.5, 0.1), 1.0, switches=switches)
+    assert np.ptp(slow.q, axis=0).max() > 0.1                       # the arm did reach
+    for field in ('q', 'qd', 'a', 'u', 'v'):
+        _close(getattr(fast, field), getattr(slow, field), 1e-9)
+
+
+def test_batched_arguments_and_no_goal_use_numpy():
+    slow = _numpy(ARM)
+    state = ARM.rest_state()
+    batch = PlantState(*(np.stack((x, x)) for x in state))
+    y = np.full(8, 0.3)
+    np.testing.assert_array_equal(ARM.plant_step(batch, y).q, slow.plant_step(batch, y).q)
+    assert ARM.plant_outputs(batch).F.shape == (2, 8)
+    hand = ARM.skeleton.hand(state.q)
+    args = (state.q + 0.1, state.q, hand, np.ones(3), None, 0.1, 6.3)
+    np.testing.assert_array_equal(ARM.posture_step(*args), slow.posture_step(*args))
+
+
+def test_the_switch(monkeypatch):
+    monkeypatch.setenv(compiled_step.ENV, '0')
+    assert not compiled_step.enabled() and load_arm().steps is None
+    monkeypatch.setenv(compiled_step.ENV, '1')
+    assert isinstance(load_arm().steps, CompiledSteps)
+    monkeypatch.delenv(compiled_step.ENV)
+    assert isinstance(load_arm().steps, CompiledSteps)
+
+
+def test_warm_up_returns_seconds():
+    assert 0.0 <= compiled_step.warm_up() < 60.0
