@@ -18,7 +18,7 @@ from launch import LaunchDescription
 from launch.actions import (DeclareLaunchArgument, OpaqueFunction, SetEnvironmentVariable,
                             UnsetEnvironmentVariable)
 from launch.conditions import IfCondition
-from launch.substitutions import LaunchConfiguration
+from launch.substitutions import LaunchConfiguration, PythonExpression
 from launch_ros.actions import Node
 
 from neuroarm_ros import interface
@@ -69,9 +69,13 @@ def generate_launch_description() -> LaunchDescription:
                               description='static peers ADDR,... (network:=subnet)'),
         OpaqueFunction(function=_network_environment),
     ]
+    # the plant waits for the recorder as well, as with neuroarm run: no tick is lost to it
+    waits = {'start_subscribers': PythonExpression(
+        ['3 if "', LaunchConfiguration('record'), '".lower() == "true" else 2'])}
     for name in NODES:
+        extra = [waits] if name == 'plant' else []
         actions.append(Node(package='neuroarm_ros', executable=name, name=name,
-                            namespace=namespace, parameters=[params, mode],
+                            namespace=namespace, parameters=[params, mode, *extra],
                             output='screen'))
     recorder = interface.RECORDER
     actions.append(Node(package='neuroarm_ros', executable=recorder, name=recorder,
