@@ -69,6 +69,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         default=os.environ.get('NEUROARM_EXECUTOR', 'events'),
                         help='executor of the node processes (default: events, rclpy '
                              'EventsExecutor; single: SingleThreadedExecutor)')
+    parser.add_argument('--params', metavar='FILE', default=None,
+                        help='ros__parameters YAML for the nodes, as neuroarm run --params '
+                        '(e.g. realtime_priority)')
     parser.add_argument('--record', action='store_true',
                         help='run the bag recorder too (into a temporary bag), to measure '
                              'what recording costs the loop')
@@ -221,7 +224,8 @@ class _Graph:
 
     def __init__(self, mode: str, executor: str, duration: float | None, log,
                  bags: list[str | None] | None = None, nodes: tuple[str, ...] | None = None,
-                 network=None, namespaces: list[str] | None = None):
+                 network=None, namespaces: list[str] | None = None,
+                 params: str | None = None):
         from rclpy.node import Node
 
         from neuroarm_ros import network as net
@@ -239,7 +243,7 @@ class _Graph:
         self.context = self.executor = None
         try:
             for arm in self.arms:
-                plan = runmod.RunPlan(mode, arm.namespace, None, None, None, duration, False,
+                plan = runmod.RunPlan(mode, arm.namespace, params, None, None, duration, False,
                                       arm.bag is not None, arm.bag, 'error', network)
                 names = ((runmod.RECORDER,) if arm.bag is not None else ()) + tuple(
                     nodes if nodes is not None else runmod.NODES)
@@ -320,9 +324,9 @@ def _bag_bytes(path: str | None) -> int | None:
 
 def _realtime(seconds: float, executor: str, log, bags: list[str | None] | None = None,
               nodes: tuple[str, ...] | None = None, network=None,
-              namespaces: list[str] | None = None) -> dict:
+              namespaces: list[str] | None = None, params: str | None = None) -> dict:
     """``{'arms': [figures of each arm], 'totals': {...}}`` of a realtime run of the arms."""
-    graph = _Graph('realtime', executor, None, log, bags, nodes, network, namespaces)
+    graph = _Graph('realtime', executor, None, log, bags, nodes, network, namespaces, params)
     try:
         graph.spin(30.0 + 10.0 * len(graph.arms), until=lambda: all(
             int(arm.plant.get('tick', '0')) > 200 for arm in graph.arms))
@@ -622,11 +626,11 @@ def run(args: argparse.Namespace) -> int:
                 with CpuLoad(load_cpu) as load:
                     log(f'load: a CPU-bound process (pid {load.pid}) on CPU {load_cpu}')
                     realtime = _realtime(args.seconds, args.executor, log, bags,
-                                         namespaces=namespaces)
+                                         namespaces=namespaces, params=args.params)
                 result['load'] = load.report()
             else:
                 realtime = _realtime(args.seconds, args.executor, log, bags,
-                                     namespaces=namespaces)
+                                     namespaces=namespaces, params=args.params)
             result.update(_one_arm(realtime))
         if args.no_lockstep:
             result.pop('lockstep_duration')

@@ -46,6 +46,9 @@ COMMON_PARAMS = (
               read_only=True),
     ParamSpec('network_config', 'string',
               '[path] network YAML ("" = the shipped config/network.yaml)', read_only=True),
+    ParamSpec('realtime_priority', 'integer',
+              '[1] realtime: the SCHED_RR priority the node process asks for where it is '
+              'permitted (1-99; 0 = normal scheduling)', low=0, high=99, read_only=True),
 )
 
 
@@ -133,6 +136,18 @@ def make_executor(context=None):
     return SingleThreadedExecutor(context=context)
 
 
+def _ask_for_priority(node: ArmNode) -> None:
+    """Realtime: schedule this process SCHED_RR at ``realtime_priority`` if permitted."""
+    prio = node.p['realtime_priority']
+    if node.p['mode'] != 'realtime' or not prio:
+        return
+    try:
+        os.sched_setscheduler(0, os.SCHED_RR, os.sched_param(prio))
+    except (PermissionError, OSError) as exc:
+        node.get_logger().info(f'realtime_priority {prio}: not permitted here ({exc}); '
+                               'normal scheduling')
+
+
 def run_node(node_class: type[ArmNode], args: list[str] | None = None) -> int:
     """Create ``node_class`` and spin it until shutdown; return the exit status.
 
@@ -158,6 +173,7 @@ def run_node(node_class: type[ArmNode], args: list[str] | None = None) -> int:
     # what start-up made (modules, the model, the workspace raster) lives as long as the
     # process: out of the garbage collector's sight, so its passes stay short
     gc.freeze()
+    _ask_for_priority(node)
     try:
         # spin_once in a loop: rclpy's EventsExecutor hangs in spin_until_future_complete
         # without a timeout (rclpy 7.1.6)
