@@ -142,7 +142,9 @@ def _ask_for_priority(node: ArmNode) -> None:
     if node.p['mode'] != 'realtime' or not prio:
         return
     try:
-        os.sched_setscheduler(0, os.SCHED_RR, os.sched_param(prio))
+        # every thread: the executor's and the middleware's (which receive the messages)
+        for task in os.listdir('/proc/self/task'):
+            os.sched_setscheduler(int(task), os.SCHED_RR, os.sched_param(prio))
     except (PermissionError, OSError) as exc:
         node.get_logger().info(f'realtime_priority {prio}: not permitted here ({exc}); '
                                'normal scheduling')
