@@ -9,7 +9,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from neuroarm_ros.model import Arm, compiled_step, load_arm, PlantState
+from neuroarm_ros.model import Arm, compiled, compiled_step, load_arm, PlantState
 from neuroarm_ros.model.compiled_step import CompiledSteps
 from neuroarm_ros.model.config import config_dir, load_network
 from neuroarm_ros.model.pipeline import simulate_pipeline
@@ -153,3 +153,12 @@ def test_the_switch(monkeypatch):
 
 def test_warm_up_returns_seconds():
     assert 0.0 <= compiled_step.warm_up() < 60.0
+
+
+def test_the_kernels_are_defined_beside_the_parts_they_call():
+    # numba's cache checks only the time stamp of a kernel's own file: a kernel defined in
+    # compiled_step.py would keep stale code of compiled.py's parts after an edit of those.
+    kernels = [v for v in vars(compiled_step).values() if hasattr(v, 'py_func')]
+    assert kernels
+    for kernel in kernels:
+        assert kernel.py_func.__code__.co_filename == compiled.__file__, kernel

@@ -111,6 +111,8 @@ def _measure(arm, goals: np.ndarray, duration: float, repeat: int, solver: str,
     from neuroarm_ros.model.reference import simulate, simulate_batch
     batch = len(goals)
     t0 = time.perf_counter()
+    if solver == 'compiled':    # every block width, on one thread and on the pool
+        compiled.warm_up()
     simulate(arm, (0.55, 0.0), arm.dt, solver=solver, delays=delays)
     simulate_batch(arm, goals[:compiled.LANES], arm.dt, solver=solver, delays=delays)
     warm = time.perf_counter() - t0

@@ -32,7 +32,7 @@ import time
 import numpy as np
 
 from neuroarm_ros.model.delays import LoopDelays
-from neuroarm_ros.model.state import OFFSETS, SIZE
+from neuroarm_ros.model.state import A, OFFSETS, SIZE
 
 try:  # numba is a dependency (setup.py); the model stays usable without it.
     import numba
@@ -75,7 +75,8 @@ def kernel_parameters(arm) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarr
     """The arm's constants as the kernel reads them: (body, joints, muscles, network).
 
     body (17,): P entries, suffix inertias, g * G_k, link lengths, v_max, tau;
-    joints (7, 3): k1..k6 of Eq. 2 and c of Eq. 3; muscles (8, 9): moment-arm row G_i,
+    joints (7, 3): k1..k6 of Eq. 2 and c of Eq. 3; muscles (9, 8), a column a muscle
+    i (so that a loop over the muscles reads consecutive entries): moment-arm row G_i,
     G_i * Fbar_i, Fbar_i, L_i at q = 0, optimal length; network (8,): mu, lambda,
     1/position_unit^2, mu', xi, kappa', 1 if the feedback is the measured torque, damping b.
     """
@@ -84,8 +85,8 @@ def kernel_parameters(arm) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarr
                      *sk.suffix_inertias, *(sk.gravity * sk.Gk), *sk.lengths,
                      ms.max_velocity, ms.tau])
     joints = np.array([pj.k1, pj.k2, pj.k3, pj.k4, pj.k5, pj.k6, pj.c], dtype=float)
-    muscles = np.column_stack((ms.G, ms.GtFbar.T, ms.max_force, ms.length_at_zero,
-                               ms.optimal_length))
+    muscles = np.vstack((ms.G.T, ms.GtFbar, ms.max_force, ms.length_at_zero,
+                         ms.optimal_length))
     network = np.array([p.mu, p.lam, 1.0 / p.position_unit ** 2, p.mu_prime, p.xi,
                         p.kappa_prime, 1.0 if p.feedback == 'measured' else 0.0, p.damping])
     return body, joints, muscles, network
@@ -225,7 +226,8 @@ _GOAL = _Y + 8               # (2) x0
 _W = _GOAL + 2               # (1) w of W = w I
 _ORIG = _W + 1               # (3) the delta origin (g - alpha)(u0)
 _HELD = _ORIG + 3            # (14) the held signals of the step: a tick's first rows below
-_ROWS = _HELD + 14
+_F = _HELD + 14              # (8) the muscle forces F (Eq. 5)
+_ROWS = _F + 8
 # One tick in the ring of the delayed paths (reference.held_inputs): what the plant feeds
 # back at tick j (q, x, T_fb, g - alpha - b qd), N_j and y_j.
 _R_Q, _R_HAND, _R_FB, _R_QT, _R_N, _R_Y = 0, 3, 5, 8, 11, 14
@@ -279,11 +281,11 @@ def _plant_rate(width, buf, body, joints, muscles, network, held_y):
     for r in range(6):
         for lane in range(lanes):
             buf[(_T + r) * lanes + lane] = 0.0
-    # Muscles: F (Eq. 5), T = -G^T F (Eq. 4), -G^T Fbar y, da/dt (Eq. 6).
+    # Muscles: F (Eq. 5) and da/dt (Eq. 6) muscle by muscle (a loop that a one-lane block
+    # vectorises over the muscles), then T = -G^T F (Eq. 4) and -G^T Fbar y.
     for i in range(8):
-        g_0, g_1, g_2 = muscles[i, _M_G], muscles[i, _M_G + 1], muscles[i, _M_G + 2]
-        gf0, gf1, gf2 = muscles[i, _M_GF], muscles[i, _M_GF + 1], muscles[i, _M_GF + 2]
-        fmax, len0, opt = muscles[i, _M_FMAX], muscles[i, _M_LEN0], muscles[i, _M_OPT]
+        g_0, g_1, g_2 = muscles[_M_G, i], muscles[_M_G + 1, i], muscles[_M_G + 2, i]
+        fmax, len0, opt = muscles[_M_FMAX, i], muscles[_M_LEN0, i], muscles[_M_OPT, i]
         for lane in range(lanes):
             q0 = buf[_Q * lanes + lane]
             q1 = buf[(_Q + 1) * lanes + lane]
@@ -291,17 +293,22 @@ def _plant_rate(width, buf, body, joints, muscles, network, held_y):
             qd0 = buf[_QD * lanes + lane]
             qd1 = buf[(_QD + 1) * lanes + lane]
             qd2 = buf[(_QD + 2) * lanes + lane]
-            y = buf[(_Y + i) * lanes + lane]
             ai = buf[(_A + i) * lanes + lane]
-            f = muscle_force(g_0, g_1, g_2, fmax, len0, opt, vmax, q0, q1, q2, qd0, qd1, qd2,
-                             ai)
+            buf[(_F + i) * lanes + lane] = muscle_force(g_0, g_1, g_2, fmax, len0, opt, vmax,
+                                                        q0, q1, q2, qd0, qd1, qd2, ai)
+            buf[(_OUT + _A + i) * lanes + lane] = (buf[(_Y + i) * lanes + lane] - ai) / tau
+    for i in range(8):
+        g_0, g_1, g_2 = muscles[_M_G, i], muscles[_M_G + 1, i], muscles[_M_G + 2, i]
+        gf0, gf1, gf2 = muscles[_M_GF, i], muscles[_M_GF + 1, i], muscles[_M_GF + 2, i]
+        for lane in range(lanes):
+            f = buf[(_F + i) * lanes + lane]
+            y = buf[(_Y + i) * lanes + lane]
             buf[_T * lanes + lane] -= f * g_0
             buf[(_T + 1) * lanes + lane] -= f * g_1
             buf[(_T + 2) * lanes + lane] -= f * g_2
             buf[_CT * lanes + lane] -= y * gf0
             buf[(_CT + 1) * lanes + lane] -= y * gf1
             buf[(_CT + 2) * lanes + lane] -= y * gf2
-            buf[(_OUT + _A + i) * lanes + lane] = (y - ai) / tau
     pm00, pm01, pm02 = body[_B_P00], body[_B_P01], body[_B_P02]
     pm11, pm12, pm22 = body[_B_P11], body[_B_P12], body[_B_P22]
     ib0, ib1, ib2 = body[_B_IB0], body[_B_IB1], body[_B_IB2]
@@ -472,7 +479,7 @@ def _network_rate(width, buf, delta, kappa, body, joints, muscles, network, held
     # Motoneuron network (Eq. 13): dv/dt = -mu' (2 xi v - kappa' (G^T Fbar)^T (T_fb - N)).
     mup, two_xi, kp = network[_N_MUP], 2.0 * network[_N_XI], network[_N_KP]
     for i in range(8):
-        gf0, gf1, gf2 = muscles[i, _M_GF], muscles[i, _M_GF + 1], muscles[i, _M_GF + 2]
+        gf0, gf1, gf2 = muscles[_M_GF, i], muscles[_M_GF + 1, i], muscles[_M_GF + 2, i]
         for lane in range(lanes):
             drive = (buf[_DRV * lanes + lane] * gf0 + buf[(_DRV + 1) * lanes + lane] * gf1
                      + buf[(_DRV + 2) * lanes + lane] * gf2)
@@ -534,7 +541,7 @@ def _record_tick(buf, ring, lanes, muscles, measured, k, d_aff, d_int, d_eff, si
                 for lane in range(lanes):
                     ring[(now + _R_FB + j) * lanes + lane] = 0.0
             for i in range(8):
-                gf0, gf1, gf2 = muscles[i, _M_GF], muscles[i, _M_GF + 1], muscles[i, _M_GF + 2]
+                gf0, gf1, gf2 = muscles[_M_GF, i], muscles[_M_GF + 1, i], muscles[_M_GF + 2, i]
                 for lane in range(lanes):
                     y = ring[(src + _R_Y + i) * lanes + lane]
                     ring[(now + _R_FB) * lanes + lane] -= y * gf0
@@ -678,6 +685,116 @@ def _rate_block(width, buf, delta, kappa, body, joints, muscles, network, held_y
     """The rate of one block into its rows (the held signals in the Y and _HELD rows)."""
     _plant_rate(width, buf, body, joints, muscles, network, held_y)
     _network_rate(width, buf, delta, kappa, body, joints, muscles, network, held_aff, held_n)
+
+
+# --- one sample, one step: the kernels of compiled_step.py (the nodes' steps) ------------
+# Defined here, beside the parts they call, because numba's cache checks only the time
+# stamp of the file a kernel is defined in: an edit of those parts recompiles these too.
+#: Length of the plant's part of the packed state: q, qd, a.
+_PLANT = A.stop
+# The packed inputs of the posture kernel.
+_P_U, _P_Q, _P_HAND, _P_FB, _P_GOAL, _P_ORIG, _P_QD, _P_SIZE = 0, 3, 6, 8, 11, 13, 16, 19
+# The time functions' constants (Sec. 3; PostureNetwork.delta, .kappa, .delta_time).
+_C_DELTA, _C_DEXP, _C_KAPPA, _C_KEXP, _C_KMAX, _C_SEQUENCE = range(6)
+
+
+@_jit(error_model='numpy')
+def _plant_step(x, dt, body, joints, muscles, network):
+    """One RK4 step (integrate.rk4_step) of Eq. 1-6 with the motor command held.
+
+    x (22,): q, qd, a, then y. Returns q, qd, a after dt (14,).
+    """
+    buf = np.zeros(_ROWS)
+    state = np.zeros(SIZE)
+    acc = np.empty(SIZE)
+    clamp = np.zeros(SIZE)
+    for j in range(_PLANT):
+        buf[j] = x[j]
+        state[j] = x[j]
+        clamp[j] = 1.0
+    for i in range(8):
+        buf[_Y + i] = x[_PLANT + i]
+    for s in range(4):
+        _plant_rate(_NARROW, buf, body, joints, muscles, network, True)
+        if s < 3:
+            _stage(buf, state, acc, s, clamp, 1, dt if s == 2 else 0.5 * dt)
+        else:
+            _combine(buf, state, acc, clamp, 1, dt / 6.0)
+    return state[:_PLANT].copy()
+
+
+@_jit(inline='always', error_model='numpy')
+def _clocks(t, elapsed, clock):
+    """Return delta and kappa at t s after the goal was set (PostureNetwork.delta_time, Sec. 3)."""
+    td = t + elapsed if clock[_C_SEQUENCE] == 1.0 else t
+    delta = clock[_C_DELTA] * (max(td, 0.0) + 1.0) ** clock[_C_DEXP]
+    kappa = min(clock[_C_KAPPA] * (max(t, 0.0) + 1.0) ** clock[_C_KEXP], clock[_C_KMAX])
+    return delta, kappa
+
+
+@_jit(error_model='numpy')
+def _posture_step(x, t, w, elapsed, dt, clock, body, joints, muscles, network):
+    """One RK4 step (integrate.rk4_step) of Eq. 10* from t, q, x, T_fb and the goal held.
+
+    x (19,): u, q, hand, T_fb, goal, origin, qd (the layout _P_*); t: s since the goal was
+    set; w: N m/rad; elapsed: the delta clock at the goal, s; clock: the constants of
+    delta(t) and kappa(t). Returns u after dt (3,).
+    """
+    buf = np.zeros(_ROWS)
+    # g(q) - alpha(q) - b qd, held with q (Eq. 11): the plant part's _QT rows of (q, qd).
+    for j in range(3):
+        buf[_Q + j] = x[_P_Q + j]
+        buf[_QD + j] = x[_P_QD + j]
+    _plant_rate(_NARROW, buf, body, joints, muscles, network, True)
+    for j in range(3):
+        buf[_HELD + _R_Q + j] = x[_P_Q + j]
+        buf[_HELD + _R_FB + j] = x[_P_FB + j]
+        buf[_HELD + _R_QT + j] = buf[_QT + j]
+        buf[_ORIG + j] = x[_P_ORIG + j]
+    for j in range(2):
+        buf[_HELD + _R_HAND + j] = x[_P_HAND + j]
+        buf[_GOAL + j] = x[_P_GOAL + j]
+    buf[_W] = w
+    state = np.zeros(SIZE)
+    acc = np.empty(SIZE)
+    clamp = np.zeros(SIZE)          # only u moves; the rest of the rows is scratch
+    for j in range(3):
+        buf[_U + j] = x[_P_U + j]
+        state[_U + j] = x[_P_U + j]
+        clamp[_U + j] = 1.0
+    half = 0.5 * dt
+    for s in range(4):
+        delta, kappa = _clocks(t if s == 0 else (t + dt if s == 3 else t + half), elapsed,
+                               clock)
+        _network_rate(_NARROW, buf, delta, kappa, body, joints, muscles, network, True,
+                      False)
+        if s < 3:
+            _stage(buf, state, acc, s, clamp, 1, dt if s == 2 else half)
+        else:
+            _combine(buf, state, acc, clamp, 1, dt / 6.0)
+    return state[_U:_U + 3].copy()
+
+
+@_jit(error_model='numpy')
+def _plant_outputs(x, body, muscles):
+    """Return F (8), T = -G^T F (3) and the joint points (4, 2) of x (14,): q, qd, a."""
+    out = np.zeros(19)
+    vmax = body[_B_VMAX]
+    for i in range(8):
+        f = muscle_force(muscles[_M_G, i], muscles[_M_G + 1, i], muscles[_M_G + 2, i],
+                         muscles[_M_FMAX, i], muscles[_M_LEN0, i], muscles[_M_OPT, i], vmax,
+                         x[0], x[1], x[2], x[3], x[4], x[5], x[_A + i])
+        out[i] = f
+        for j in range(3):
+            out[8 + j] -= f * muscles[_M_G + j, i]
+    s0, c0, s1, c1, s2, c2, _, _, _, _ = _link_sincos(x[0], x[1], x[2])
+    out[13] = body[_B_L0] * s0
+    out[14] = -(body[_B_L0] * c0)
+    out[15] = out[13] + body[_B_L1] * s1
+    out[16] = out[14] - body[_B_L1] * c1
+    out[17] = out[15] + body[_B_L2] * s2
+    out[18] = out[16] - body[_B_L2] * c2
+    return out
 
 
 def _array(a, shape: tuple) -> np.ndarray:
