@@ -104,8 +104,8 @@ class MotoneuronNetwork(ArmNode):
             return
         tick = ns // self.dt_ns
         join = self.join
-        if join.next is None or tick > join.latest + self._lead_max:
-            return     # from before a reset
+        if tick > join.latest + self._lead_max:
+            return     # from before a reset (one before the first joint_states waits)
         if not join.put('torque_command', tick, n):
             return     # a resend of one already used
         if self._ys:

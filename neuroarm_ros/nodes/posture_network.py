@@ -198,7 +198,7 @@ class PostureNetwork(ArmNode):
         if hand is None:
             return
         tick = ns // self.dt_ns
-        if tick > self.join.latest + 2:
+        if tick > self.join.latest + self._lead_max:
             return      # from before a reset
         if self.join.put('hand', tick, hand):
             self._try_pending()
