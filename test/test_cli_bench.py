@@ -89,7 +89,7 @@ def _children() -> set[int]:
 
 def test_bench_graph_two_arms_recorded_under_load(capfd, ros_domain_id):
     # capfd: the EventsExecutor enables faulthandler, which needs a real stderr
-    from neuroarm_ros.cli.run import NODES, RECORDER
+    from neuroarm_ros.cli.run_plan import NODES, RECORDER
     before = _children()
     assert main(['bench', 'graph', '--json', '--arms', '2', '--load', '--record',
                  '--seconds', '2', '--no-lockstep']) == 0

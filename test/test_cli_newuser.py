@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from neuroarm_ros.cli.main import main
-from neuroarm_ros.cli.run import _check_params_file, UsageError
+from neuroarm_ros.cli.run_plan import check_params_file, UsageError
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -60,8 +60,8 @@ def test_run_refuses_a_malformed_params_file_before_starting(tmp_path, capsys):
     assert len(err) == 1 and 'not valid YAML' in err[0], err
     bad.write_text('plant:\n  duration: 1.0\n')
     with pytest.raises(UsageError, match="section 'plant' needs a ros__parameters"):
-        _check_params_file(str(bad))
-    _check_params_file(str(ROOT / 'config' / 'nodes.yaml'))    # the shipped one passes
+        check_params_file(str(bad))
+    check_params_file(str(ROOT / 'config' / 'nodes.yaml'))    # the shipped one passes
 
 
 def test_run_refuses_an_existing_bag_path_at_once(capsys):

@@ -61,17 +61,23 @@ def test_docs_timing_lists_every_exit_status():
 def test_run_prints_the_verdict_and_a_failed_one_exits_3():
     import io
 
-    from neuroarm_ros.cli import run as runmod
-
-    class _Monitor:
-        plant = _values(posture=5)
+    from neuroarm_ros.cli.reporter import Reporter
 
     out = io.StringIO()
-    reporter = runmod.Reporter(out)
-    assert runmod._report_verdict(_Monitor(), 'bags/x', reporter, 0) == EXIT_VERDICT
-    assert runmod._report_verdict(_Monitor(), 'bags/x', reporter, 130) == 130
-    _Monitor.plant = _values()
-    assert runmod._report_verdict(_Monitor(), None, reporter, 0) == 0
+    reporter = Reporter(out)
+    assert reporter.report_verdict(_values(posture=5), 'bags/x', 0) == EXIT_VERDICT
+    assert reporter.report_verdict(_values(posture=5), 'bags/x', 130) == 130
+    assert reporter.report_verdict(_values(), None, 0) == 0
     text = out.getvalue()
     assert text.count('neuroarm run: bag: bags/x') == 2 and 'bag: none' in text
     assert text.count('neuroarm run: FAILED: 5 missed deadlines in 2000 ticks') == 2
+
+
+def test_run_without_plant_diagnostics_has_no_verdict():
+    import io
+
+    from neuroarm_ros.cli.reporter import Reporter
+
+    out = io.StringIO()
+    assert Reporter(out).report_verdict({}, 'bags/x', 130) == 130
+    assert out.getvalue() == 'neuroarm run: no diagnostics from the plant: no verdict\n'

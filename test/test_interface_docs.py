@@ -186,7 +186,7 @@ def test_node_table_names_the_node_classes():
 
 def test_run_arguments_spell_the_table_overrides():
     """node_arguments spells run_overrides (which --in-process passes as Parameters)."""
-    from neuroarm_ros.cli.run import node_arguments, NODES, overrides, RECORDER, RunPlan
+    from neuroarm_ros.cli.run_plan import node_arguments, NODES, overrides, RECORDER, RunPlan
     assert NODES == interface.NODE_NAMES and RECORDER == interface.RECORDER
     plan = RunPlan('lockstep', '/arm2', None, (0.45, 0.2), None, 2.5, True, True, 'b1',
                    'warn', view=True)

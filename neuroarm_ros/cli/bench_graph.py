@@ -45,6 +45,9 @@ import time
 
 from neuroarm_ros.cli.args import (nonnegative_float, nonnegative_int, positive_float,
                                    positive_int)
+from neuroarm_ros.cli.reporter import Reporter
+from neuroarm_ros.cli.run_plan import node_arguments, NODES, RECORDER, RunPlan
+from neuroarm_ros.cli.supervisor import Child, child_env, start_ros, stop_children
 from neuroarm_ros.cli.verdict import summary_from_plant
 
 __all__ = ['add_arguments', 'arm_namespaces', 'CpuLoad', 'HELP', 'run', 'TARGETS']
@@ -229,31 +232,29 @@ class _Graph:
         from rclpy.node import Node
 
         from neuroarm_ros import network as net
-        from neuroarm_ros.cli import run as runmod
         from neuroarm_ros.nodes.common import make_executor
-        self._runmod = runmod
         network = network or net.DEFAULT_NETWORK
         namespaces = namespaces or ['/']
         bags = bags or [None] * len(namespaces)
-        env = runmod._child_env(network)
+        env = child_env(network)
         env['NEUROARM_EXECUTOR'] = executor
-        self.reporter = runmod.Reporter(open(os.devnull, 'w'))
+        self.reporter = Reporter(open(os.devnull, 'w'))
         self.arms = [_Arm(ns, bag) for ns, bag in zip(namespaces, bags)]
         self.log = log
         self.context = self.executor = None
         try:
             for arm in self.arms:
-                plan = runmod.RunPlan(mode, arm.namespace, params, None, None, duration, False,
-                                      arm.bag is not None, arm.bag, 'error', network)
-                names = ((runmod.RECORDER,) if arm.bag is not None else ()) + tuple(
-                    nodes if nodes is not None else runmod.NODES)
+                plan = RunPlan(mode, arm.namespace, params, None, None, duration, False,
+                               arm.bag is not None, arm.bag, 'error', network)
+                names = ((RECORDER,) if arm.bag is not None else ()) + tuple(
+                    nodes if nodes is not None else NODES)
                 for name in names:
                     argv = [sys.executable, '-m', f'neuroarm_ros.nodes.{name}',
-                            *runmod.node_arguments(plan, name), '--log-level', 'error']
+                            *node_arguments(plan, name), '--log-level', 'error']
                     if name == 'goal_publisher':
                         argv += ['-p', 'loop:=true']
-                    arm.children.append(runmod.Child(name, argv, env, self.reporter))
-            self.context = runmod._start_ros('error')
+                    arm.children.append(Child(name, argv, env, self.reporter))
+            self.context = start_ros('error')
             self.executor = make_executor(self.context)
             from diagnostic_msgs.msg import DiagnosticArray
 
@@ -306,7 +307,7 @@ class _Graph:
             raise RuntimeError(f'plant reset did not answer in {", ".join(late)}')
 
     def close(self) -> None:
-        self._runmod._stop_children(self.children)
+        stop_children(self.children)
         if self.executor is not None:
             self.executor.shutdown(timeout_sec=1.0)
         for arm in self.arms:
@@ -358,10 +359,9 @@ def _realtime(seconds: float, executor: str, log, bags: list[str | None] | None 
 
 def _arm_figures(arm: _Arm, cpu0: dict, cpu1: dict, wall: float) -> dict:
     """The realtime figures of one arm from its plant's last diagnostics and /proc."""
-    from neuroarm_ros.cli import run as runmod
     p = arm.plant
     summary = summary_from_plant(p)
-    order = sorted(cpu0, key=lambda n: (n not in runmod.NODES, n))
+    order = sorted(cpu0, key=lambda n: (n not in NODES, n))
     cpu = {name: 100.0 * (cpu1[name] - cpu0[name]) / wall for name in order}
     return {
         'namespace': arm.namespace,
@@ -379,7 +379,7 @@ def _arm_figures(arm: _Arm, cpu0: dict, cpu1: dict, wall: float) -> dict:
         'real_time_factor': summary.real_time_factor,
         'stale_events': summary.stale_events,
         'cpu_percent': cpu,
-        'cpu_percent_nodes': sum(v for k, v in cpu.items() if k in runmod.NODES),
+        'cpu_percent_nodes': sum(v for k, v in cpu.items() if k in NODES),
         'cpu_percent_arm': sum(cpu.values()),
     }
 

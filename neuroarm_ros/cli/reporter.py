@@ -1,0 +1,78 @@
+# Copyright 2026 The neuroarm_ros authors
+# SPDX-License-Identifier: Apache-2.0
+"""The terminal side of ``neuroarm run``: its lines, the status line, the verdict.
+
+A :class:`Reporter` writes lines (its own, the children's relayed output, one per reach)
+above a status line kept up to date on a terminal, and at the end prints the verdict of
+the plant's last diagnostics (:mod:`neuroarm_ros.cli.verdict`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+import threading
+from typing import TextIO
+
+from neuroarm_ros.cli.verdict import EXIT_VERDICT, summary_from_plant, verdict
+
+__all__ = ['Reporter']
+
+
+class Reporter:
+    """The live status line on a terminal, a line per reach otherwise."""
+
+    def __init__(self, stream: TextIO):
+        """Write to ``stream``; a status line only if it is a terminal."""
+        self.stream = stream
+        self.tty = stream.isatty()
+        self._lock = threading.Lock()
+        self._status = ''
+
+    def line(self, text: str) -> None:
+        """Write ``text`` above the status line, then redraw the status."""
+        with self._lock:
+            if self.tty and self._status:
+                self.stream.write('\r\033[K')
+            self.stream.write(text + '\n')
+            if self.tty and self._status:
+                self.stream.write(self._status)
+            self.stream.flush()
+
+    def status(self, text: str) -> None:
+        """Replace the status line (terminal only)."""
+        if not self.tty:
+            return
+        with self._lock:
+            self._status = text
+            self.stream.write('\r\033[K' + text)
+            self.stream.flush()
+
+    def close(self) -> None:
+        """End the status line."""
+        with self._lock:
+            if self.tty and self._status:
+                self.stream.write('\n')
+                self.stream.flush()
+            self._status = ''
+
+    def report_verdict(self, plant: Mapping[str, str], bag: str | None, status: int) -> int:
+        """Print the verdict of the run from the plant's last diagnostics; the exit status.
+
+        Args:
+            plant: the key-value pairs of the plant's last diagnostics (empty: none came).
+            bag: the bag the run recorded, or None.
+            status: the exit status so far; a failed verdict turns 0 into
+                :data:`~neuroarm_ros.cli.verdict.EXIT_VERDICT`.
+
+        Returns:
+            The exit status.
+        """
+        if not plant:
+            self.line('neuroarm run: no diagnostics from the plant: no verdict')
+            return status
+        result = verdict(summary_from_plant(plant), bag)
+        for line in result.lines:
+            self.line(f'neuroarm run: {line}')
+        if not result.ok and status == 0:
+            return EXIT_VERDICT
+        return status
