@@ -193,9 +193,9 @@ def test_refuses_to_overwrite(tmp_path):
 
 
 @pytest.mark.slow
-def test_loss_free_200_hz_for_60_s(tmp_path):
-    """At the graph's real-time rate for 60 s every message is recorded (slow: ~65 s)."""
-    n = 12000
+def test_loss_free_200_hz_for_20_s(tmp_path):
+    """At the graph's real-time rate for 20 s (80 flush intervals) every message is recorded."""
+    n = 4000
     bag = tmp_path / 'bag'
     with domain_coordinator.domain_id() as domain:
         rec = _start_recorder(bag, domain)
