@@ -144,8 +144,8 @@ class MotoneuronNetwork(ArmNode):
         self._pub_state.publish(self._state_out.fill(ns, self.v))
         self._pub_cmd.publish(self._cmd_out.fill(ns, self.y))
         self._ys[m] = self.y
-        for old in [t for t in self._ys if t < m - self._feedback_delay - _KEEP]:
-            del self._ys[old]
+        while len(self._ys) > self._feedback_delay + 2:     # what the feedback term can use
+            del self._ys[min(self._ys)]
         self.t_ns = ns
 
     def publish_diagnostics(self, periodic: bool = False) -> None:

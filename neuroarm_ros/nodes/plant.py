@@ -193,7 +193,8 @@ class Plant(ArmNode):
         self.t_ns = 0
         self.state = self.arm.rest_state()
         self.outputs = self.arm.plant_outputs(self.state)
-        self.y = np.zeros(len(self.arm.muscle_names))
+        #: the tick of the motor command the step from the current tick uses
+        self.needed = command_tick(self.k, self.arm.delays)
         self._cmds: dict[int, np.ndarray] = {}   # motor commands by tick, until stepped with
         self._cmd_walls: dict[int, int] = {}     # and the wall ns each came
         self._cmd_tick = -1          # tick of the freshest command seen
@@ -269,11 +270,6 @@ class Plant(ArmNode):
     def _can_step(self) -> bool:
         return self._started and not (self.paused or self.diverged or self.finished_sim)
 
-    @property
-    def needed(self) -> int:
-        """The tick of the motor command the step from the current tick uses."""
-        return command_tick(self.k, self.arm.delays)
-
     def _have_command(self) -> bool:
         """Whether the motor command the step from the current tick uses has arrived."""
         return self.needed in self._cmds
@@ -313,11 +309,10 @@ class Plant(ArmNode):
             return False
         if stale:
             self._stale_tick = self.needed
-        self.y = y
         self.state = state
         self.outputs = outputs
         self.k += 1
-        needed = self.needed
+        self.needed = needed = command_tick(self.k, self.arm.delays)
         for tick in [t for t in self._cmds if t < needed]:
             del self._cmds[tick]
             del self._cmd_walls[tick]

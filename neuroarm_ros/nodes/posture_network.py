@@ -127,6 +127,9 @@ class PostureNetwork(ArmNode):
         self.outages = 0
         self.join = TickJoin(input_delays(self.arm.delays)[self.NAME], _KEEP)
         self._lead_max = lead_max(self.arm.delays)      # further ahead: from before a reset
+        d = pipeline_delays(self.arm.delays)
+        #: ticks from the posture network's tick to the plant's first tick that needs it
+        self._loop_rest = d.internal + d.efferent
         self._restart()
 
     def _restart(self) -> None:
@@ -335,12 +338,6 @@ class PostureNetwork(ArmNode):
         self._pub_state.publish(self._state_out.fill(ns, self.u))
         self._pub_torque.publish(self._torque_out.fill(ns, None, None, n))
         self.t_ns = ns
-
-    @property
-    def _loop_rest(self) -> int:
-        """Ticks from the posture network's tick to the plant's first tick that needs it."""
-        d = pipeline_delays(self.arm.delays)
-        return d.internal + d.efferent
 
     def _resend(self) -> None:
         """Answer a repeated tick with the same messages."""
