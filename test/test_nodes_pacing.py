@@ -12,8 +12,8 @@ MS = 1_000_000
 PERIOD = 5 * MS
 
 
-def _realtime(timeout_ms=50, resend_ms=100):
-    pacer = RealtimePacer(PERIOD, timeout_ms * MS, resend_ms * MS)
+def _realtime(timeout_ms=50, resend_ms=100, catch_up=0):
+    pacer = RealtimePacer(PERIOD, timeout_ms * MS, resend_ms * MS, catch_up)
     pacer.restart(0)
     pacer.rephase(0)            # tick 0 published at t = 0, deadline at 5 ms
     return pacer
@@ -74,11 +74,23 @@ def test_real_time_factor_is_simulation_over_wall_time_since_the_first_step():
     assert pacer.real_time_factor(30 * MS, 3 * PERIOD) == pytest.approx(0.5)
 
 
-def test_realtime_step_more_than_a_period_late_counts_against_the_plant():
-    """The command was here in time, but the plant's timer fired late: the plant's miss."""
-    pacer = _realtime()
+def test_realtime_plant_held_up_catches_up_on_its_schedule_without_a_miss():
+    """The commands were here in time, the plant's timer fired late: it steps what is due."""
+    pacer = _realtime(catch_up=3)
     assert pacer.on_command(1 * MS, HOPS[2]) is Action.WAIT
-    assert pacer.on_timer(9 * MS, True, HOPS[2]) is Action.STEP        # 4 ms late: jitter
-    assert pacer.missed_deadlines == 0
-    assert pacer.on_timer(20 * MS, True, HOPS[2]) is Action.STEP       # 6 ms late
+    assert pacer.on_timer(9 * MS, True, HOPS[2]) is Action.STEP     # 4 ms late: jitter
+    assert not pacer.behind(9 * MS)                                 # the next one is at 10
+    assert pacer.on_timer(22 * MS, True, HOPS[2]) is Action.STEP    # due at 10: 12 ms late
+    assert pacer.behind(22 * MS) and pacer.behind(22 * MS)          # due at 15 and 20
+    assert not pacer.behind(22 * MS)                                # 25: not yet
+    assert pacer.catch_up_steps == 2 and pacer.missed_deadlines == 0
+    assert pacer.deadline == 25 * MS                                # the schedule kept
+
+
+def test_realtime_plant_held_up_longer_than_it_may_catch_up_is_its_miss_and_slips():
+    pacer = _realtime(catch_up=3)
+    assert pacer.on_timer(26 * MS, True, HOPS[2]) is Action.STEP_LATE   # due at 5: 21 ms
     assert pacer.missed == {HOPS[0]: 0, HOPS[1]: 0, HOPS[2]: 1}
+    pacer.rephase(26 * MS)                     # the plant re-phases its timer
+    assert pacer.on_timer(31 * MS, True, HOPS[2]) is Action.STEP
+    assert not pacer.behind(31 * MS) and pacer.missed_deadlines == 1

@@ -374,6 +374,7 @@ def _arm_figures(arm: _Arm, cpu0: dict, cpu1: dict, wall: float) -> dict:
         'latency_posture_p50_ms': float(p.get('latency_posture_p50_ms', 'nan')),
         'latency_posture_p99_ms': float(p.get('latency_posture_p99_ms', 'nan')),
         'late_commands': int(p['late_commands']),
+        'catch_up_steps': int(p.get('catch_up_steps', 0)),
         'missed_deadlines': summary.missed_deadlines,
         'missed_deadlines_per_hop': summary.missed,
         'real_time_factor': summary.real_time_factor,
@@ -662,7 +663,8 @@ def _arm_line(arm: dict) -> str:
     cpu = ', '.join(f'{name} {pct:.0f}' for name, pct in arm['cpu_percent'].items())
     return (f'arm {arm["namespace"]:6s} {arm["rate_hz"]:6.1f} Hz | jitter p99 '
             f'{arm["jitter_p99_ms"]:.2f} ms | latency p99 {arm["latency_p99_ms"]:.2f} ms | '
-            f'missed {arm["missed_deadlines"]} ({hops}) | stale {arm["stale_events"]} | '
+            f'missed {arm["missed_deadlines"]} ({hops}) | caught up {arm["catch_up_steps"]} | '
+            f'stale {arm["stale_events"]} | '
             f'CPU {arm["cpu_percent_arm"]:.0f} % of a core ({cpu})')
 
 

@@ -9,17 +9,20 @@ time and whether that command is here, what the plant does next (an :class:`Acti
 * :class:`LockstepPacer`: step as soon as the command arrives; re-publish the waiting tick
   every ``resend`` ns; after ``timeout`` ns without it (once commands had come) the commands
   are stale and the plant steps on with y = 0 at the timer's pace until a command returns.
-* :class:`RealtimePacer`: the plant's steady timer marks each tick's deadline. At the
-  deadline the plant steps if the command has arrived. Otherwise the deadline is missed:
-  counted once, against the hop that was late, and the plant waits and steps the moment the
-  command arrives (:attr:`Action.STEP_LATE`: the plant re-phases its timer, the schedule
-  slips and the run falls behind real time; :meth:`Pacer.real_time_factor` reports by how
-  much). A step that comes more than a period after its deadline with the command here in
-  time is the plant's own miss (its timer or process was held up: a tick lost). A command that
-  does not come within ``timeout`` ns of the tick's publication is an
-  outage: the commands are stale and the plant steps on with y = 0 at the timer's pace until
-  one returns. So a realtime run never steps on a command of another tick, and computes what
-  lockstep computes, however many deadlines it misses.
+* :class:`RealtimePacer`: the plant's steady timer marks each tick's deadline, one period
+  after the one before (a fixed schedule). At the deadline the plant steps if the command
+  has arrived. Otherwise the deadline is missed: counted once, against the hop that was
+  late, and the plant waits and steps the moment the command arrives
+  (:attr:`Action.STEP_LATE`: the plant re-phases its timer, the schedule slips and the run
+  falls behind real time; :meth:`Pacer.real_time_factor` reports by how much). A plant whose
+  own timer or process was held up, with the commands here in time, catches up: it steps
+  every tick whose deadline has passed at once (:meth:`RealtimePacer.behind`, counted in
+  ``catch_up_steps``), as long as it is at most ``catch_up`` ticks behind; a stall longer
+  than that is the plant's own miss, and its schedule slips. A command that does not come
+  within ``timeout`` ns of the tick's publication is an outage: the commands are stale and
+  the plant steps on with y = 0 at the timer's pace until one returns. So a realtime run
+  never steps on a command of another tick, and computes what lockstep computes, however
+  many deadlines it misses.
 
 Pure Python, no rclpy: the plant feeds it ``time.monotonic_ns`` values.
 """
@@ -33,9 +36,8 @@ __all__ = ['Action', 'HOPS', 'LockstepPacer', 'Pacer', 'RealtimePacer', 'realtim
 #: What a missed deadline is counted against, named by the node that was late: the posture
 #: network had not sent the ``torque_command`` the tick's motor command uses by the deadline
 #: (the plant -> posture hop or its computation); or it had and the motoneuron network had
-#: not sent the ``motor_command``; or both had and the plant itself stepped more than a
-#: period after the deadline, when the next tick's was due too (its timer or its process was
-#: held up: a tick lost to real time).
+#: not sent the ``motor_command``; or both had and the plant itself was held up for longer
+#: than it may catch up (its timer or its process stalled: ticks lost to real time).
 HOPS = ('posture_network', 'motoneuron_network', 'plant')
 
 #: A deadline that never passes (before the schedule starts; lockstep).
@@ -225,16 +227,25 @@ class LockstepPacer(Pacer):
 class RealtimePacer(Pacer):
     """Realtime: a deadline each period; a late command is waited for, never replaced.
 
-    The deadline of the step from the current tick is one period after the timer firing (or
-    the late step, or the :meth:`rephase`) that published the tick. A command processed
-    after it is late whichever of the two the executor runs first; the miss is counted once.
+    The deadlines follow a fixed schedule, one period apart from the :meth:`rephase` that
+    started it. A command processed after its tick's deadline is late whichever of the two
+    the executor runs first; the miss is counted once and the schedule slips. A timer firing
+    after a later tick's deadline too, with the commands here, is the plant's own delay: the
+    plant steps the ticks due at once (:meth:`behind`) and keeps the schedule, unless the
+    firing is more than ``catch_up`` periods late (then that counts against the plant, and
+    the schedule slips).
+
+    Args:
+        catch_up: ticks a held-up plant may be behind its schedule and still catch up.
     """
 
     HAS_DEADLINES = True
 
-    def __init__(self, period_ns: int, timeout_ns: int, resend_ns: int):
+    def __init__(self, period_ns: int, timeout_ns: int, resend_ns: int, catch_up: int = 0):
         """As :class:`Pacer`; also the jitter of the timer (consecutive on-time firings)."""
         super().__init__(period_ns, timeout_ns, resend_ns)
+        self.catch_up = int(catch_up)
+        self.catch_up_steps = 0
         self._due = False           # the current tick's deadline passed, its miss counted
         self._deadline = _NEVER     # wall ns of the current tick's deadline
         self._last_timer = 0
@@ -242,6 +253,7 @@ class RealtimePacer(Pacer):
     def restart(self, now: int) -> None:
         """Forget counters, the run and the schedule (until :meth:`rephase`)."""
         super().restart(now)
+        self.catch_up_steps = 0
         self._due = False
         self._deadline = _NEVER
         self._last_timer = 0
@@ -273,22 +285,37 @@ class RealtimePacer(Pacer):
         self.last_interval = now - self._last_timer if self._last_timer else 0
         self._last_timer = now
         if have_command:
-            if not self._due and now - self._deadline > self.period_ns:
-                self.missed[late_hop] += 1      # the command was here, a tick is lost
-            self._next_tick(now)
+            if not self._due and now - self._deadline > self.catch_up * self.period_ns:
+                self.missed[HOPS[2]] += 1       # held up too long to catch up: slip
+                self._due = False
+                return Action.STEP_LATE
+            self._next_tick()
             return Action.STEP
         if not self.stale and not self._due:
             self._pending = self._due = True     # its hop: when the command comes
         action = self._stale_or_resend(now, late_hop)
         if action is Action.STEP_STALE:
-            self._next_tick(now)
+            self._due = False
+            self._deadline = now + self.period_ns    # stale steps keep the timer's pace
         return action
+
+    def behind(self, now: int) -> bool:
+        """Whether the deadline of the current tick has passed too: the plant steps it now.
+
+        Asked after a step at the timer, with the command of the current tick here; a True
+        answer counts a catch-up step and moves the schedule on.
+        """
+        if self._due or now < self._deadline:
+            return False
+        self.catch_up_steps += 1
+        self._next_tick()
+        return True
 
     @property
     def deadline(self) -> int:
         """Wall ns of the current tick's deadline."""
         return self._deadline
 
-    def _next_tick(self, now: int) -> None:
+    def _next_tick(self) -> None:
         self._due = False
-        self._deadline = now + self.period_ns
+        self._deadline += self.period_ns

@@ -10,15 +10,18 @@ motor command y of tick :func:`~neuroarm_ros.nodes.tickjoin.command_tick` (k) = 
 (:meth:`Arm.plant_step`). Commands that come early wait in a buffer for their step. When it
 steps is the business of its pacer (:mod:`neuroarm_ros.nodes.pacing`, docs/TIMING.md):
 
-* ``realtime``: a steady 200 Hz wall timer marks each tick's deadline. The plant steps at the
-  deadline if the command of the step is here; otherwise it counts a missed deadline (against
-  the posture or the motoneuron hop, told apart by the arrival of the ``torque_command`` that
-  command uses), waits and steps as soon as the command arrives: the schedule slips, the
-  real-time factor drops, the numbers stay those of lockstep. A step more than a period late
-  with its command here counts against the plant. No command for ``command_timeout``
-  (50 ms) after the tick was published makes the commands stale: y = 0 (a silent motoneuron
-  pool, the activations decay) at the timer's pace until commands come back. Realtime needs
-  every loop delay >= 1 tick (:func:`~neuroarm_ros.nodes.pacing.realtime_refusal`).
+* ``realtime``: a steady 200 Hz wall timer marks each tick's deadline, on a fixed schedule.
+  The plant steps at the deadline if the command of the step is here; otherwise it counts a
+  missed deadline (against the posture or the motoneuron hop, told apart by the arrival of
+  the ``torque_command`` that command uses), waits and steps as soon as the command arrives:
+  the schedule slips, the real-time factor drops, the numbers stay those of lockstep. A
+  plant held up itself (its timer fired after a later tick's deadline, the commands here)
+  steps the ticks due at once and keeps its schedule (``catch_up_steps``), up to the loop
+  delay; held up longer, it counts a miss against the plant and its schedule slips. No
+  command for ``command_timeout`` (50 ms) after the tick was published makes the commands
+  stale: y = 0 (a silent motoneuron pool, the activations decay) at the timer's pace until
+  commands come back. Realtime needs every loop delay >= 1 tick
+  (:func:`~neuroarm_ros.nodes.pacing.realtime_refusal`).
 * ``lockstep``: the plant steps as soon as the command of the step is here, and on while the
   next one is too. It re-publishes its tick every ``resend_period`` while waiting (a
   late-joining node gets it); after ``lockstep_timeout`` without the command, once commands
@@ -157,8 +160,12 @@ class Plant(ArmNode):
         self._marker_wall = 0
         self.period_ns = int(round(self.dt_ns / self.p['real_time_factor']))
         pacer = LockstepPacer if self.lockstep else RealtimePacer
-        self.pacer = pacer(self.period_ns, int(self.p[pacer.TIMEOUT_PARAM] * 1e9),
-                           int(self.p['resend_period'] * 1e9))
+        timing = (self.period_ns, int(self.p[pacer.TIMEOUT_PARAM] * 1e9),
+                  int(self.p['resend_period'] * 1e9))
+        # a held-up plant catches up while the commands it needs come from before the
+        # stall: within the loop delay, they do
+        self.pacer = (LockstepPacer(*timing) if self.lockstep else
+                      RealtimePacer(*timing, catch_up=arm.delays.total))
         d = input_delays(arm.delays)
         self._afferent = d['motoneuron_network']['joint_states']
         self._internal = d['motoneuron_network']['torque_command']
@@ -458,8 +465,13 @@ class Plant(ArmNode):
             self.jitter.add(abs(interval - self.period_ns) * 1e-9)
         if action is Action.STEP:
             self._step_on()
+            while self._have_command() and self.pacer.behind(wall_ns()):
+                self._step(self._cmd)        # held up: the ticks due since, at once
             if self._have_command():
                 self._prepare(self._cmd)     # the next step's arithmetic, before its deadline
+        elif action is Action.STEP_LATE:
+            if self._step(self._cmd):
+                self._rephase()     # held up too long: the schedule slips
         elif action is Action.STEP_STALE:
             if self.pacer.stale_events != self._stale_logged:
                 self._stale_logged = self.pacer.stale_events
@@ -524,7 +536,8 @@ class Plant(ArmNode):
         if pacer.HAS_DEADLINES:
             p50, p99 = self.jitter.percentiles(50, 99)
             values.update(jitter_p50_ms=p50 * 1e3, jitter_p99_ms=p99 * 1e3,
-                          jitter_max_ms=float(self.jitter.values().max(initial=0.0)) * 1e3)
+                          jitter_max_ms=float(self.jitter.values().max(initial=0.0)) * 1e3,
+                          catch_up_steps=pacer.catch_up_steps)
         lat50, lat99 = self.latency.percentiles(50, 99)
         post50, post99 = self.latency_posture.percentiles(50, 99)
         hand = self.outputs.hand
