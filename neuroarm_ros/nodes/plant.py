@@ -289,8 +289,8 @@ class Plant(ArmNode):
         """What a missed deadline of the current tick counts against (:data:`HOPS`).
 
         The posture hop if the ``torque_command`` its motor command uses had not come by the
-        deadline, else the motoneuron hop if the motor command had not, else the plant (its
-        own step was more than a period late).
+        deadline, else the motoneuron hop if the motor command had not, else the plant (held
+        up for longer than it may catch up).
         """
         deadline = self.pacer.deadline
         needed = self.needed
