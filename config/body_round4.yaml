@@ -1,4 +1,4 @@
-# Fit round 4's body (docs/science/round4.md): config/body.yaml with the joint viscosity c of
+# Fit round 4's body (docs/MODEL.md "Earlier fits"): config/body.yaml with the joint viscosity c of
 # fit round 4 (shoulder, elbow), for config/network_round4.yaml (docs/MODEL.md "Fit round 5").
 # Body of the neuro-musculo-skeletal arm: segments, passive joints (Table 1), muscles.
 # Every number: {value, unit, source}. Loaded and validated by neuroarm_ros.model.config.

@@ -9,11 +9,11 @@
 # the middle of the forward reaches (from x - A/2 to x + A/2).
 goal_sets:
   fitted:
-    seed: {value: 1, unit: numpy default_rng seed, source: "chosen: seed 1, within the seeds 1-4 the shipped coefficients were fitted on (docs/science/round4.md)"}
+    seed: {value: 1, unit: numpy default_rng seed, source: "chosen: seed 1, within the seeds 1-4 round 4 was fitted on (docs/MODEL.md 'Earlier fits')"}
     vertical_centre: {value: [0.50, 0.00], unit: m, source: "chosen: in front at shoulder height; 60 cm up/down with every joint 0.1 rad inside its soft range"}
     forward_centre: {value: [0.58, 0.05], unit: m, source: "chosen: in front, slightly above the shoulder; 30 cm forward from a start posture 0.1 rad inside the soft ranges"}
   held-out:
-    seed: {value: 5, unit: numpy default_rng seed, source: "chosen: seed 5, held out from the fits (docs/science/round4.md)"}
+    seed: {value: 5, unit: numpy default_rng seed, source: "chosen: seed 5, held out from the fits (docs/MODEL.md 'Earlier fits')"}
     vertical_centre: {value: [0.55, 0.05], unit: m, source: "chosen: 5 cm further and higher than the fitted column"}
     forward_centre: {value: [0.57, -0.10], unit: m, source: "chosen: 15 cm lower than the fitted forward reaches"}
 

@@ -1,4 +1,4 @@
-# Fit round 4 (docs/science/round4.md), the coefficients before fit round 5: fitted
+# Fit round 4 (docs/MODEL.md "Earlier fits"), the coefficients before fit round 5: fitted
 # without loop delays, with the delta clock of the movement sequence. A baseline of the
 # fidelity comparisons and the Pareto table (docs/MODEL.md "Fit round 5"); use it with
 # --body config/body_round4.yaml --network config/network_round4.yaml.

@@ -13,28 +13,28 @@ evidence this is.
 
 from __future__ import annotations
 
-from pathlib import Path
+import dataclasses
 import sys
 
 import numpy as np
 
-# The fits' scripts of docs/science are scripts, not a package: their directory is added.
-sys.path.insert(0, str(Path(__file__).resolve().parent / 'science'))
+from neuroarm_ros.model import load_arm
+from neuroarm_ros.model.arm import Arm
+from neuroarm_ros.model.config import config_dir
+from neuroarm_ros.model.criteria import check_reach, DURATION, random_goals
+from neuroarm_ros.model.reference import simulate_batch
 
-from round4_search import ROUND3, TABLE1_C, with_viscosity  # noqa: E402, I100
-
-from neuroarm_ros.model import load_arm  # noqa: E402
-from neuroarm_ros.model.arm import Arm  # noqa: E402
-from neuroarm_ros.model.config import config_dir  # noqa: E402
-from neuroarm_ros.model.criteria import check_reach, DURATION, random_goals  # noqa: E402
-from neuroarm_ros.model.reference import simulate_batch  # noqa: E402
-
+#: Table 1's c (N m s/rad), shoulder, elbow, wrist.
+TABLE1_C = (1.6, 0.8, 0.5)
+#: The network of fit round 3 (docs/MODEL.md "Earlier fits"), shipped until round 4.
+ROUND3 = dict(mu=0.0175, delta=2280.0, kappa=1283.0, kappa_exponent=3.956, kappa_max=32500.0,
+              w_up=7.0, w_down=4.0, kappa_prime=10.3)
 ARM = load_arm(config_dir() / 'body_round4.yaml', config_dir() / 'network_round4.yaml')
 #: c of the shipped body (shoulder, elbow, wrist), N m s/rad.
 C = tuple(j.c for j in ARM.body.joints)
 PAPER = dict(delta=500.0, delta_exponent=-2.0, kappa=800.0, kappa_exponent=-2.0, w_up=10.0,
              w_down=4.0, mu=0.01, mu_prime=0.02, kappa_prime=5.0, kappa_max=1e12, c=TABLE1_C)
-#: The fit of round 2 (docs/science/round2.md), shipped until round 3.
+#: The fit of round 2 (docs/MODEL.md "Earlier fits"), shipped until round 3.
 ROUND2 = dict(delta=2160.0, delta_exponent=-5.3, kappa=1320.0, kappa_exponent=3.9,
               kappa_max=26400.0, w_up=6.3, w_down=4.0, mu=0.01, mu_prime=0.028,
               kappa_prime=5.0, c=TABLE1_C)
@@ -73,7 +73,10 @@ ROWS = [
 def reading(base: Arm, changes: dict) -> Arm:
     """``base`` with network coefficients and the joints' viscosity ``c`` changed."""
     changes = dict(changes)
-    return with_viscosity(base, changes.pop('c', C), **changes)
+    c = changes.pop('c', C)
+    joints = tuple(dataclasses.replace(j, c=float(cj)) for j, cj in zip(base.body.joints, c))
+    return Arm(dataclasses.replace(base.body, joints=joints),
+               dataclasses.replace(base.network, **changes))
 
 
 def main(seeds: tuple[int, ...] = (1, 2, 3, 4)) -> None:

@@ -5,7 +5,7 @@
 Each reach is judged by the criteria of :mod:`neuroarm_ros.model.criteria` on the
 scenarios, 20 random upper-workspace goals of seed 1 and 20 of seed 5. Round 4
 (``config/*_round4.yaml``, fitted to these criteria without loop delays: seed 1 within its
-fitted seeds 1-4, docs/science/round4.md; seed 5 held out) must meet every one. The shipped
+fitted seeds 1-4, docs/MODEL.md 'Earlier fits'; seed 5 held out) must meet every one. The shipped
 config (fit round 5, 30 ms loop, docs/MODEL.md) must end every reach on its goal in range;
 what it misses (speed and timing) is pinned as measured.
 """
