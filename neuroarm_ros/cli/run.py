@@ -223,6 +223,8 @@ def _run_in_process(plan: RunPlan, reporter: Reporter, stop: StopSignals) -> int
             status = stop.exit_status()
     finally:
         executor.shutdown(timeout_sec=1.0)
+        for node in nodes:
+            node.flush()           # the recorder (a process) takes their last messages
         for node in reversed(nodes):
             node.destroy_node()
         context.try_shutdown()

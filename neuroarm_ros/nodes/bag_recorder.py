@@ -14,7 +14,7 @@ topics found by graph discovery (types and QoS taken from their publishers, as
 ``ros2 bag record`` does). The offered QoS of the publishers goes to the metadata.
 
 SIGINT and SIGTERM: the node keeps taking messages until none arrived for 0.2 s
-(at most ``drain_timeout``), then closes the bag (summary, footer, metadata.yaml).
+(at most ``drain_timeout``, 3 s), then closes the bag (summary, footer, metadata.yaml).
 """
 
 from __future__ import annotations
@@ -256,7 +256,7 @@ def main(args: list[str] | None = None) -> int:
     else:
         executor = SingleThreadedExecutor()
     executor.add_node(node)
-    drain_timeout = 1.0
+    drain_timeout = 3.0     # > the nodes' FLUSH_TIMEOUT: their last messages come in
     try:
         while stop['signal'] is None:
             executor.spin_once(timeout_sec=0.1)

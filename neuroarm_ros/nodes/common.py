@@ -15,10 +15,12 @@ import gc
 import os
 import signal
 import sys
+import time
 from typing import Any
 
 import rclpy
 from rclpy.clock import Clock, ClockType
+from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
@@ -54,6 +56,10 @@ COMMON_PARAMS = (
 
 class StartupError(ValueError):
     """A node cannot start: refused parameter or configuration (one line)."""
+
+
+#: s a node waits at its end for its reliable subscribers to acknowledge its last messages.
+FLUSH_TIMEOUT = 2.0
 
 
 class ArmNode(Node):
@@ -117,6 +123,21 @@ class ArmNode(Node):
 
     def on_parameters(self, values: dict[str, Any]) -> None:
         """React to accepted run-time parameter changes (override)."""
+
+    def flush(self, timeout: float = FLUSH_TIMEOUT) -> bool:
+        """Wait until every reliable subscriber has acknowledged what this node published.
+
+        Called before the node is destroyed: its writers' histories go with it, so a
+        recorder still taking the last ticks of a run (lockstep runs faster than a loaded
+        recorder writes) would lose them. At most ``timeout`` s in all (a subscriber that
+        died never acknowledges); True if everything was acknowledged.
+        """
+        deadline = time.monotonic() + timeout
+        acked = True
+        for pub in list(self.publishers):
+            left = max(deadline - time.monotonic(), 0.0)
+            acked = pub.wait_for_all_acked(Duration(nanoseconds=int(left * 1e9))) and acked
+        return acked
 
     def publish_diagnostics(self, periodic: bool = False) -> None:
         """Publish the node's DiagnosticStatus (override); ``periodic`` for the 1 Hz call."""
@@ -185,6 +206,7 @@ def run_node(node_class: type[ArmNode], args: list[str] | None = None) -> int:
         pass
     finally:
         executor.shutdown(timeout_sec=1.0)
+        node.flush()
         node.destroy_node()
         rclpy.try_shutdown()
     return node.exit_code
