@@ -282,7 +282,8 @@ def test_overloaded_realtime_graph_does_not_flail_and_the_verdict_says_so(
     import subprocess
     import sys
 
-    from neuroarm_ros.cli.verdict import summary_from_plant, verdict
+    from neuroarm_ros.cli.plant_status import parse_plant_status
+    from neuroarm_ros.cli.verdict import verdict
     arm = rt_arm
     publish = MotoneuronNetwork._publish
 
@@ -300,13 +301,14 @@ def test_overloaded_realtime_graph_does_not_flail_and_the_verdict_says_so(
     # the motoneuron path has a + e = 5 ticks of slack and loses 2 ticks a tick (in one
     # process the slow node holds up the plant's executor: most count against the plant)
     assert plant.missed_deadlines >= steps // 2, plant.pacer.missed
-    assert float(values['run_real_time_factor']) < 1.0
-    result = verdict(summary_from_plant(values), None)
+    status = parse_plant_status(values)
+    assert status.malformed == () and status.run_real_time_factor < 1.0
+    result = verdict(status, None)
     assert not result.ok
     assert any(f'missed deadlines {plant.missed_deadlines} ' in line for line in result.lines)
     assert any(line.startswith('FAILED:') and 'missed deadlines' in line
                for line in result.lines), result.lines
-    assert int(values['joint_range_breaches']) == 0
+    assert status.joint_range_breaches == 0
 
 
 def _wait_sim(ros, plant, predicate, sim_s: float, stall_s: float = 20.0) -> bool:

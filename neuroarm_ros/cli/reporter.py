@@ -9,11 +9,11 @@ the plant's last diagnostics (:mod:`neuroarm_ros.cli.verdict`).
 
 from __future__ import annotations
 
-from collections.abc import Mapping
 import threading
 from typing import TextIO
 
-from neuroarm_ros.cli.verdict import EXIT_VERDICT, summary_from_plant, verdict
+from neuroarm_ros.cli.plant_status import PlantStatus
+from neuroarm_ros.cli.verdict import EXIT_VERDICT, verdict
 
 __all__ = ['Reporter']
 
@@ -55,11 +55,11 @@ class Reporter:
                 self.stream.flush()
             self._status = ''
 
-    def report_verdict(self, plant: Mapping[str, str], bag: str | None, status: int) -> int:
+    def report_verdict(self, plant: PlantStatus | None, bag: str | None, status: int) -> int:
         """Print the verdict of the run from the plant's last diagnostics; the exit status.
 
         Args:
-            plant: the key-value pairs of the plant's last diagnostics (empty: none came).
+            plant: the plant's last status, as the monitor parsed it (None: none came).
             bag: the bag the run recorded, or None.
             status: the exit status so far; a failed verdict turns 0 into
                 :data:`~neuroarm_ros.cli.verdict.EXIT_VERDICT`.
@@ -67,10 +67,10 @@ class Reporter:
         Returns:
             The exit status.
         """
-        if not plant:
+        if plant is None:
             self.line('neuroarm run: no diagnostics from the plant: no verdict')
             return status
-        result = verdict(summary_from_plant(plant), bag)
+        result = verdict(plant, bag)
         for line in result.lines:
             self.line(f'neuroarm run: {line}')
         if not result.ok and status == 0:

@@ -228,7 +228,7 @@ def _run_in_process(plan: RunPlan, reporter: Reporter, stop: StopSignals) -> int
         context.try_shutdown()
         if recorder is not None:
             stop_children([recorder])
-    return reporter.report_verdict(monitor.plant if monitor is not None else {},
+    return reporter.report_verdict(monitor.plant if monitor is not None else None,
                                    plan.bag if recorder is not None else None, status)
 
 
