@@ -45,10 +45,10 @@ import time
 
 from neuroarm_ros.cli.args import (nonnegative_float, nonnegative_int, positive_float,
                                    positive_int)
+from neuroarm_ros.cli.monitor import Monitor
 from neuroarm_ros.cli.reporter import Reporter
 from neuroarm_ros.cli.run_plan import node_arguments, NODES, RECORDER, RunPlan
 from neuroarm_ros.cli.supervisor import Child, child_env, start_ros, stop_children
-from neuroarm_ros.cli.verdict import summary_from_plant
 
 __all__ = ['add_arguments', 'arm_namespaces', 'CpuLoad', 'HELP', 'run', 'TARGETS']
 
@@ -190,29 +190,35 @@ class CpuLoad:
 
 
 class _Arm:
-    """One graph: its namespace, its node processes, and what its plant last reported."""
+    """One graph: its namespace, its node processes, and the monitor of its diagnostics."""
 
     def __init__(self, namespace: str, bag: str | None):
         self.namespace = namespace
         self.bag = bag
         self.children: list = []
         self.node = None
-        self.plant: dict[str, str] = {}
-        self.plant_wall = 0.0
-        self.finished_wall = 0.0
+        self.monitor: Monitor | None = None
         self.reset_wall = 0.0
-        self._status_name = (namespace.strip('/') + '/plant').lstrip('/')
 
-    def on_diagnostics(self, msg) -> None:
-        now = time.monotonic()
-        for status in msg.status:
-            if status.name.lstrip('/') != self._status_name:
-                continue
-            values = {kv.key: kv.value for kv in status.values}
-            self.plant = values
-            self.plant_wall = now
-            if values.get('finished') == 'True' and not self.finished_wall:
-                self.finished_wall = now
+    @property
+    def plant(self):
+        """The plant's last status (a PlantStatus), None until one came."""
+        return self.monitor.plant if self.monitor is not None else None
+
+    @property
+    def plant_wall(self) -> float:
+        """When (time.monotonic) the plant's last status came; 0.0 before."""
+        return self.monitor.plant_time if self.monitor is not None else 0.0
+
+    @property
+    def finished_wall(self) -> float:
+        """When the plant first reported ``finished``; 0.0 before."""
+        return self.monitor.finished_time if self.monitor is not None else 0.0
+
+    @property
+    def ticks(self) -> int:
+        """The plant's tick in its last status (0 before one came)."""
+        return self.plant.tick if self.plant is not None else 0
 
     def cpu(self) -> dict[str, float]:
         return {c.name: _cpu_seconds(c.proc.pid) for c in self.children}
@@ -242,10 +248,12 @@ class _Graph:
         self.arms = [_Arm(ns, bag) for ns, bag in zip(namespaces, bags)]
         self.log = log
         self.context = self.executor = None
+        plans = []
         try:
             for arm in self.arms:
                 plan = RunPlan(mode, arm.namespace, params, None, None, duration, False,
                                arm.bag is not None, arm.bag, 'error', network)
+                plans.append(plan)
                 names = ((RECORDER,) if arm.bag is not None else ()) + tuple(
                     nodes if nodes is not None else NODES)
                 for name in names:
@@ -256,14 +264,10 @@ class _Graph:
                     arm.children.append(Child(name, argv, env, self.reporter))
             self.context = start_ros('error')
             self.executor = make_executor(self.context)
-            from diagnostic_msgs.msg import DiagnosticArray
-
-            from neuroarm_ros.nodes.qos import DIAGNOSTICS_QOS
-            for arm in self.arms:
+            for arm, plan in zip(self.arms, plans):
                 arm.node = Node('neuroarm_bench', namespace=arm.namespace,
                                 context=self.context)
-                arm.node.create_subscription(DiagnosticArray, 'diagnostics',
-                                             arm.on_diagnostics, DIAGNOSTICS_QOS)
+                arm.monitor = Monitor(arm.node, plan, self.reporter)
                 self.executor.add_node(arm.node)
         except BaseException:
             self.close()
@@ -330,8 +334,8 @@ def _realtime(seconds: float, executor: str, log, bags: list[str | None] | None 
     graph = _Graph('realtime', executor, None, log, bags, nodes, network, namespaces, params)
     try:
         graph.spin(30.0 + 10.0 * len(graph.arms), until=lambda: all(
-            int(arm.plant.get('tick', '0')) > 200 for arm in graph.arms))
-        silent = [arm.namespace for arm in graph.arms if not arm.plant]
+            arm.ticks > 200 for arm in graph.arms))
+        silent = [arm.namespace for arm in graph.arms if arm.plant is None]
         if silent:
             raise RuntimeError(f'no diagnostics from the plant in {", ".join(silent)} '
                                'within the warm-up')
@@ -360,24 +364,23 @@ def _realtime(seconds: float, executor: str, log, bags: list[str | None] | None 
 def _arm_figures(arm: _Arm, cpu0: dict, cpu1: dict, wall: float) -> dict:
     """The realtime figures of one arm from its plant's last diagnostics and /proc."""
     p = arm.plant
-    summary = summary_from_plant(p)
     order = sorted(cpu0, key=lambda n: (n not in NODES, n))
     cpu = {name: 100.0 * (cpu1[name] - cpu0[name]) / wall for name in order}
     return {
         'namespace': arm.namespace,
-        'rate_hz': int(p['tick']) / (arm.plant_wall - arm.reset_wall),
-        'jitter_p50_ms': float(p['jitter_p50_ms']),
-        'jitter_p99_ms': float(p['jitter_p99_ms']),
-        'jitter_max_ms': float(p['jitter_max_ms']),
-        'latency_p50_ms': float(p['latency_p50_ms']),
-        'latency_p99_ms': float(p['latency_p99_ms']),
-        'latency_posture_p50_ms': float(p.get('latency_posture_p50_ms', 'nan')),
-        'latency_posture_p99_ms': float(p.get('latency_posture_p99_ms', 'nan')),
-        'late_commands': int(p['late_commands']),
-        'missed_deadlines': summary.missed_deadlines,
-        'missed_deadlines_per_hop': summary.missed,
-        'real_time_factor': summary.real_time_factor,
-        'stale_events': summary.stale_events,
+        'rate_hz': p.tick / (arm.plant_wall - arm.reset_wall),
+        'jitter_p50_ms': p.jitter_p50_ms,
+        'jitter_p99_ms': p.jitter_p99_ms,
+        'jitter_max_ms': p.jitter_max_ms,
+        'latency_p50_ms': p.latency_p50_ms,
+        'latency_p99_ms': p.latency_p99_ms,
+        'latency_posture_p50_ms': p.latency_posture_p50_ms,
+        'latency_posture_p99_ms': p.latency_posture_p99_ms,
+        'late_commands': p.late_commands,
+        'missed_deadlines': p.missed_total,
+        'missed_deadlines_per_hop': dict(p.missed),
+        'real_time_factor': p.run_real_time_factor,
+        'stale_events': p.stale_events,
         'cpu_percent': cpu,
         'cpu_percent_nodes': sum(v for k, v in cpu.items() if k in NODES),
         'cpu_percent_arm': sum(cpu.values()),
@@ -413,7 +416,7 @@ def _lockstep_processes(duration: float, executor: str, log, bag: str | None = N
         graph.spin(duration * 20 + 30.0, until=lambda: arm.finished_wall > 0)
         if not arm.finished_wall:
             raise RuntimeError('lockstep run did not finish')
-        return float(arm.plant['sim_time_s']) / float(arm.plant['wall_since_first_step_s'])
+        return arm.plant.sim_time_s / arm.plant.wall_since_first_step_s
     finally:
         graph.close()
 
