@@ -43,14 +43,25 @@ for line in sys.stdin:
     line = line.strip()
     if line.isdigit():
         groups.append(int(line))
-for sig in (signal.SIGINT, signal.SIGKILL):
-    for pgid in groups:
-        try:
-            os.killpg(pgid, sig)
-        except OSError:
-            pass
-    if sig == signal.SIGINT:
-        time.sleep(1.0)
+def alive(pgid):
+    try:
+        os.killpg(pgid, 0)
+    except OSError:
+        return False
+    return True
+for pgid in groups:
+    try:
+        os.killpg(pgid, signal.SIGINT)
+    except OSError:
+        pass
+deadline = time.monotonic() + 1.0
+while time.monotonic() < deadline and any(alive(pgid) for pgid in groups):
+    time.sleep(0.02)
+for pgid in groups:
+    try:
+        os.killpg(pgid, signal.SIGKILL)
+    except OSError:
+        pass
 """
 
 
@@ -95,7 +106,8 @@ class Watchdog:
     """A process that kills the watched groups if this one dies without stopping them.
 
     It reads process group ids from a pipe; when the pipe closes (this process stopped its
-    children and called :meth:`close`, or died), it sends SIGINT to each, then SIGKILL.
+    children and called :meth:`close`, or died), it sends SIGINT to each, then SIGKILL to
+    those still there after a second (at once if none is: a clean stop does not wait).
     """
 
     def __init__(self):
