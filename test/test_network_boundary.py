@@ -87,6 +87,23 @@ rclpy.shutdown()
 """
 
 
+# A node with the old setting; prints its bound sockets once one is on 0.0.0.0 (or after
+# 10 s, for the control to fail on).
+OLD_SETTING = r"""
+import json, os, time
+import rclpy
+from neuroarm_ros.network import bound_sockets
+rclpy.init()
+node = rclpy.create_node('old_setting')
+deadline = time.monotonic() + 10.0
+found = bound_sockets(os.getpid())
+while not any(s.address == '0.0.0.0' for s in found) and time.monotonic() < deadline:
+    time.sleep(0.05)
+    found = bound_sockets(os.getpid())
+print(json.dumps(found))
+"""
+
+
 def _env(**extra: str | None) -> dict:
     env = dict(os.environ)
     env['PYTHONPATH'] = str(ROOT) + os.pathsep + env.get('PYTHONPATH', '')
@@ -253,10 +270,7 @@ def test_no_socket_of_a_node_process_is_bound_to_a_non_loopback_address(ros, ros
         sockets = {pid: network.bound_sockets(pid) for pid in pids}
         sockets[os.getpid()] = network.bound_sockets(os.getpid())
         old = subprocess.run(
-            [sys.executable, '-c', 'import rclpy, time; rclpy.init(); '
-             'n = rclpy.create_node("old_setting"); time.sleep(1.0); '
-             'from neuroarm_ros.network import bound_sockets; import os, json; '
-             'print(json.dumps(bound_sockets(os.getpid())))'],
+            [sys.executable, '-c', OLD_SETTING],
             env=_env(ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST',
                      FASTRTPS_DEFAULT_PROFILES_FILE=None),
             capture_output=True, text=True, timeout=30)
