@@ -173,7 +173,7 @@ def _run_in_process(plan: RunPlan, reporter: Reporter, stop: StopSignals) -> int
     from rclpy.node import Node
     from rclpy.parameter import Parameter
 
-    from neuroarm_ros.nodes.common import make_executor, StartupError
+    from neuroarm_ros.nodes.common import flush, make_executor, StartupError
     classes = {}
     for name in plan.nodes:
         info = interface.node_info(name)
@@ -224,13 +224,13 @@ def _run_in_process(plan: RunPlan, reporter: Reporter, stop: StopSignals) -> int
     finally:
         executor.shutdown(timeout_sec=1.0)
         for node in nodes:
-            node.flush()           # the recorder (a process) takes their last messages
+            flush(node)            # the recorder (a process) takes their last messages
         for node in reversed(nodes):
             node.destroy_node()
         context.try_shutdown()
         if recorder is not None:
             stop_children([recorder])
-    return reporter.report_verdict(monitor.plant if monitor is not None else {},
+    return reporter.report_verdict(monitor.plant if monitor is not None else None,
                                    plan.bag if recorder is not None else None, status)
 
 

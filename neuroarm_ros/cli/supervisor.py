@@ -31,10 +31,13 @@ if TYPE_CHECKING:
     from neuroarm_ros.cli.reporter import Reporter
 
 __all__ = ['check_boundary', 'Child', 'child_env', 'recorder_available', 'start_ros',
-           'STOP_GRACE', 'stop_children', 'StopSignals', 'Watchdog']
+           'RECORDER_STOP_GRACE', 'STOP_GRACE', 'stop_children', 'StopSignals', 'Watchdog']
 
-#: Seconds between SIGINT and SIGKILL when stopping the children.
-STOP_GRACE = 1.5
+#: Seconds between SIGINT and SIGKILL when stopping the children: a node waits up to 2 s
+#: for its last messages to be acknowledged (``nodes.common.FLUSH_TIMEOUT``); the recorder
+#: takes what is in flight (up to 3 s) and then closes its bag, which it must not lose.
+STOP_GRACE = 3.0
+RECORDER_STOP_GRACE = 8.0
 
 _WATCHDOG = r"""
 import os, signal, sys, time
@@ -43,14 +46,25 @@ for line in sys.stdin:
     line = line.strip()
     if line.isdigit():
         groups.append(int(line))
-for sig in (signal.SIGINT, signal.SIGKILL):
-    for pgid in groups:
-        try:
-            os.killpg(pgid, sig)
-        except OSError:
-            pass
-    if sig == signal.SIGINT:
-        time.sleep(1.0)
+def alive(pgid):
+    try:
+        os.killpg(pgid, 0)
+    except OSError:
+        return False
+    return True
+for pgid in groups:
+    try:
+        os.killpg(pgid, signal.SIGINT)
+    except OSError:
+        pass
+deadline = time.monotonic() + 1.0
+while time.monotonic() < deadline and any(alive(pgid) for pgid in groups):
+    time.sleep(0.02)
+for pgid in groups:
+    try:
+        os.killpg(pgid, signal.SIGKILL)
+    except OSError:
+        pass
 """
 
 
@@ -95,7 +109,8 @@ class Watchdog:
     """A process that kills the watched groups if this one dies without stopping them.
 
     It reads process group ids from a pipe; when the pipe closes (this process stopped its
-    children and called :meth:`close`, or died), it sends SIGINT to each, then SIGKILL.
+    children and called :meth:`close`, or died), it sends SIGINT to each, then SIGKILL to
+    those still there after a second (at once if none is: a clean stop does not wait).
     """
 
     def __init__(self):
@@ -124,14 +139,15 @@ def child_env(network: net.Network = net.DEFAULT_NETWORK) -> dict:
 
 
 def stop_children(children: list[Child]) -> None:
-    """SIGINT to every group, SIGKILL after STOP_GRACE to what is left."""
+    """SIGINT to every group, SIGKILL after STOP_GRACE (the recorder's: longer) to the rest."""
     live = [c for c in children if c.proc.poll() is None]
     for child in live:
         child.signal(signal.SIGINT)
-    deadline = time.monotonic() + STOP_GRACE
+    start = time.monotonic()
     for child in live:
+        grace = RECORDER_STOP_GRACE if child.name == interface.RECORDER else STOP_GRACE
         try:
-            child.proc.wait(timeout=max(deadline - time.monotonic(), 0.01))
+            child.proc.wait(timeout=max(start + grace - time.monotonic(), 0.01))
         except subprocess.TimeoutExpired:
             pass
     for child in children:

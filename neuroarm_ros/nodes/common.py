@@ -124,23 +124,24 @@ class ArmNode(Node):
     def on_parameters(self, values: dict[str, Any]) -> None:
         """React to accepted run-time parameter changes (override)."""
 
-    def flush(self, timeout: float = FLUSH_TIMEOUT) -> bool:
-        """Wait until every reliable subscriber has acknowledged what this node published.
-
-        Called before the node is destroyed: its writers' histories go with it, so a
-        recorder still taking the last ticks of a run (lockstep runs faster than a loaded
-        recorder writes) would lose them. At most ``timeout`` s in all (a subscriber that
-        died never acknowledges); True if everything was acknowledged.
-        """
-        deadline = time.monotonic() + timeout
-        acked = True
-        for pub in list(self.publishers):
-            left = max(deadline - time.monotonic(), 0.0)
-            acked = pub.wait_for_all_acked(Duration(nanoseconds=int(left * 1e9))) and acked
-        return acked
-
     def publish_diagnostics(self, periodic: bool = False) -> None:
         """Publish the node's DiagnosticStatus (override); ``periodic`` for the 1 Hz call."""
+
+
+def flush(node: Node, timeout: float = FLUSH_TIMEOUT) -> bool:
+    """Wait until every reliable subscriber has acknowledged what ``node`` published.
+
+    Called before a node is destroyed: its writers' histories go with it, so a recorder
+    still taking the last ticks of a run (lockstep runs faster than a loaded recorder
+    writes) would lose them. At most ``timeout`` s in all (a subscriber that died never
+    acknowledges); True if everything was acknowledged.
+    """
+    deadline = time.monotonic() + timeout
+    acked = True
+    for pub in list(node.publishers):
+        left = max(deadline - time.monotonic(), 0.0)
+        acked = pub.wait_for_all_acked(Duration(nanoseconds=int(left * 1e9))) and acked
+    return acked
 
 
 def make_executor(context=None):
@@ -206,7 +207,7 @@ def run_node(node_class: type[ArmNode], args: list[str] | None = None) -> int:
         pass
     finally:
         executor.shutdown(timeout_sec=1.0)
-        node.flush()
+        flush(node)
         node.destroy_node()
         rclpy.try_shutdown()
     return node.exit_code
