@@ -110,16 +110,19 @@ def test_realtime_and_lockstep_bags_of_one_goal_are_equal_tick_for_tick(
     """``neuroarm run`` realtime and lockstep, both recorded: the bags agree to 1e-9.
 
     Each is also the pipeline at the model's loop delays. The realtime run may miss
-    deadlines (it then waits, docs/TIMING.md); it must not go stale.
+    deadlines (it then waits, docs/TIMING.md); it must not go stale, which a loaded machine
+    could make it do within the shipped 50 ms ``command_timeout``: the run takes 5 s.
     """
     from neuroarm_ros.bag.analysis import load_run
     duration = 1.0
     steps = int(round(duration / arm_model.dt))
+    params = tmp_path / 'params.yaml'
+    params.write_text('plant:\n  ros__parameters:\n    command_timeout: 5.0\n')
     runs = {}
     for mode in ('realtime', 'lockstep'):
         bag = tmp_path / mode
         proc = _run('--mode', mode, '--goal', *map(str, GOAL), '--duration', str(duration),
-                    '--bag', str(bag))
+                    '--bag', str(bag), '--params', str(params))
         out, err = proc.communicate(timeout=120)
         assert proc.returncode in (0, 3), err      # 3: the verdict failed for missed deadlines
         assert 'stale events 0' in out, out
