@@ -29,11 +29,10 @@ import sys
 import numpy as np
 from sensor_msgs.msg import JointState
 
+from neuroarm_ros.nodes.cdr import JOINT_STATE_FIELDS, joint_state_layout, JointStateDecoder
 from neuroarm_ros.nodes.common import ArmNode, run_node
-from neuroarm_ros.nodes.convert import JointStateReader, JointStateWriter
 from neuroarm_ros.nodes.diagnostics import InputCounters
 from neuroarm_ros.nodes.qos import SIGNAL_QOS
-from neuroarm_ros.nodes.simtime import stamp_ns
 from neuroarm_ros.nodes.tickjoin import input_delays, lead_max, REPEAT, RESET, TickJoin
 
 __all__ = ['MotoneuronNetwork', 'main']
@@ -52,14 +51,17 @@ class MotoneuronNetwork(ArmNode):
         """Set up topics; v starts at 0."""
         super().__init__(arm, **kwargs)
         arm = self.arm
-        self._js_reader = JointStateReader(arm.joint_names, 'joint_states')
-        self._n_reader = JointStateReader(arm.joint_names, 'torque_command')
-        self._cmd_out = JointStateWriter(arm.muscle_names)
-        self._state_out = JointStateWriter(arm.muscle_names)
+        # the signals as serialized bytes (nodes/cdr.py): no message objects a tick
+        self._js_reader = JointStateDecoder(arm.joint_names, 'joint_states', JOINT_STATE_FIELDS)
+        self._n_reader = JointStateDecoder(arm.joint_names, 'torque_command', ('effort',))
+        self._cmd_out = joint_state_layout(arm.muscle_names, ('position',))
+        self._state_out = joint_state_layout(arm.muscle_names, ('position',))
         self._pub_cmd = self.create_publisher(JointState, 'motor_command', SIGNAL_QOS)
         self._pub_state = self.create_publisher(JointState, 'motoneuron_state', SIGNAL_QOS)
-        self.create_subscription(JointState, 'joint_states', self._on_joint_states, SIGNAL_QOS)
-        self.create_subscription(JointState, 'torque_command', self._on_torque, SIGNAL_QOS)
+        self.create_subscription(JointState, 'joint_states', self._on_joint_states, SIGNAL_QOS,
+                                 raw=True)
+        self.create_subscription(JointState, 'torque_command', self._on_torque, SIGNAL_QOS,
+                                 raw=True)
         self.inputs = InputCounters(('joint_states', 'torque_command'), self.get_logger())
         self.rejected = self.inputs.rejected
         self.resets = 0
@@ -77,9 +79,9 @@ class MotoneuronNetwork(ArmNode):
         self._ys: dict[int, np.ndarray] = {}     # this node's y_m, for the feedback term
         self.t_ns = 0
 
-    def _on_joint_states(self, msg: JointState) -> None:
-        ns = stamp_ns(msg.header.stamp)
-        torque = self.inputs.read('joint_states', lambda: self._js_reader.read(msg, 'effort'))
+    def _on_joint_states(self, data: bytes) -> None:
+        ns = self._js_reader.decode(data)
+        torque = self.inputs.read('joint_states', lambda: self._js_reader.read('effort'))
         if torque is None:
             return
         tick = ns // self.dt_ns
@@ -89,17 +91,17 @@ class MotoneuronNetwork(ArmNode):
             self._restart()
         if kind == REPEAT:
             if self._ys:
-                self._pub_state.publish(self._state_out.msg)     # a resend: answer again
-                self._pub_cmd.publish(self._cmd_out.msg)
+                self._pub_state.publish(self._state_out.data)     # a resend: answer again
+                self._pub_cmd.publish(self._cmd_out.data)
             return
         self.join.put('joint_states', tick, torque)
         if self._ys:
             self.skipped += self.join.skip_to('joint_states', tick)   # ticks lost on the way
         self._try_pending()
 
-    def _on_torque(self, msg: JointState) -> None:
-        ns = stamp_ns(msg.header.stamp)
-        n = self.inputs.read('torque_command', lambda: self._n_reader.read(msg, 'effort'))
+    def _on_torque(self, data: bytes) -> None:
+        ns = self._n_reader.decode(data)
+        n = self.inputs.read('torque_command', lambda: self._n_reader.read('effort'))
         if n is None:
             return
         tick = ns // self.dt_ns
@@ -141,8 +143,8 @@ class MotoneuronNetwork(ArmNode):
 
     def _publish(self, m: int) -> None:
         ns = m * self.dt_ns
-        self._pub_state.publish(self._state_out.fill(ns, self.v))
-        self._pub_cmd.publish(self._cmd_out.fill(ns, self.y))
+        self._pub_state.publish(self._state_out.pack(ns, self.v, None, None))
+        self._pub_cmd.publish(self._cmd_out.pack(ns, self.y, None, None))
         self._ys[m] = self.y
         while len(self._ys) > self._feedback_delay + 2:     # what the feedback term can use
             del self._ys[min(self._ys)]

@@ -54,14 +54,16 @@ from sensor_msgs.msg import JointState
 from std_srvs.srv import SetBool, Trigger
 from visualization_msgs.msg import MarkerArray
 
+from neuroarm_ros.nodes.cdr import (
+    clock_layout, JOINT_STATE_FIELDS, joint_state_layout, JointStateDecoder, point_layout,
+    stamp_of)
 from neuroarm_ros.nodes.common import ArmNode, run_node, STEADY
-from neuroarm_ros.nodes.convert import (
-    FRAME, goal_from_msg, JointStateReader, JointStateWriter, MarkerPicture, MessageRejected)
+from neuroarm_ros.nodes.convert import FRAME, goal_from_msg, MarkerPicture, MessageRejected
 from neuroarm_ros.nodes.diagnostics import ERROR, OK, RingStats, WARN
 from neuroarm_ros.nodes.pacing import Action, HOPS, LockstepPacer, RealtimePacer
 from neuroarm_ros.nodes.params import ParamSpec
 from neuroarm_ros.nodes.qos import CLOCK_QOS, GOAL_QOS, MARKER_QOS, SIGNAL_QOS
-from neuroarm_ros.nodes.simtime import set_stamp, stamp_ns, wall_ns
+from neuroarm_ros.nodes.simtime import wall_ns
 from neuroarm_ros.nodes.tickjoin import command_tick, input_delays, lead_max
 
 __all__ = ['JOINT_RANGE_MARGIN', 'Plant', 'main']
@@ -113,12 +115,12 @@ class Plant(ArmNode):
         """Set up publishers, subscriptions, services and the pacer of the chosen mode."""
         super().__init__(arm, **kwargs)
         arm = self.arm
-        self._cmd_reader = JointStateReader(arm.muscle_names, 'motor_command')
-        self._js = JointStateWriter(arm.joint_names)
-        self._ms = JointStateWriter(arm.muscle_names)
-        self._hand = PointStamped()
-        self._hand.header.frame_id = FRAME
-        self._clock_msg = ClockMsg()
+        # the signals as serialized bytes (nodes/cdr.py): no message objects a tick
+        self._cmd_reader = JointStateDecoder(arm.muscle_names, 'motor_command', ('position',))
+        self._js = joint_state_layout(arm.joint_names, JOINT_STATE_FIELDS)
+        self._ms = joint_state_layout(arm.muscle_names, ('position', 'effort'))
+        self._hand = point_layout(FRAME)
+        self._clock_out = clock_layout()
         self._markers = MarkerPicture()
         self._pub_js = self.create_publisher(JointState, 'joint_states', SIGNAL_QOS)
         self._pub_hand = self.create_publisher(PointStamped, 'hand', SIGNAL_QOS)
@@ -127,8 +129,10 @@ class Plant(ArmNode):
         self._pub_markers = self.create_publisher(MarkerArray, 'arm_markers', MARKER_QOS)
         # only the stamps: which hop a missed deadline counts against; created first, so an
         # executor that has both ready takes torque_command k before motor_command k
-        self.create_subscription(JointState, 'torque_command', self._on_torque, SIGNAL_QOS)
-        self.create_subscription(JointState, 'motor_command', self._on_command, SIGNAL_QOS)
+        self.create_subscription(JointState, 'torque_command', self._on_torque, SIGNAL_QOS,
+                                 raw=True)
+        self.create_subscription(JointState, 'motor_command', self._on_command, SIGNAL_QOS,
+                                 raw=True)
         self.create_subscription(PointStamped, 'goal', self._on_goal, GOAL_QOS)
         self.create_service(Trigger, 'reset', self._on_reset)
         self.create_service(SetBool, 'pause', self._on_pause)
@@ -214,15 +218,11 @@ class Plant(ArmNode):
         """Publish the current state s_k stamped t_k."""
         ns = self.t_ns
         state, out = self.state, self.outputs
-        self._pub_js.publish(self._js.fill(ns, state.q, state.qd, out.T))
-        hand = self._hand
-        set_stamp(hand.header.stamp, ns)
-        hand.point.x = float(out.hand[0])
-        hand.point.z = float(out.hand[1])
-        self._pub_hand.publish(hand)
-        self._pub_ms.publish(self._ms.fill(ns, state.a, None, out.F))
-        set_stamp(self._clock_msg.clock, ns)
-        self._pub_clock.publish(self._clock_msg)
+        self._pub_js.publish(self._js.pack(ns, state.q, state.qd, out.T))
+        hand = out.hand
+        self._pub_hand.publish(self._hand.pack(ns, (float(hand[0]), 0.0, float(hand[1]))))
+        self._pub_ms.publish(self._ms.pack(ns, state.a, None, out.F))
+        self._pub_clock.publish(self._clock_out.pack(ns))
         now = wall_ns()
         slot = self.k % _HISTORY
         if not resend:
@@ -361,11 +361,11 @@ class Plant(ArmNode):
         self._pre = (self.k, y, state, self.arm.plant_outputs(state))
 
     # --- inputs -----------------------------------------------------------------------------
-    def _on_command(self, msg: JointState) -> None:
+    def _on_command(self, data: bytes) -> None:
         now = wall_ns()
-        ns = stamp_ns(msg.header.stamp)
+        ns = self._cmd_reader.decode(data)
         try:
-            y = self._cmd_reader.read(msg, 'position')
+            y = self._cmd_reader.read('position')
         except MessageRejected as exc:
             self._reject(str(exc))
             return
@@ -419,9 +419,9 @@ class Plant(ArmNode):
         self._tick_timer.reset()
         self.pacer.rephase(wall_ns())
 
-    def _on_torque(self, msg: JointState) -> None:
+    def _on_torque(self, data: bytes) -> None:
         # (arrival, not the source timestamp: rclpy's EventsExecutor passes no message info)
-        tick = stamp_ns(msg.header.stamp) // self.dt_ns
+        tick = stamp_of(data, JointState) // self.dt_ns
         if self.needed - self._internal <= tick <= self.k + self._lead \
                 and tick not in self._torque_walls:
             now = self._torque_walls[tick] = wall_ns()

@@ -60,9 +60,10 @@ from sensor_msgs.msg import JointState
 
 from neuroarm_ros.model.goal_epoch import GoalEpoch
 from neuroarm_ros.model.pipeline import pipeline_delays
+from neuroarm_ros.nodes.cdr import (
+    JOINT_STATE_FIELDS, joint_state_layout, JointStateDecoder, PointDecoder)
 from neuroarm_ros.nodes.common import ArmNode, run_node, STEADY
-from neuroarm_ros.nodes.convert import (
-    goal_from_msg, JointStateReader, JointStateWriter, point_from_msg)
+from neuroarm_ros.nodes.convert import FRAME, goal_from_msg
 from neuroarm_ros.nodes.diagnostics import InputCounters
 from neuroarm_ros.nodes.params import ParamSpec
 from neuroarm_ros.nodes.qos import GOAL_QOS, SIGNAL_QOS
@@ -99,15 +100,19 @@ class PostureNetwork(ArmNode):
         """Set up topics; the network state starts at the first tick."""
         super().__init__(arm, **kwargs)
         arm = self.arm
-        self._js_reader = JointStateReader(arm.joint_names, 'joint_states')
-        self._cmd_reader = JointStateReader(arm.muscle_names, 'motor_command')
-        self._state_out = JointStateWriter(arm.joint_names)
-        self._torque_out = JointStateWriter(arm.joint_names)
+        # the signals as serialized bytes (nodes/cdr.py): no message objects a tick
+        self._js_reader = JointStateDecoder(arm.joint_names, 'joint_states', JOINT_STATE_FIELDS)
+        self._hand_reader = PointDecoder('hand', FRAME)
+        self._cmd_reader = JointStateDecoder(arm.muscle_names, 'motor_command', ('position',))
+        self._state_out = joint_state_layout(arm.joint_names, ('position',))
+        self._torque_out = joint_state_layout(arm.joint_names, ('effort',))
         self._pub_state = self.create_publisher(JointState, 'posture_state', SIGNAL_QOS)
         self._pub_torque = self.create_publisher(JointState, 'torque_command', SIGNAL_QOS)
-        self.create_subscription(JointState, 'joint_states', self._on_joint_states, SIGNAL_QOS)
-        self.create_subscription(PointStamped, 'hand', self._on_hand, SIGNAL_QOS)
-        self.create_subscription(JointState, 'motor_command', self._on_command, SIGNAL_QOS)
+        self.create_subscription(JointState, 'joint_states', self._on_joint_states, SIGNAL_QOS,
+                                 raw=True)
+        self.create_subscription(PointStamped, 'hand', self._on_hand, SIGNAL_QOS, raw=True)
+        self.create_subscription(JointState, 'motor_command', self._on_command, SIGNAL_QOS,
+                                 raw=True)
         self.create_subscription(PointStamped, 'goal', self._on_goal, GOAL_QOS)
         self.create_timer(0.01, self._on_timer, clock=STEADY)
         self.goal: np.ndarray | None = None
@@ -171,9 +176,9 @@ class PostureNetwork(ArmNode):
         return int(round((self.epoch.t_set - self.epoch.elapsed) * 1e9))
 
     # --- inputs -----------------------------------------------------------------------------
-    def _on_joint_states(self, msg: JointState) -> None:
-        ns = stamp_ns(msg.header.stamp)
-        read = self.inputs.read('joint_states', lambda: self._read_joint_states(msg))
+    def _on_joint_states(self, data: bytes) -> None:
+        ns = self._js_reader.decode(data)
+        read = self.inputs.read('joint_states', self._read_joint_states)
         if read is None:
             return
         tick = ns // self.dt_ns
@@ -190,25 +195,26 @@ class PostureNetwork(ArmNode):
             self.skipped += self.join.skip_to('joint_states', tick)   # ticks lost on the way
         self._try_pending()
 
-    def _read_joint_states(self, msg: JointState):
-        """(q, qd, T) of a joint_states message; qd only with the damping term (else None)."""
-        qd = self._js_reader.read(msg, 'velocity') if self.arm.network.damping else None
-        return (self._js_reader.read(msg, 'position'), qd, self._js_reader.read(msg, 'effort'))
+    def _read_joint_states(self):
+        """(q, qd, T) of the decoded joint_states; qd only with the damping term (else None)."""
+        reader = self._js_reader
+        qd = reader.read('velocity') if self.arm.network.damping else None
+        return (reader.read('position'), qd, reader.read('effort'))
 
-    def _on_hand(self, msg: PointStamped) -> None:
-        ns = stamp_ns(msg.header.stamp)
-        hand = self.inputs.read('hand', lambda: point_from_msg(msg, 'hand'))
-        if hand is None:
+    def _on_hand(self, data: bytes) -> None:
+        read = self.inputs.read('hand', lambda: self._hand_reader.decode(data))
+        if read is None:
             return
+        ns, hand = read
         tick = ns // self.dt_ns
         if tick > self.join.latest + self._lead_max:
             return      # from before a reset
         if self.join.put('hand', tick, hand):
             self._try_pending()
 
-    def _on_command(self, msg: JointState) -> None:
-        ns = stamp_ns(msg.header.stamp)
-        y = self.inputs.read('motor_command', lambda: self._cmd_reader.read(msg, 'position'))
+    def _on_command(self, data: bytes) -> None:
+        ns = self._cmd_reader.decode(data)
+        y = self.inputs.read('motor_command', lambda: self._cmd_reader.read('position'))
         if y is None:
             return
         tick = ns // self.dt_ns
@@ -335,15 +341,15 @@ class PostureNetwork(ArmNode):
 
     def _publish(self, m: int, n: np.ndarray) -> None:
         ns = m * self.dt_ns
-        self._pub_state.publish(self._state_out.fill(ns, self.u))
-        self._pub_torque.publish(self._torque_out.fill(ns, None, None, n))
+        self._pub_state.publish(self._state_out.pack(ns, self.u, None, None))
+        self._pub_torque.publish(self._torque_out.pack(ns, None, None, n))
         self.t_ns = ns
 
     def _resend(self) -> None:
         """Answer a repeated tick with the same messages."""
         if self.join.next is not None and self.join.next > (self.join.origin or 0):
-            self._pub_state.publish(self._state_out.msg)
-            self._pub_torque.publish(self._torque_out.msg)
+            self._pub_state.publish(self._state_out.data)
+            self._pub_torque.publish(self._torque_out.data)
 
     def _on_timer(self) -> None:
         """Give up waiting for a motor command after ``input_timeout``."""
