@@ -47,11 +47,7 @@ __all__ = ['CDR_LE', 'CdrLayout', 'JointStateDecoder', 'PointDecoder', 'clock_la
 CDR_LE = b'\x00\x01\x00\x00'
 #: The JointState arrays, in message order.
 JOINT_STATE_FIELDS = ('position', 'velocity', 'effort')
-#: The largest finite double: a larger magnitude fails the generated setters' range check.
-_DBL_MAX = 1.7976931348623157e308
 _STAMP = struct.Struct('<iI')
-_RANGE_ERROR = ('The values must be floats in '
-                '[-1.7976931348623157e+308, 1.7976931348623157e+308]')
 
 
 def stamp_of(data: bytes, msg_type) -> int:
@@ -133,8 +129,7 @@ class CdrLayout:
         """The serialized message stamped ``ns`` (integer) with a value group a field.
 
         Each group is a sequence of floats (an array or a list) of the field's length,
-        written bit for bit. A magnitude beyond the largest double (an infinity) raises the
-        AssertionError the generated message setter raises for it.
+        written bit for bit (non-finite values too, as the generated message takes them).
         """
         args = self._args
         args[1], args[2] = divmod(ns, 1_000_000_000)
@@ -142,11 +137,7 @@ class CdrLayout:
             slot = self._slots.get(field)
             if slot is None:
                 continue
-            group = group.tolist() if isinstance(group, np.ndarray) else list(group)
-            for v in group:
-                if v > _DBL_MAX or v < -_DBL_MAX:
-                    raise AssertionError(_RANGE_ERROR)
-            args[slot] = group
+            args[slot] = group.tolist() if isinstance(group, np.ndarray) else list(group)
         self.data = data = self.struct.pack(*args)
         return data
 
