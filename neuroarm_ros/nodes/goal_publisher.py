@@ -28,12 +28,13 @@ from geometry_msgs.msg import PointStamped
 import numpy as np
 import yaml
 
+from neuroarm_ros.nodes.cdr import PointDecoder
 from neuroarm_ros.nodes.common import ArmNode, run_node, StartupError
-from neuroarm_ros.nodes.convert import FRAME, MessageRejected, point_from_msg
+from neuroarm_ros.nodes.convert import FRAME, MessageRejected
 from neuroarm_ros.nodes.diagnostics import OK
 from neuroarm_ros.nodes.params import ParamSpec
 from neuroarm_ros.nodes.qos import topic_qos
-from neuroarm_ros.nodes.simtime import set_stamp, stamp_ns
+from neuroarm_ros.nodes.simtime import set_stamp
 
 __all__ = ['GoalPublisher', 'Reach', 'load_goals', 'main']
 
@@ -126,7 +127,9 @@ class GoalPublisher(ArmNode):
                 self.destroy_node()
                 raise
         self._pub = self.create_publisher(PointStamped, 'goal', topic_qos('goal'))
-        self.create_subscription(PointStamped, 'hand', self._on_hand, topic_qos('hand'))
+        self._hand_reader = PointDecoder('hand', FRAME)     # raw: no message object a tick
+        self.create_subscription(PointStamped, 'hand', self._on_hand, topic_qos('hand'),
+                                 raw=True)
         self._msg = PointStamped()
         self._msg.header.frame_id = FRAME
         self.reaches: list[Reach] = []
@@ -151,10 +154,9 @@ class GoalPublisher(ArmNode):
         msg.point.z = float(self.goal[1])
         self._pub.publish(msg)
 
-    def _on_hand(self, msg: PointStamped) -> None:
-        ns = stamp_ns(msg.header.stamp)
+    def _on_hand(self, data: bytes) -> None:
         try:
-            hand = point_from_msg(msg, 'hand')
+            ns, hand = self._hand_reader.decode(data)
         except MessageRejected:
             return
         if ns < self._last_ns:
