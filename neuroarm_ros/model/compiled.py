@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import math
 import time
+import weakref
 
 import numpy as np
 
@@ -64,6 +65,22 @@ _M_G, _M_GF, _M_FMAX, _M_LEN0, _M_OPT = 0, 3, 6, 7, 8
 (_N_MU, _N_LAM, _N_UNIT2, _N_MUP, _N_XI, _N_KP, _N_MEASURED, _N_DAMP) = range(8)
 
 
+#: What the solver derives from an arm alone, by arm (the packed constants, the stage
+#: coefficients of recent reach lengths): a single reach would otherwise spend a tenth of
+#: its time rebuilding them. Weak, so that an arm dropped takes its entry with it.
+_PER_ARM: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+#: Stage-coefficient tables kept an arm ((steps, elapsed) keys, the oldest dropped first).
+_COEFF_KEPT = 8
+
+
+def _cache(arm) -> dict:
+    """The solver's cache of ``arm`` (:data:`_PER_ARM`)."""
+    cache = _PER_ARM.get(arm)
+    if cache is None:
+        cache = _PER_ARM[arm] = {'coeff': {}}
+    return cache
+
+
 def _jit(**options):
     """numba.njit with cache, or the plain function where numba is missing."""
     if not AVAILABLE:  # pragma: no cover
@@ -79,7 +96,17 @@ def kernel_parameters(arm) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarr
     i (so that a loop over the muscles reads consecutive entries): moment-arm row G_i,
     G_i * Fbar_i, Fbar_i, L_i at q = 0, optimal length; network (8,): mu, lambda,
     1/position_unit^2, mu', xi, kappa', 1 if the feedback is the measured torque, damping b.
+    Packed once an arm (an Arm's parts are fixed when it is built); the kernels only read
+    these arrays, and so must every caller.
     """
+    cache = _cache(arm)
+    if 'params' not in cache:
+        cache['params'] = _pack_parameters(arm)
+    return cache['params']
+
+
+def _pack_parameters(arm) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Pack the arm's constants (:func:`kernel_parameters`)."""
     sk, pj, ms, p = arm.skeleton, arm.passive, arm.muscles, arm.network
     body = np.array([sk.P[0, 0], sk.P[0, 1], sk.P[0, 2], sk.P[1, 1], sk.P[1, 2], sk.P[2, 2],
                      *sk.suffix_inertias, *(sk.gravity * sk.Gk), *sk.lengths,
@@ -193,6 +220,22 @@ def stage_coefficients(arm, steps: int, elapsed: float = 0.0) -> np.ndarray:
     times = np.stack((t, t + 0.5 * dt, t + dt), axis=-1)
     return np.stack((arm.posture.delta(arm.posture.delta_time(times, elapsed)),
                      arm.posture.kappa(times)), axis=-1)
+
+
+def _stage_table(arm, steps: int, elapsed: float) -> np.ndarray:
+    """:func:`stage_coefficients`, kept by arm for the last few (steps, elapsed) asked.
+
+    The kernels only read the table.
+    """
+    tables = _cache(arm)['coeff']
+    key = (int(steps), float(elapsed))
+    table = tables.pop(key, None)
+    if table is None:
+        table = stage_coefficients(arm, steps, elapsed)
+    tables[key] = table                 # the newest last: dicts keep insertion order
+    while len(tables) > _COEFF_KEPT:
+        del tables[next(iter(tables))]
+    return table
 
 
 @_jit(inline='always', error_model='numpy')
@@ -801,8 +844,12 @@ def _array(a, shape: tuple) -> np.ndarray:
     """``a`` broadcast to ``shape``, copied to a writable contiguous float array.
 
     Always the same array type, so that the kernels are compiled (and cached) once: numba
-    types a read-only view (np.broadcast_to) apart.
+    types a read-only view (np.broadcast_to) apart. An array that already is one is passed
+    as it is (the kernels only read their inputs).
     """
+    if (type(a) is np.ndarray and a.dtype == np.float64 and a.shape == shape
+            and a.flags.c_contiguous and a.flags.writeable):
+        return a
     return np.array(np.broadcast_to(np.asarray(a, dtype=float), shape), order='C')
 
 
@@ -831,7 +878,7 @@ def integrate(arm, x0: np.ndarray, goals: np.ndarray, w: np.ndarray, steps: int,
     delays = LoopDelays() if delays is None else delays
     args = (_array(x0, (n, SIZE)), _array(goals, (n, 2)), _array(w, (n,)),
             _array(0.0 if origin is None else origin, (n, 3)),
-            stage_coefficients(arm, steps, elapsed),
+            _stage_table(arm, steps, elapsed),
             _array(1.0 if clamp is None else clamp, (SIZE,)), float(arm.dt), int(steps),
             int(stride), *kernel_parameters(arm), delays.afferent, delays.internal,
             delays.efferent)
