@@ -30,6 +30,8 @@ def test_bench_reference_json(capsys, solver):
     assert got['delays_s'] == [0.015, 0.005, 0.01]                  # the shipped config
     assert got['single_over_batch_reach'] == pytest.approx(
         got['single_1thread_cpu_s'] / got['batch_1thread_reach_cpu_s'])
+    assert got['single_recorded_over_batch_reach'] == pytest.approx(
+        got['single_recorded_1thread_cpu_s'] / got['batch_1thread_reach_cpu_s'])
 
 
 def test_bench_reference_with_delays(capsys):

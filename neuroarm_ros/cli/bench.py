@@ -84,15 +84,20 @@ def bench_reference(duration: float, batch: int, repeat: int, solver: str | None
 
 
 def _time_single(arm, duration: float, repeat: int, solver: str, delays,
-                 clock=time.perf_counter) -> float:
-    """The best of ``repeat`` times of one reach by ``clock``, s."""
+                 clock=time.perf_counter, stride: int = 1) -> float:
+    """The best of ``repeat`` times of one reach by ``clock``, s (every stride-th step kept)."""
     from neuroarm_ros.model.reference import simulate
     best = math.inf
     for _ in range(repeat):
         t0 = clock()
-        simulate(arm, (0.55, 0.0), duration, solver=solver, delays=delays)
+        simulate(arm, (0.55, 0.0), duration, stride=stride, solver=solver, delays=delays)
         best = min(best, clock() - t0)
     return best
+
+
+def _final_only(arm, duration: float) -> int:
+    """The stride that keeps only the first and the last state of a reach."""
+    return max(int(round(duration / arm.dt)), 1)
 
 
 def _time_batch(arm, goals: np.ndarray, duration: float, solver: str, delays,
@@ -100,7 +105,7 @@ def _time_batch(arm, goals: np.ndarray, duration: float, solver: str, delays,
     """(time s by ``clock``, reaches that stayed finite) of the batch."""
     from neuroarm_ros.model.reference import simulate_batch
     t0 = clock()
-    traj = simulate_batch(arm, goals, duration, stride=int(round(duration / arm.dt)),
+    traj = simulate_batch(arm, goals, duration, stride=_final_only(arm, duration),
                           solver=solver, delays=delays)
     return clock() - t0, int(np.isfinite(traj.hand[-1]).all(axis=-1).sum())
 
@@ -120,10 +125,14 @@ def _measure(arm, goals: np.ndarray, duration: float, repeat: int, solver: str,
     batch_wall, finite = _time_batch(arm, goals, duration, solver, delays)
     threads = compiled.threads() if solver == 'compiled' else 1
     # A single reach against a reach of the batch, both on one thread, in CPU time (what
-    # other processes on the machine take does not count).
+    # other processes on the machine take does not count), and the same work: the batch
+    # keeps only each reach's first and last state, so the single reach does too (its full
+    # record, every step with y, hand and F, is reported apart).
     compiled.set_threads(1)
     try:
-        single_cpu = _time_single(arm, duration, repeat, solver, delays, time.process_time)
+        single_cpu = _time_single(arm, duration, repeat, solver, delays, time.process_time,
+                                  _final_only(arm, duration))
+        recorded_cpu = _time_single(arm, duration, repeat, solver, delays, time.process_time)
         batch_cpu = _time_batch(arm, goals, duration, solver, delays, time.process_time)[0]
     finally:
         compiled.set_threads(threads)
@@ -141,6 +150,8 @@ def _measure(arm, goals: np.ndarray, duration: float, repeat: int, solver: str,
         'single_1thread_cpu_s': single_cpu,
         'batch_1thread_reach_cpu_s': batch_cpu / batch,
         'single_over_batch_reach': single_cpu * batch / batch_cpu,
+        'single_recorded_1thread_cpu_s': recorded_cpu,
+        'single_recorded_over_batch_reach': recorded_cpu * batch / batch_cpu,
         'compile_s': warm,
         'cpu_count': os.cpu_count(),
     }
@@ -174,7 +185,8 @@ def run(args: argparse.Namespace) -> int:
           f'({result["batch_finite"]} finite)\n'
           f'one thread, CPU time: single reach {result["single_1thread_cpu_s"] * 1e3:.1f} ms, '
           f'batch {result["batch_1thread_reach_cpu_s"] * 1e3:.2f} ms a reach -> the single '
-          f'{result["single_over_batch_reach"]:.1f}x\n'
+          f'{result["single_over_batch_reach"]:.1f}x (both keeping the last state; the single '
+          f'recording every step: {result["single_recorded_over_batch_reach"]:.1f}x)\n'
           f'loop delays: afferent, internal, efferent '
           f'{", ".join(f"{d * 1e3:g}" for d in result["delays_s"])} ms')
     return 0
