@@ -247,6 +247,12 @@ def _link_sincos(a0, a1, a2):
     s0, c0 = vsincos(a0)
     s1, c1 = vsincos(a1)
     s2, c2 = vsincos(a2)
+    return _link_angles(s0, c0, s1, c1, s2, c2)
+
+
+@_jit(inline='always', error_model='numpy')
+def _link_angles(s0, c0, s1, c1, s2, c2):
+    """:func:`_link_sincos` from the sin and cos of a0, a1 and a2."""
     sp1 = s0 * c1 + c0 * s1
     cp1 = c0 * c1 - s0 * s1
     return s0, c0, sp1, cp1, sp1 * c2 + cp1 * s2, cp1 * c2 - sp1 * s2, s1, c1, s2, c2
@@ -270,7 +276,14 @@ _W = _GOAL + 2               # (1) w of W = w I
 _ORIG = _W + 1               # (3) the delta origin (g - alpha)(u0)
 _HELD = _ORIG + 3            # (14) the held signals of the step: a tick's first rows below
 _F = _HELD + 14              # (8) the muscle forces F (Eq. 5)
-_ROWS = _F + 8
+# One-lane blocks only (:func:`_joint_transcendentals`): three joint angles' exp terms of
+# Eq. 2 and sin, cos, each set padded to a vector's length.
+_XA = _F + 8                 # (8) the arguments of the six exp, then two spare
+_XR = _XA + 8                # (8) their exp
+_SA = _XR + 8                # (4) the three angles, then one spare
+_SS = _SA + 4                # (4) their sin
+_SC = _SS + 4                # (4) their cos
+_ROWS = _SC + 4
 # One tick in the ring of the delayed paths (reference.held_inputs): what the plant feeds
 # back at tick j (q, x, T_fb, g - alpha - b qd), N_j and y_j.
 _R_Q, _R_HAND, _R_FB, _R_QT, _R_N, _R_Y = 0, 3, 5, 8, 11, 14
@@ -296,6 +309,37 @@ def muscle_force(g_0, g_1, g_2, fmax, len0, opt, vmax, q0, q1, q2, qd0, qd1, qd2
     sn, _ = vsincos(3.72 * (xi - 0.66))
     k = max(0.32 + 0.71 * vexp(-1.11 * (xi - 1.0)) * sn, 0.0)
     return fmax * k * (2.0 / (1.0 + vexp(-6.0 * eta))) * a          # 1 + tanh(3 eta)
+
+
+@_jit(inline='always', error_model='numpy')
+def _joint_transcendentals(buf, joints, row):
+    """A one-lane block's exp terms of alpha (Eq. 2) and sin, cos of the angles at ``row``.
+
+    Into the rows _XR, _SS, _SC (q or u: buf[row:row + 3]). A block of one lane has no lanes
+    to vectorise over; these loops over the joints vectorise instead of 6 exp and 3 sincos
+    one after the other. The same operations on the same values: the same bits.
+    """
+    for j in range(3):
+        a = buf[row + j]
+        buf[_XA + j] = -joints[1, j] * (a - joints[2, j])
+        buf[_XA + 3 + j] = -joints[4, j] * (joints[5, j] - a)
+        buf[_SA + j] = a
+    buf[_XA + 6] = 0.0
+    buf[_XA + 7] = 0.0
+    buf[_SA + 3] = 0.0
+    for j in range(8):
+        buf[_XR + j] = vexp(buf[_XA + j])
+    for j in range(4):
+        sn, cs = vsincos(buf[_SA + j])
+        buf[_SS + j] = sn
+        buf[_SC + j] = cs
+
+
+@_jit(inline='always', error_model='numpy')
+def _one_lane_links(buf):
+    """:func:`_link_sincos` of the angles :func:`_joint_transcendentals` took."""
+    return _link_angles(buf[_SS], buf[_SC], buf[_SS + 1], buf[_SC + 1], buf[_SS + 2],
+                        buf[_SC + 2])
 
 
 @_jit(inline='always', error_model='numpy')
@@ -365,6 +409,8 @@ def _plant_rate(width, buf, body, joints, muscles, network, held_y):
     k60, k61, k62 = joints[5, 0], joints[5, 1], joints[5, 2]
     c0, c1, c2 = joints[6, 0], joints[6, 1], joints[6, 2]
     damp = network[_N_DAMP]
+    if lanes == 1:
+        _joint_transcendentals(buf, joints, _Q)
     for lane in range(lanes):
         q0 = buf[_Q * lanes + lane]
         q1 = buf[(_Q + 1) * lanes + lane]
@@ -373,16 +419,24 @@ def _plant_rate(width, buf, body, joints, muscles, network, held_y):
         qd1 = buf[(_QD + 1) * lanes + lane]
         qd2 = buf[(_QD + 2) * lanes + lane]
         # sin and cos of the link angles phi and of q1, q1 + q2 by the addition rules.
-        sq0, cq0, sp1, cp1, sp2, cp2, s1, cq1, s2, cq2 = _link_sincos(q0, q1, q2)
+        if lanes == 1:
+            sq0, cq0, sp1, cp1, sp2, cp2, s1, cq1, s2, cq2 = _one_lane_links(buf)
+        else:
+            sq0, cq0, sp1, cp1, sp2, cp2, s1, cq1, s2, cq2 = _link_sincos(q0, q1, q2)
         s12 = s1 * cq2 + cq1 * s2
         c12 = cq1 * cq2 - s1 * s2
         # Gravity g(q), passive alpha(q) (Eq. 1-2).
         gg2 = gk2 * sp2
         gg1 = gg2 + gk1 * sp1
         gg0 = gg1 + gk0 * sq0
-        al0 = k10 * vexp(-k20 * (q0 - k30)) - k40 * vexp(-k50 * (k60 - q0))
-        al1 = k11 * vexp(-k21 * (q1 - k31)) - k41 * vexp(-k51 * (k61 - q1))
-        al2 = k12 * vexp(-k22 * (q2 - k32)) - k42 * vexp(-k52 * (k62 - q2))
+        if lanes == 1:
+            al0 = k10 * buf[_XR] - k40 * buf[_XR + 3]
+            al1 = k11 * buf[_XR + 1] - k41 * buf[_XR + 4]
+            al2 = k12 * buf[_XR + 2] - k42 * buf[_XR + 5]
+        else:
+            al0 = k10 * vexp(-k20 * (q0 - k30)) - k40 * vexp(-k50 * (k60 - q0))
+            al1 = k11 * vexp(-k21 * (q1 - k31)) - k41 * vexp(-k51 * (k61 - q1))
+            al2 = k12 * vexp(-k22 * (q2 - k32)) - k42 * vexp(-k52 * (k62 - q2))
         # Skeleton (Eq. 1): M qdd = T + alpha - beta - h - g, M and h in closed form.
         w0 = qd0
         w1 = w0 + qd1
@@ -452,6 +506,8 @@ def _network_rate(width, buf, delta, kappa, body, joints, muscles, network, held
     lam = network[_N_LAM]
     ku = kappa * network[_N_UNIT2]
     mu = network[_N_MU]
+    if lanes == 1:
+        _joint_transcendentals(buf, joints, _U)
     # Each seen signal from the held rows or from this state's: both loaded, one selected
     # (a branch around the loads would stop the vectoriser).
     for lane in range(lanes):
@@ -488,7 +544,10 @@ def _network_rate(width, buf, delta, kappa, body, joints, muscles, network, held
         gr0 = lam_w * (fb0 - n0)
         gr1 = lam_w * (fb1 - n1)
         gr2 = lam_w * (fb2 - n2)
-        sf0, cf0, sf1, cf1, sf2, cf2, _, _, _, _ = _link_sincos(u0, u1, u2)
+        if lanes == 1:
+            sf0, cf0, sf1, cf1, sf2, cf2, _, _, _, _ = _one_lane_links(buf)
+        else:
+            sf0, cf0, sf1, cf1, sf2, cf2, _, _, _, _ = _link_sincos(u0, u1, u2)
         jx2 = ll2 * cf2
         jx1 = ll1 * cf1 + jx2
         jx0 = ll0 * cf0 + jx1
@@ -501,9 +560,14 @@ def _network_rate(width, buf, delta, kappa, body, joints, muscles, network, held
         ug2 = gk2 * sf2
         ug1 = ug2 + gk1 * sf1
         ug0 = ug1 + gk0 * sf0
-        ua0 = k10 * vexp(-k20 * (u0 - k30)) - k40 * vexp(-k50 * (k60 - u0))
-        ua1 = k11 * vexp(-k21 * (u1 - k31)) - k41 * vexp(-k51 * (k61 - u1))
-        ua2 = k12 * vexp(-k22 * (u2 - k32)) - k42 * vexp(-k52 * (k62 - u2))
+        if lanes == 1:
+            ua0 = k10 * buf[_XR] - k40 * buf[_XR + 3]
+            ua1 = k11 * buf[_XR + 1] - k41 * buf[_XR + 4]
+            ua2 = k12 * buf[_XR + 2] - k42 * buf[_XR + 5]
+        else:
+            ua0 = k10 * vexp(-k20 * (u0 - k30)) - k40 * vexp(-k50 * (k60 - u0))
+            ua1 = k11 * vexp(-k21 * (u1 - k31)) - k41 * vexp(-k51 * (k61 - u1))
+            ua2 = k12 * vexp(-k22 * (u2 - k32)) - k42 * vexp(-k52 * (k62 - u2))
         o0 = buf[_ORIG * lanes + lane]
         o1 = buf[(_ORIG + 1) * lanes + lane]
         o2 = buf[(_ORIG + 2) * lanes + lane]
