@@ -39,8 +39,18 @@ HOLD = 4.0
 RELEASE = 1.0
 
 
-class Trajectory(NamedTuple):
-    """A simulated reach, sampled every RK4 step (time along the first axis, batch after)."""
+class Trajectory:
+    """A simulated reach, sampled every RK4 step (time along the first axis, batch after).
+
+    A read-only record. y, hand and F follow from the states (Eq. 14, the hand point x(q),
+    Eq. 5); a trajectory built by :meth:`of_states` computes each when it is first read, so
+    a caller that needs only the states (a chained reach, a batch scored on its last
+    state) does not pay for them.
+    """
+
+    __slots__ = ('t', 'q', 'qd', 'a', 'u', 'v', 'goal', 'elapsed', 'delays', '_arm', '_y',
+                 '_hand', '_F')
+    _FIELDS = ('t', 'q', 'qd', 'a', 'u', 'v', 'y', 'hand', 'F', 'goal', 'elapsed', 'delays')
 
     t: np.ndarray      #: (n,) s since the goal was set
     q: np.ndarray      #: (n, ..., 3) rad
@@ -48,15 +58,69 @@ class Trajectory(NamedTuple):
     a: np.ndarray      #: (n, ..., 8) activations
     u: np.ndarray      #: (n, ..., 3) rad, neural joint angles
     v: np.ndarray      #: (n, ..., 8) motoneuron inner states
-    y: np.ndarray      #: (n, ..., 8) motor commands
-    hand: np.ndarray   #: (n, ..., 2) m
-    F: np.ndarray      #: (n, ..., 8) N, muscle forces
     goal: np.ndarray   #: (..., 2) m
     #: s of the movement sequence before t = 0: the delta clock there (MODEL.md "The delta
     #: clock"); 0 for a reach from rest.
-    elapsed: float = 0.0
+    elapsed: float
     #: The loop delays the reach was computed with (None: all 0).
-    delays: LoopDelays | None = None
+    delays: LoopDelays | None
+
+    def __init__(self, t: np.ndarray, q: np.ndarray, qd: np.ndarray, a: np.ndarray,
+                 u: np.ndarray, v: np.ndarray, y: np.ndarray, hand: np.ndarray,
+                 F: np.ndarray, goal: np.ndarray, elapsed: float = 0.0,
+                 delays: LoopDelays | None = None):
+        """Hold the given arrays (y, hand, F as computed by the caller)."""
+        self._init(t, q, qd, a, u, v, goal, elapsed, delays, None)
+        for name, value in (('_y', y), ('_hand', hand), ('_F', F)):
+            object.__setattr__(self, name, value)
+
+    @classmethod
+    def of_states(cls, arm: Arm, t: np.ndarray, q: np.ndarray, qd: np.ndarray,
+                  a: np.ndarray, u: np.ndarray, v: np.ndarray, goal: np.ndarray,
+                  elapsed: float = 0.0, delays: LoopDelays | None = None) -> Trajectory:
+        """The trajectory of these states of ``arm``: y, hand and F computed when read."""
+        traj = cls.__new__(cls)
+        traj._init(t, q, qd, a, u, v, goal, elapsed, delays, arm)
+        for name in ('_y', '_hand', '_F'):
+            object.__setattr__(traj, name, None)
+        return traj
+
+    def _init(self, t, q, qd, a, u, v, goal, elapsed, delays, arm) -> None:
+        for name, value in (('t', t), ('q', q), ('qd', qd), ('a', a), ('u', u), ('v', v),
+                            ('goal', goal), ('elapsed', elapsed), ('delays', delays),
+                            ('_arm', arm)):
+            object.__setattr__(self, name, value)
+
+    def __setattr__(self, name, value):
+        """Refuse: a trajectory is a record."""
+        raise AttributeError(f'Trajectory is read-only: cannot set {name!r}')
+
+    @property
+    def y(self) -> np.ndarray:
+        """(n, ..., 8) motor commands (Eq. 14 of v)."""
+        if self._y is None:
+            object.__setattr__(self, '_y', self._arm.motor_command(self.v))
+        return self._y
+
+    @property
+    def hand(self) -> np.ndarray:
+        """(n, ..., 2) m, the hand point x(q)."""
+        if self._hand is None:
+            object.__setattr__(self, '_hand', self._arm.skeleton.hand(self.q))
+        return self._hand
+
+    @property
+    def F(self) -> np.ndarray:  # noqa: N802 - the paper's symbol
+        """(n, ..., 8) N, muscle forces (Eq. 5)."""
+        if self._F is None:
+            object.__setattr__(self, '_F', self._arm.muscles.forces(self.a, self.q, self.qd))
+        return self._F
+
+    def __repr__(self) -> str:
+        """Field names and array shapes."""
+        return 'Trajectory(' + ', '.join(
+            f'{name}={getattr(self, name).shape}' if name not in ('elapsed', 'delays')
+            else f'{name}={getattr(self, name)!r}' for name in self._FIELDS) + ')'
 
 
 class Afferent(NamedTuple):
@@ -301,10 +365,9 @@ def _run(arm: Arm, x: np.ndarray, goal: np.ndarray, duration: float, stride: int
     rec = _integrate(arm, x, goal, epoch.w, steps, stride, solver, origin=epoch.origin,
                      elapsed=elapsed, delays=delays)
     times = np.arange(rec.shape[0]) * arm.dt * stride
-    q, qd, a, v = rec[..., Q], rec[..., QD], rec[..., A], rec[..., V]
-    return Trajectory(times, q, qd, a, rec[..., U], v, arm.motor_command(v),
-                      arm.skeleton.hand(q), arm.muscles.forces(a, q, qd), np.asarray(goal),
-                      float(elapsed), delays)
+    return Trajectory.of_states(arm, times, rec[..., Q], rec[..., QD], rec[..., A],
+                                rec[..., U], rec[..., V], np.asarray(goal), float(elapsed),
+                                delays)
 
 
 def simulate(arm: Arm, goal, duration: float, start=None, stride: int = 1,
