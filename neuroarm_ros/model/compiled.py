@@ -950,7 +950,7 @@ def integrate(arm, x0: np.ndarray, goals: np.ndarray, w: np.ndarray, steps: int,
     blocked = n - n % LANES
     # The rest in a padded block where that is cheaper, or where a thread would otherwise
     # wait for the others' last block anyway.
-    if (n - blocked) * ONE_LANE_COST >= LANES or (blocked // LANES) % threads():
+    if (n - blocked) * ONE_LANE_COST >= LANES or (blocked and (blocked // LANES) % threads()):
         blocked = n
     for width, first, count in ((_WIDE, 0, blocked), (_NARROW, blocked, n - blocked)):
         if count > len(width):
