@@ -12,7 +12,7 @@ that LLVM turns into AVX instructions; blocks run in parallel on numba's threads
 reaches (a single one, or what is left over after the whole blocks) run in one-lane blocks,
 compiled from the same code without the lanes (:data:`ONE_LANE_COST`). numpy spends ~120 us
 of call overhead per evaluation on 3- and 8-element arrays; here one evaluation costs
-~150 ns per reach on one core in a full block, ~520 ns in a one-lane block.
+~140 ns per reach on one core in a full block, ~470 ns in a one-lane block.
 
 The libm exp, sin and cos calls would stop the vectoriser, so :func:`vexp` and
 :func:`vsincos` are written out (Cody-Waite reduction and polynomials, within 1 ulp of
@@ -52,7 +52,7 @@ SUPPORTS_DELAYS = True
 #: fastest of 16, 32 and 64 on AVX-512).
 LANES = 32
 #: Cost of a reach in a one-lane block over that of a lane of a full block (the kernels
-#: alone, CPU time on one thread: 1.24 ms against 0.36 ms for a 3 s reach, AVX-512): the
+#: alone, CPU time on one thread: 1.12 ms against 0.33 ms for a 3 s reach, AVX-512): the
 #: reaches left over after the whole blocks run one lane each when that is cheaper than a
 #: padded block.
 ONE_LANE_COST = 3.4
