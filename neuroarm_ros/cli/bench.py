@@ -41,7 +41,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     ref.add_argument('--threads', type=positive_int, default=None, metavar='N',
                      help='threads of the compiled batch (default: every core)')
     ref.add_argument('--repeat', type=positive_int, default=3, metavar='N',
-                     help='single-reach repetitions; the best is reported (default 3)')
+                     help='repetitions of the single reach (and of the one-thread batch it '
+                          'is compared with); the best is reported (default 3)')
     for path in PATHS:
         ref.add_argument(f'--{path}-delay', type=nonnegative_float, default=None, metavar='S',
                          help=f'{path} loop delay of every reach, s, a multiple of dt '
@@ -128,12 +129,18 @@ def _measure(arm, goals: np.ndarray, duration: float, repeat: int, solver: str,
     # other processes on the machine take does not count), and the same work: the batch
     # keeps only each reach's first and last state, so the single reach does too (its full
     # record, every step with y, hand and F, is reported apart).
+    # Each the best of ``repeat``, taken in turns so that both see the same load.
     compiled.set_threads(1)
     try:
-        single_cpu = _time_single(arm, duration, repeat, solver, delays, time.process_time,
-                                  _final_only(arm, duration))
-        recorded_cpu = _time_single(arm, duration, repeat, solver, delays, time.process_time)
-        batch_cpu = _time_batch(arm, goals, duration, solver, delays, time.process_time)[0]
+        single_cpu = recorded_cpu = batch_cpu = math.inf
+        for _ in range(repeat):
+            single_cpu = min(single_cpu, _time_single(arm, duration, 1, solver, delays,
+                                                      time.process_time,
+                                                      _final_only(arm, duration)))
+            recorded_cpu = min(recorded_cpu, _time_single(arm, duration, 1, solver, delays,
+                                                          time.process_time))
+            batch_cpu = min(batch_cpu, _time_batch(arm, goals, duration, solver, delays,
+                                                   time.process_time)[0])
     finally:
         compiled.set_threads(threads)
     return {
