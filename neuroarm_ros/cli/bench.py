@@ -129,18 +129,20 @@ def _measure(arm, goals: np.ndarray, duration: float, repeat: int, solver: str,
     # other processes on the machine take does not count), and the same work: the batch
     # keeps only each reach's first and last state, so the single reach does too (its full
     # record, every step with y, hand and F, is reported apart).
-    # Each the best of ``repeat``, taken in turns so that both see the same load.
+    # Each the best of its tries, taken in turns so that both see the same load: a turn is
+    # one batch, then ``repeat`` singles (the first reach after a batch runs slower: the
+    # batch's threads still spin on the process's CPU time, and its data fill the caches).
     compiled.set_threads(1)
     try:
         single_cpu = recorded_cpu = batch_cpu = math.inf
         for _ in range(repeat):
-            single_cpu = min(single_cpu, _time_single(arm, duration, 1, solver, delays,
-                                                      time.process_time,
-                                                      _final_only(arm, duration)))
-            recorded_cpu = min(recorded_cpu, _time_single(arm, duration, 1, solver, delays,
-                                                          time.process_time))
             batch_cpu = min(batch_cpu, _time_batch(arm, goals, duration, solver, delays,
                                                    time.process_time)[0])
+            single_cpu = min(single_cpu, _time_single(arm, duration, repeat, solver, delays,
+                                                      time.process_time,
+                                                      _final_only(arm, duration)))
+            recorded_cpu = min(recorded_cpu, _time_single(arm, duration, repeat, solver,
+                                                          delays, time.process_time))
     finally:
         compiled.set_threads(threads)
     return {
