@@ -12,7 +12,7 @@ that LLVM turns into AVX instructions; blocks run in parallel on numba's threads
 reaches (a single one, or what is left over after the whole blocks) run in one-lane blocks,
 compiled from the same code without the lanes (:data:`ONE_LANE_COST`). numpy spends ~120 us
 of call overhead per evaluation on 3- and 8-element arrays; here one evaluation costs
-~150 ns per reach on one core in a full block, ~520 ns in a one-lane block.
+~140 ns per reach on one core in a full block, ~470 ns in a one-lane block.
 
 The libm exp, sin and cos calls would stop the vectoriser, so :func:`vexp` and
 :func:`vsincos` are written out (Cody-Waite reduction and polynomials, within 1 ulp of
@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import math
 import time
+import weakref
 
 import numpy as np
 
@@ -51,7 +52,7 @@ SUPPORTS_DELAYS = True
 #: fastest of 16, 32 and 64 on AVX-512).
 LANES = 32
 #: Cost of a reach in a one-lane block over that of a lane of a full block (the kernels
-#: alone, CPU time on one thread: 1.24 ms against 0.36 ms for a 3 s reach, AVX-512): the
+#: alone, CPU time on one thread: 1.12 ms against 0.33 ms for a 3 s reach, AVX-512): the
 #: reaches left over after the whole blocks run one lane each when that is cheaper than a
 #: padded block.
 ONE_LANE_COST = 3.4
@@ -62,6 +63,22 @@ _B_IB0, _B_IB1, _B_IB2, _B_GK0, _B_GK1, _B_GK2, _B_L0, _B_L1, _B_L2, _B_VMAX, _B
     range(6, 17))
 _M_G, _M_GF, _M_FMAX, _M_LEN0, _M_OPT = 0, 3, 6, 7, 8
 (_N_MU, _N_LAM, _N_UNIT2, _N_MUP, _N_XI, _N_KP, _N_MEASURED, _N_DAMP) = range(8)
+
+
+#: What the solver derives from an arm alone, by arm (the packed constants, the stage
+#: coefficients of recent reach lengths): a single reach would otherwise spend a tenth of
+#: its time rebuilding them. Weak, so that an arm dropped takes its entry with it.
+_PER_ARM: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+#: Stage-coefficient tables kept an arm ((steps, elapsed) keys, the oldest dropped first).
+_COEFF_KEPT = 8
+
+
+def _cache(arm) -> dict:
+    """The solver's cache of ``arm`` (:data:`_PER_ARM`)."""
+    cache = _PER_ARM.get(arm)
+    if cache is None:
+        cache = _PER_ARM[arm] = {'coeff': {}}
+    return cache
 
 
 def _jit(**options):
@@ -79,7 +96,17 @@ def kernel_parameters(arm) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarr
     i (so that a loop over the muscles reads consecutive entries): moment-arm row G_i,
     G_i * Fbar_i, Fbar_i, L_i at q = 0, optimal length; network (8,): mu, lambda,
     1/position_unit^2, mu', xi, kappa', 1 if the feedback is the measured torque, damping b.
+    Packed once an arm (an Arm's parts are fixed when it is built); the kernels only read
+    these arrays, and so must every caller.
     """
+    cache = _cache(arm)
+    if 'params' not in cache:
+        cache['params'] = _pack_parameters(arm)
+    return cache['params']
+
+
+def _pack_parameters(arm) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Pack the arm's constants (:func:`kernel_parameters`)."""
     sk, pj, ms, p = arm.skeleton, arm.passive, arm.muscles, arm.network
     body = np.array([sk.P[0, 0], sk.P[0, 1], sk.P[0, 2], sk.P[1, 1], sk.P[1, 2], sk.P[2, 2],
                      *sk.suffix_inertias, *(sk.gravity * sk.Gk), *sk.lengths,
@@ -195,6 +222,22 @@ def stage_coefficients(arm, steps: int, elapsed: float = 0.0) -> np.ndarray:
                      arm.posture.kappa(times)), axis=-1)
 
 
+def _stage_table(arm, steps: int, elapsed: float) -> np.ndarray:
+    """:func:`stage_coefficients`, kept by arm for the last few (steps, elapsed) asked.
+
+    The kernels only read the table.
+    """
+    tables = _cache(arm)['coeff']
+    key = (int(steps), float(elapsed))
+    table = tables.pop(key, None)
+    if table is None:
+        table = stage_coefficients(arm, steps, elapsed)
+    tables[key] = table                 # the newest last: dicts keep insertion order
+    while len(tables) > _COEFF_KEPT:
+        del tables[next(iter(tables))]
+    return table
+
+
 @_jit(inline='always', error_model='numpy')
 def _link_sincos(a0, a1, a2):
     """sin, cos of the link angles a0, a0 + a1, a0 + a1 + a2, then of a1 and a2.
@@ -204,6 +247,12 @@ def _link_sincos(a0, a1, a2):
     s0, c0 = vsincos(a0)
     s1, c1 = vsincos(a1)
     s2, c2 = vsincos(a2)
+    return _link_angles(s0, c0, s1, c1, s2, c2)
+
+
+@_jit(inline='always', error_model='numpy')
+def _link_angles(s0, c0, s1, c1, s2, c2):
+    """:func:`_link_sincos` from the sin and cos of a0, a1 and a2."""
     sp1 = s0 * c1 + c0 * s1
     cp1 = c0 * c1 - s0 * s1
     return s0, c0, sp1, cp1, sp1 * c2 + cp1 * s2, cp1 * c2 - sp1 * s2, s1, c1, s2, c2
@@ -227,7 +276,14 @@ _W = _GOAL + 2               # (1) w of W = w I
 _ORIG = _W + 1               # (3) the delta origin (g - alpha)(u0)
 _HELD = _ORIG + 3            # (14) the held signals of the step: a tick's first rows below
 _F = _HELD + 14              # (8) the muscle forces F (Eq. 5)
-_ROWS = _F + 8
+# One-lane blocks only (:func:`_joint_transcendentals`): three joint angles' exp terms of
+# Eq. 2 and sin, cos, each set padded to a vector's length.
+_XA = _F + 8                 # (8) the arguments of the six exp, then two spare
+_XR = _XA + 8                # (8) their exp
+_SA = _XR + 8                # (4) the three angles, then one spare
+_SS = _SA + 4                # (4) their sin
+_SC = _SS + 4                # (4) their cos
+_ROWS = _SC + 4
 # One tick in the ring of the delayed paths (reference.held_inputs): what the plant feeds
 # back at tick j (q, x, T_fb, g - alpha - b qd), N_j and y_j.
 _R_Q, _R_HAND, _R_FB, _R_QT, _R_N, _R_Y = 0, 3, 5, 8, 11, 14
@@ -253,6 +309,37 @@ def muscle_force(g_0, g_1, g_2, fmax, len0, opt, vmax, q0, q1, q2, qd0, qd1, qd2
     sn, _ = vsincos(3.72 * (xi - 0.66))
     k = max(0.32 + 0.71 * vexp(-1.11 * (xi - 1.0)) * sn, 0.0)
     return fmax * k * (2.0 / (1.0 + vexp(-6.0 * eta))) * a          # 1 + tanh(3 eta)
+
+
+@_jit(inline='always', error_model='numpy')
+def _joint_transcendentals(buf, joints, row):
+    """A one-lane block's exp terms of alpha (Eq. 2) and sin, cos of the angles at ``row``.
+
+    Into the rows _XR, _SS, _SC (q or u: buf[row:row + 3]). A block of one lane has no lanes
+    to vectorise over; these loops over the joints vectorise instead of 6 exp and 3 sincos
+    one after the other. The same operations on the same values: the same bits.
+    """
+    for j in range(3):
+        a = buf[row + j]
+        buf[_XA + j] = -joints[1, j] * (a - joints[2, j])
+        buf[_XA + 3 + j] = -joints[4, j] * (joints[5, j] - a)
+        buf[_SA + j] = a
+    buf[_XA + 6] = 0.0
+    buf[_XA + 7] = 0.0
+    buf[_SA + 3] = 0.0
+    for j in range(8):
+        buf[_XR + j] = vexp(buf[_XA + j])
+    for j in range(4):
+        sn, cs = vsincos(buf[_SA + j])
+        buf[_SS + j] = sn
+        buf[_SC + j] = cs
+
+
+@_jit(inline='always', error_model='numpy')
+def _one_lane_links(buf):
+    """:func:`_link_sincos` of the angles :func:`_joint_transcendentals` took."""
+    return _link_angles(buf[_SS], buf[_SC], buf[_SS + 1], buf[_SC + 1], buf[_SS + 2],
+                        buf[_SC + 2])
 
 
 @_jit(inline='always', error_model='numpy')
@@ -322,6 +409,8 @@ def _plant_rate(width, buf, body, joints, muscles, network, held_y):
     k60, k61, k62 = joints[5, 0], joints[5, 1], joints[5, 2]
     c0, c1, c2 = joints[6, 0], joints[6, 1], joints[6, 2]
     damp = network[_N_DAMP]
+    if lanes == 1:
+        _joint_transcendentals(buf, joints, _Q)
     for lane in range(lanes):
         q0 = buf[_Q * lanes + lane]
         q1 = buf[(_Q + 1) * lanes + lane]
@@ -330,16 +419,24 @@ def _plant_rate(width, buf, body, joints, muscles, network, held_y):
         qd1 = buf[(_QD + 1) * lanes + lane]
         qd2 = buf[(_QD + 2) * lanes + lane]
         # sin and cos of the link angles phi and of q1, q1 + q2 by the addition rules.
-        sq0, cq0, sp1, cp1, sp2, cp2, s1, cq1, s2, cq2 = _link_sincos(q0, q1, q2)
+        if lanes == 1:
+            sq0, cq0, sp1, cp1, sp2, cp2, s1, cq1, s2, cq2 = _one_lane_links(buf)
+        else:
+            sq0, cq0, sp1, cp1, sp2, cp2, s1, cq1, s2, cq2 = _link_sincos(q0, q1, q2)
         s12 = s1 * cq2 + cq1 * s2
         c12 = cq1 * cq2 - s1 * s2
         # Gravity g(q), passive alpha(q) (Eq. 1-2).
         gg2 = gk2 * sp2
         gg1 = gg2 + gk1 * sp1
         gg0 = gg1 + gk0 * sq0
-        al0 = k10 * vexp(-k20 * (q0 - k30)) - k40 * vexp(-k50 * (k60 - q0))
-        al1 = k11 * vexp(-k21 * (q1 - k31)) - k41 * vexp(-k51 * (k61 - q1))
-        al2 = k12 * vexp(-k22 * (q2 - k32)) - k42 * vexp(-k52 * (k62 - q2))
+        if lanes == 1:
+            al0 = k10 * buf[_XR] - k40 * buf[_XR + 3]
+            al1 = k11 * buf[_XR + 1] - k41 * buf[_XR + 4]
+            al2 = k12 * buf[_XR + 2] - k42 * buf[_XR + 5]
+        else:
+            al0 = k10 * vexp(-k20 * (q0 - k30)) - k40 * vexp(-k50 * (k60 - q0))
+            al1 = k11 * vexp(-k21 * (q1 - k31)) - k41 * vexp(-k51 * (k61 - q1))
+            al2 = k12 * vexp(-k22 * (q2 - k32)) - k42 * vexp(-k52 * (k62 - q2))
         # Skeleton (Eq. 1): M qdd = T + alpha - beta - h - g, M and h in closed form.
         w0 = qd0
         w1 = w0 + qd1
@@ -409,6 +506,8 @@ def _network_rate(width, buf, delta, kappa, body, joints, muscles, network, held
     lam = network[_N_LAM]
     ku = kappa * network[_N_UNIT2]
     mu = network[_N_MU]
+    if lanes == 1:
+        _joint_transcendentals(buf, joints, _U)
     # Each seen signal from the held rows or from this state's: both loaded, one selected
     # (a branch around the loads would stop the vectoriser).
     for lane in range(lanes):
@@ -445,7 +544,10 @@ def _network_rate(width, buf, delta, kappa, body, joints, muscles, network, held
         gr0 = lam_w * (fb0 - n0)
         gr1 = lam_w * (fb1 - n1)
         gr2 = lam_w * (fb2 - n2)
-        sf0, cf0, sf1, cf1, sf2, cf2, _, _, _, _ = _link_sincos(u0, u1, u2)
+        if lanes == 1:
+            sf0, cf0, sf1, cf1, sf2, cf2, _, _, _, _ = _one_lane_links(buf)
+        else:
+            sf0, cf0, sf1, cf1, sf2, cf2, _, _, _, _ = _link_sincos(u0, u1, u2)
         jx2 = ll2 * cf2
         jx1 = ll1 * cf1 + jx2
         jx0 = ll0 * cf0 + jx1
@@ -458,9 +560,14 @@ def _network_rate(width, buf, delta, kappa, body, joints, muscles, network, held
         ug2 = gk2 * sf2
         ug1 = ug2 + gk1 * sf1
         ug0 = ug1 + gk0 * sf0
-        ua0 = k10 * vexp(-k20 * (u0 - k30)) - k40 * vexp(-k50 * (k60 - u0))
-        ua1 = k11 * vexp(-k21 * (u1 - k31)) - k41 * vexp(-k51 * (k61 - u1))
-        ua2 = k12 * vexp(-k22 * (u2 - k32)) - k42 * vexp(-k52 * (k62 - u2))
+        if lanes == 1:
+            ua0 = k10 * buf[_XR] - k40 * buf[_XR + 3]
+            ua1 = k11 * buf[_XR + 1] - k41 * buf[_XR + 4]
+            ua2 = k12 * buf[_XR + 2] - k42 * buf[_XR + 5]
+        else:
+            ua0 = k10 * vexp(-k20 * (u0 - k30)) - k40 * vexp(-k50 * (k60 - u0))
+            ua1 = k11 * vexp(-k21 * (u1 - k31)) - k41 * vexp(-k51 * (k61 - u1))
+            ua2 = k12 * vexp(-k22 * (u2 - k32)) - k42 * vexp(-k52 * (k62 - u2))
         o0 = buf[_ORIG * lanes + lane]
         o1 = buf[(_ORIG + 1) * lanes + lane]
         o2 = buf[(_ORIG + 2) * lanes + lane]
@@ -801,8 +908,12 @@ def _array(a, shape: tuple) -> np.ndarray:
     """``a`` broadcast to ``shape``, copied to a writable contiguous float array.
 
     Always the same array type, so that the kernels are compiled (and cached) once: numba
-    types a read-only view (np.broadcast_to) apart.
+    types a read-only view (np.broadcast_to) apart. An array that already is one is passed
+    as it is (the kernels only read their inputs).
     """
+    if (type(a) is np.ndarray and a.dtype == np.float64 and a.shape == shape
+            and a.flags.c_contiguous and a.flags.writeable):
+        return a
     return np.array(np.broadcast_to(np.asarray(a, dtype=float), shape), order='C')
 
 
@@ -831,7 +942,7 @@ def integrate(arm, x0: np.ndarray, goals: np.ndarray, w: np.ndarray, steps: int,
     delays = LoopDelays() if delays is None else delays
     args = (_array(x0, (n, SIZE)), _array(goals, (n, 2)), _array(w, (n,)),
             _array(0.0 if origin is None else origin, (n, 3)),
-            stage_coefficients(arm, steps, elapsed),
+            _stage_table(arm, steps, elapsed),
             _array(1.0 if clamp is None else clamp, (SIZE,)), float(arm.dt), int(steps),
             int(stride), *kernel_parameters(arm), delays.afferent, delays.internal,
             delays.efferent)
@@ -839,7 +950,7 @@ def integrate(arm, x0: np.ndarray, goals: np.ndarray, w: np.ndarray, steps: int,
     blocked = n - n % LANES
     # The rest in a padded block where that is cheaper, or where a thread would otherwise
     # wait for the others' last block anyway.
-    if (n - blocked) * ONE_LANE_COST >= LANES or (blocked // LANES) % threads():
+    if (n - blocked) * ONE_LANE_COST >= LANES or (blocked and (blocked // LANES) % threads()):
         blocked = n
     for width, first, count in ((_WIDE, 0, blocked), (_NARROW, blocked, n - blocked)):
         if count > len(width):
