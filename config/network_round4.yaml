@@ -26,7 +26,7 @@ motoneuron:  # Eq. 12-14
   kappa_prime: {value: 27.2, unit: per (N m)^2, source: "paper 5; changed: MODEL.md Coefficients (tighter torque tracking by the motoneurons)"}
 
 feedback:
-  torque: {value: measured, unit: "measured | commanded", source: "chosen: MODEL.md Feedback"}
+  torque: {value: measured, unit: "measured | commanded | predicted", source: "chosen: MODEL.md Feedback (predicted: MODEL.md 'The efference copy')"}
 
 integration:
   dt: {value: 0.005, unit: s, source: "paper Sec. 3 (RK4, 5 ms)"}

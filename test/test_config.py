@@ -126,7 +126,7 @@ NETWORK_CASES = [
     (_set(['posture', 'lambda'], KeyError), r'missing key posture\.lambda'),
     (_set(['motoneuron', 'xi', 'value'], -25.0), r'motoneuron\.xi must be >= 0'),
     (_set(['feedback', 'torque', 'value'], 'both'),
-     r"feedback\.torque must be one of measured, commanded, got 'both'"),
+     r"feedback\.torque must be one of measured, commanded, predicted, got 'both'"),
     (_set(['integration', 'dt', 'value'], 0.5), r'integration\.dt must be in \[None, 0\.05\]'),
     (_set(['posture', 'w_up', 'value'], [10]), r'posture\.w_up must be a number'),
     (_set(['posture', 'delta_clock', 'value'], 'wall'),

@@ -20,14 +20,17 @@ __all__: list[str] = []
 ARM = load_arm()
 #: Fit round 4 (config/*_round4.yaml): the delta clock of the movement sequence.
 ROUND4 = load_arm(config_dir() / 'body_round4.yaml', config_dir() / 'network_round4.yaml')
-#: Variants whose constants reach the kernel by other paths: the commanded-torque feedback,
-#: positions in dm, a different body (Table 1's k1, k4 and c scaled), the damping term of N.
+#: Variants whose constants reach the kernel by other paths: the commanded-torque and the
+#: predicted feedback, positions in dm, a different body (Table 1's k1, k4 and c scaled),
+#: the damping term of N.
 VARIANTS = {
     'shipped': ARM,
     'damped': Arm(ARM.body, dataclasses.replace(ARM.network, damping=1.0)),
     # kappa' as printed: with the shipped one the commanded loop diverges at 5 ms.
     'commanded': Arm(ARM.body, dataclasses.replace(ARM.network, feedback='commanded',
                                                    kappa_prime=5.0)),
+    # The measured torque plus the efference copy (docs/MODEL.md "The efference copy").
+    'predicted': Arm(ARM.body, dataclasses.replace(ARM.network, feedback='predicted')),
     'decimetres': Arm(ARM.body, dataclasses.replace(ARM.network, position_unit=0.1)),
     'stiffer joints': Arm(dataclasses.replace(ARM.body, joints=tuple(
         dataclasses.replace(j, k=tuple(np.asarray(j.k) * [1.3, 1, 1, 1.3, 1, 1]), c=1.5 * j.c)

@@ -31,11 +31,13 @@ ZERO = Arm(ARM.body, dataclasses.replace(ARM.network, afferent_delay=0.0, intern
                                          efferent_delay=0.0))
 GOAL = (0.45, 0.20)
 #: The variants whose feedback and N reach the held signals by other paths: the commanded
-#: torque (T_fb from the command applied d_eff ticks before), the damping term b qd of N.
+#: torque (T_fb from the command applied d_eff ticks before), the predicted one (the
+#: measured torque plus the efference copy's change since), the damping term b qd of N.
 VARIANTS = {
     'shipped': ARM,
     'commanded': Arm(ARM.body, dataclasses.replace(ARM.network, feedback='commanded',
                                                    kappa_prime=5.0)),
+    'predicted': Arm(ARM.body, dataclasses.replace(ARM.network, feedback='predicted')),
     'damped': Arm(ARM.body, dataclasses.replace(ARM.network, damping=1.0)),
 }
 #: (afferent, internal, efferent) ticks: each path alone, mixed zero and non-zero, all.

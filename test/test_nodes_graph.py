@@ -4,6 +4,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import time
 
 from geometry_msgs.msg import PointStamped
@@ -15,7 +16,7 @@ from rclpy.experimental import EventsExecutor
 from rclpy.parameter import Parameter
 from sensor_msgs.msg import JointState
 
-from neuroarm_ros.model import load_arm
+from neuroarm_ros.model import Arm, load_arm
 from neuroarm_ros.model.config import config_dir
 from neuroarm_ros.model.pipeline import simulate_pipeline
 from neuroarm_ros.nodes.goal_publisher import GoalPublisher
@@ -157,6 +158,21 @@ def test_lockstep_with_the_damping_term_equals_pipeline(ros_domain_id, damped_ne
     np.testing.assert_allclose(got['u'], ref.u, rtol=0, atol=1e-9)
     undamped = simulate_pipeline(load_arm(), np.array(GOAL), DURATION)
     assert np.abs(undamped.q - ref.q).max() > 1e-3
+
+
+def test_lockstep_with_the_efference_copy_equals_pipeline(ros_domain_id):
+    """The predicted feedback: the motoneuron node adds the copy of its own y (MODEL.md)."""
+    shipped = load_arm()
+    arm = Arm(shipped.body, dataclasses.replace(shipped.network, feedback='predicted'))
+    context = Context()
+    rclpy.init(context=context, domain_id=ros_domain_id)
+    records, plant = _lockstep_run(context, arm)
+    got = _arrays(records, int(round(DURATION / arm.dt)), plant.dt_ns)
+    ref = simulate_pipeline(arm, np.array(GOAL), DURATION)
+    for key in ('q', 'u', 'v'):
+        np.testing.assert_allclose(got[key], getattr(ref, key), rtol=0, atol=1e-9, err_msg=key)
+    measured = simulate_pipeline(shipped, np.array(GOAL), DURATION)
+    assert np.abs(measured.v - ref.v).max() > 1e-3
 
 
 def _goal_sequence_run(context, arm, goals, duration):

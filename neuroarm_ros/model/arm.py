@@ -229,14 +229,34 @@ class Arm:
         return self.posture.weight(goal, hand)
 
     def feedback_torque(self, T: np.ndarray, y: np.ndarray) -> np.ndarray:
-        """The muscle torque the networks compare N with (MODEL.md Feedback).
+        """The muscle torque fed back to the networks (MODEL.md Feedback).
 
-        ``measured``: the plant's torque -G^T F (proprioceptive force feedback);
-        ``commanded``: -G^T Fbar y, the paper's notation read literally.
+        ``measured`` and ``predicted``: the plant's torque -G^T F (proprioceptive force
+        feedback; with ``predicted`` the motoneurons add the efference copy to it,
+        :meth:`motoneuron_feedback`); ``commanded``: -G^T Fbar y, the paper's notation read
+        literally. ``y``: the command the plant applied over the step that ended at T's tick.
         """
-        if self.network.feedback == 'measured':
+        if self.network.feedback != 'commanded':
             return np.asarray(T, dtype=float)
         return self.muscles.commanded_torque(y)
+
+    @property
+    def predicts(self) -> bool:
+        """Whether the motoneurons add the efference copy to the feedback (``predicted``)."""
+        return self.network.feedback == 'predicted'
+
+    def motoneuron_feedback(self, t_fb: np.ndarray, copy_then, v: np.ndarray) -> np.ndarray:
+        """The muscle torque the motoneurons compare N with (Eq. 12-13; MODEL.md Feedback).
+
+        ``predicted`` (the efference copy, MODEL.md "The efference copy"): the fed-back
+        torque plus how the command has changed since it was made,
+        t_fb + C(y(v)) - copy_then, C(y) = -G^T Fbar y, y(v) the network's own output now
+        and ``copy_then`` = C(y_then), y_then the command that ran the plant over the step
+        that ended at t_fb's tick. The other readings: ``t_fb`` as it is.
+        """
+        if not self.predicts:
+            return t_fb
+        return t_fb + (self.muscles.commanded_torque(motor_command(v)) - copy_then)
 
     def torque_command(self, u: np.ndarray, q: np.ndarray, w,
                        qd: np.ndarray | None = None) -> np.ndarray:
@@ -267,12 +287,27 @@ class Arm:
         """The posture network's delta origin (g - alpha)(u0) for a goal set at u = u0, N m."""
         return self.posture.origin(u0)
 
-    def motoneuron_step(self, v, n, t_fb, dt: float | None = None) -> np.ndarray:
-        """One RK4 step of Eq. 13 over ``dt`` with N and the feedback held."""
-        dt = self.dt if dt is None else dt
+    def motoneuron_step(self, v, n, t_fb, dt: float | None = None,
+                        y_then: np.ndarray | None = None) -> np.ndarray:
+        """One RK4 step of Eq. 13 over ``dt`` with N and the feedback held.
 
-        def f(_t: float, x: np.ndarray) -> np.ndarray:
-            return self.motoneuron.rate(x, n, t_fb)
+        ``y_then``: the command the plant applied over the step that ended at t_fb's tick;
+        with the ``predicted`` feedback the network adds the efference copy
+        C(y(v)) - C(y_then) to t_fb at every RK4 stage (:meth:`motoneuron_feedback`), so it
+        is needed there (else ignored).
+        """
+        dt = self.dt if dt is None else dt
+        if self.predicts:
+            if y_then is None:
+                raise ModelError("the 'predicted' feedback needs y_then, the command the "
+                                 'fed-back torque ran on')
+            copy_then = self.muscles.commanded_torque(y_then)
+
+            def f(_t: float, x: np.ndarray) -> np.ndarray:
+                return self.motoneuron.rate(x, n, self.motoneuron_feedback(t_fb, copy_then, x))
+        else:
+            def f(_t: float, x: np.ndarray) -> np.ndarray:
+                return self.motoneuron.rate(x, n, t_fb)
         return rk4_step(f, 0.0, np.asarray(v, dtype=float), dt)
 
     @staticmethod

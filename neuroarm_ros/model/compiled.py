@@ -61,7 +61,7 @@ _B_P00, _B_P01, _B_P02, _B_P11, _B_P12, _B_P22 = range(6)
 _B_IB0, _B_IB1, _B_IB2, _B_GK0, _B_GK1, _B_GK2, _B_L0, _B_L1, _B_L2, _B_VMAX, _B_TAU = (
     range(6, 17))
 _M_G, _M_GF, _M_FMAX, _M_LEN0, _M_OPT = 0, 3, 6, 7, 8
-(_N_MU, _N_LAM, _N_UNIT2, _N_MUP, _N_XI, _N_KP, _N_MEASURED, _N_DAMP) = range(8)
+(_N_MU, _N_LAM, _N_UNIT2, _N_MUP, _N_XI, _N_KP, _N_MEASURED, _N_DAMP, _N_PREDICTED) = range(9)
 
 
 def _jit(**options):
@@ -77,8 +77,10 @@ def kernel_parameters(arm) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarr
     body (17,): P entries, suffix inertias, g * G_k, link lengths, v_max, tau;
     joints (7, 3): k1..k6 of Eq. 2 and c of Eq. 3; muscles (9, 8), a column a muscle
     i (so that a loop over the muscles reads consecutive entries): moment-arm row G_i,
-    G_i * Fbar_i, Fbar_i, L_i at q = 0, optimal length; network (8,): mu, lambda,
-    1/position_unit^2, mu', xi, kappa', 1 if the feedback is the measured torque, damping b.
+    G_i * Fbar_i, Fbar_i, L_i at q = 0, optimal length; network (9,): mu, lambda,
+    1/position_unit^2, mu', xi, kappa', 1 if the torque fed back is the measured one
+    ('measured' and 'predicted'), damping b, 1 if the motoneurons add the efference copy
+    ('predicted').
     """
     sk, pj, ms, p = arm.skeleton, arm.passive, arm.muscles, arm.network
     body = np.array([sk.P[0, 0], sk.P[0, 1], sk.P[0, 2], sk.P[1, 1], sk.P[1, 2], sk.P[2, 2],
@@ -88,7 +90,8 @@ def kernel_parameters(arm) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarr
     muscles = np.vstack((ms.G.T, ms.GtFbar, ms.max_force, ms.length_at_zero,
                          ms.optimal_length))
     network = np.array([p.mu, p.lam, 1.0 / p.position_unit ** 2, p.mu_prime, p.xi,
-                        p.kappa_prime, 1.0 if p.feedback == 'measured' else 0.0, p.damping])
+                        p.kappa_prime, 0.0 if p.feedback == 'commanded' else 1.0, p.damping,
+                        1.0 if p.feedback == 'predicted' else 0.0])
     return body, joints, muscles, network
 
 
@@ -227,11 +230,14 @@ _W = _GOAL + 2               # (1) w of W = w I
 _ORIG = _W + 1               # (3) the delta origin (g - alpha)(u0)
 _HELD = _ORIG + 3            # (14) the held signals of the step: a tick's first rows below
 _F = _HELD + 14              # (8) the muscle forces F (Eq. 5)
-_ROWS = _F + 8
+_CYN = _F + 8                # (3) -G^T Fbar y(v) of the motoneurons' own output now
+_HCT = _CYN + 3              # (3) held: -G^T Fbar y_{j-e} of the afferent tick j
+_ROWS = _HCT + 3
 # One tick in the ring of the delayed paths (reference.held_inputs): what the plant feeds
-# back at tick j (q, x, T_fb, g - alpha - b qd), N_j and y_j.
-_R_Q, _R_HAND, _R_FB, _R_QT, _R_N, _R_Y = 0, 3, 5, 8, 11, 14
-_TICK = 22
+# back at tick j (q, x, T_fb, g - alpha - b qd), N_j, y_j and, for the efference copy of
+# the 'predicted' feedback, -G^T Fbar y_{j-e} of the command the plant ran on.
+_R_Q, _R_HAND, _R_FB, _R_QT, _R_N, _R_Y, _R_CT = 0, 3, 5, 8, 11, 14, 22
+_TICK = 25
 
 
 @_jit(inline='always', error_model='numpy')
@@ -398,6 +404,25 @@ def _network_rate(width, buf, delta, kappa, body, joints, muscles, network, held
     """
     lanes = len(width)
     measured = network[_N_MEASURED] == 1.0      # the torque the networks see (MODEL.md)
+    predicted = network[_N_PREDICTED] == 1.0    # the motoneurons add the efference copy
+    if predicted:
+        # -G^T Fbar y(v), the motoneurons' own output now, in the plant part's order; then
+        # the copy's change since the fed-back tick: that, less -G^T Fbar y_{j-e} (held,
+        # or the plant part's command applied now when the afferent path is continuous).
+        for r in range(3):
+            for lane in range(lanes):
+                buf[(_CYN + r) * lanes + lane] = 0.0
+        for i in range(8):
+            gf0, gf1, gf2 = muscles[_M_GF, i], muscles[_M_GF + 1, i], muscles[_M_GF + 2, i]
+            for lane in range(lanes):
+                y = _command(buf[(_V + i) * lanes + lane])
+                buf[_CYN * lanes + lane] -= y * gf0
+                buf[(_CYN + 1) * lanes + lane] -= y * gf1
+                buf[(_CYN + 2) * lanes + lane] -= y * gf2
+        for r in range(3):
+            for lane in range(lanes):
+                buf[(_CYN + r) * lanes + lane] = buf[(_CYN + r) * lanes + lane] - _pick(
+                    held_aff, buf[(_HCT + r) * lanes + lane], buf[(_CT + r) * lanes + lane])
     gk0, gk1, gk2 = body[_B_GK0], body[_B_GK1], body[_B_GK2]
     ll0, ll1, ll2 = body[_B_L0], body[_B_L1], body[_B_L2]
     k10, k11, k12 = joints[0, 0], joints[0, 1], joints[0, 2]
@@ -470,7 +495,11 @@ def _network_rate(width, buf, delta, kappa, body, joints, muscles, network, held
         buf[(_OUT + _U) * lanes + lane] = -mu * gr0
         buf[(_OUT + _U + 1) * lanes + lane] = -mu * gr1
         buf[(_OUT + _U + 2) * lanes + lane] = -mu * gr2
-        # For the motoneurons: T_fb - N, N over the internal path.
+        # For the motoneurons: T_fb - N, N over the internal path; T_fb with the change of
+        # the efference copy for the predicted feedback (Arm.motoneuron_feedback).
+        fb0 = _pick(predicted, fb0 + buf[_CYN * lanes + lane], fb0)
+        fb1 = _pick(predicted, fb1 + buf[(_CYN + 1) * lanes + lane], fb1)
+        fb2 = _pick(predicted, fb2 + buf[(_CYN + 2) * lanes + lane], fb2)
         buf[_DRV * lanes + lane] = fb0 - _pick(held_n, buf[(_HELD + _R_N) * lanes + lane], n0)
         buf[(_DRV + 1) * lanes + lane] = fb1 - _pick(
             held_n, buf[(_HELD + _R_N + 1) * lanes + lane], n1)
@@ -508,14 +537,33 @@ def _command_tick(buf, ring, lanes, k, d_eff, size):
 
 
 @_jit(inline='always', error_model='numpy')
-def _record_tick(buf, ring, lanes, muscles, measured, k, d_aff, d_int, d_eff, size):
+def _commanded_tick(ring, lanes, muscles, now, row, k, d_eff, size):
+    """Ring entry ``row`` of the tick at ``now``: -G^T Fbar y_{k-d_eff}, as the plant part."""
+    src = _slot(k - d_eff, size) * _TICK
+    for j in range(3):
+        for lane in range(lanes):
+            ring[(now + row + j) * lanes + lane] = 0.0
+    for i in range(8):
+        gf0, gf1, gf2 = muscles[_M_GF, i], muscles[_M_GF + 1, i], muscles[_M_GF + 2, i]
+        for lane in range(lanes):
+            y = ring[(src + _R_Y + i) * lanes + lane]
+            ring[(now + row) * lanes + lane] -= y * gf0
+            ring[(now + row + 1) * lanes + lane] -= y * gf1
+            ring[(now + row + 2) * lanes + lane] -= y * gf2
+
+
+@_jit(inline='always', error_model='numpy')
+def _record_tick(buf, ring, lanes, muscles, measured, predicted, k, d_aff, d_int, d_eff,
+                 size):
     """Keep tick k's signals in the ring; put the held signals of step k in the _HELD rows.
 
     Runs between the plant and the network part of the step's first stage (the state is
     x_k). Keeps what a delayed path reads: the afferent signals of tick k (T_fb of the
-    command applied at tick k - d_eff for the commanded feedback) and
+    command applied at tick k - d_eff for the commanded feedback; for the predicted one
+    also -G^T Fbar of that command, the efference copy of then) and
     N_k = w (u_k - q_{k-d_aff}) + (g - alpha - b qd)_{k-d_aff}; then loads q, x, T_fb,
-    g - alpha - b qd of tick k+1-d_aff and N_{k+1-d_int} (reference.held_inputs).
+    g - alpha - b qd of tick k+1-d_aff (and the copy of then, into the _HCT rows) and
+    N_{k+1-d_int} (reference.held_inputs).
     """
     now = _slot(k, size) * _TICK
     if d_aff or d_int:              # q and g - alpha - b qd: for N and the afferent path
@@ -527,30 +575,26 @@ def _record_tick(buf, ring, lanes, muscles, measured, k, d_aff, d_int, d_eff, si
         for j in range(2):
             for lane in range(lanes):
                 ring[(now + _R_HAND + j) * lanes + lane] = buf[(_HAND + j) * lanes + lane]
+        if (predicted or not measured) and d_eff == 0:
+            for i in range(8):      # y_k: the plant part has just computed it from v_k
+                for lane in range(lanes):
+                    ring[(now + _R_Y + i) * lanes + lane] = buf[(_Y + i) * lanes + lane]
         if measured:
             for j in range(3):
                 for lane in range(lanes):
                     ring[(now + _R_FB + j) * lanes + lane] = buf[(_T + j) * lanes + lane]
         else:                       # -G^T Fbar y_{k-d_eff}, in the plant part's order
-            if d_eff == 0:          # y_k: the plant part has just computed it from v_k
-                for i in range(8):
-                    for lane in range(lanes):
-                        ring[(now + _R_Y + i) * lanes + lane] = buf[(_Y + i) * lanes + lane]
-            src = _slot(k - d_eff, size) * _TICK
-            for j in range(3):
-                for lane in range(lanes):
-                    ring[(now + _R_FB + j) * lanes + lane] = 0.0
-            for i in range(8):
-                gf0, gf1, gf2 = muscles[_M_GF, i], muscles[_M_GF + 1, i], muscles[_M_GF + 2, i]
-                for lane in range(lanes):
-                    y = ring[(src + _R_Y + i) * lanes + lane]
-                    ring[(now + _R_FB) * lanes + lane] -= y * gf0
-                    ring[(now + _R_FB + 1) * lanes + lane] -= y * gf1
-                    ring[(now + _R_FB + 2) * lanes + lane] -= y * gf2
+            _commanded_tick(ring, lanes, muscles, now, _R_FB, k, d_eff, size)
+        if predicted:
+            _commanded_tick(ring, lanes, muscles, now, _R_CT, k, d_eff, size)
         src = _slot(k + 1 - d_aff, size) * _TICK
         for r in range(_R_N):
             for lane in range(lanes):
                 buf[(_HELD + r) * lanes + lane] = ring[(src + r) * lanes + lane]
+        if predicted:
+            for j in range(3):
+                for lane in range(lanes):
+                    buf[(_HCT + j) * lanes + lane] = ring[(src + _R_CT + j) * lanes + lane]
     if d_int:
         src = _slot(k - d_aff, size) * _TICK
         for j in range(3):
@@ -620,6 +664,7 @@ def _integrate_block(width, x0, goals, w, origin, coeff, clamp, dt, steps, strid
     delayed = d_aff + d_int + d_eff > 0
     size = max(d_aff, max(d_int, d_eff)) + 1
     measured = network[_N_MEASURED] == 1.0
+    predicted = network[_N_PREDICTED] == 1.0
     buf = np.empty(_ROWS * lanes)
     x = np.empty(SIZE * lanes)
     acc = np.empty(SIZE * lanes)
@@ -645,8 +690,8 @@ def _integrate_block(width, x0, goals, w, origin, coeff, clamp, dt, steps, strid
             c = 0 if s == 0 else (2 if s == 3 else 1)           # t, t + dt/2, t + dt
             _plant_rate(width, buf, body, joints, muscles, network, d_eff > 0)
             if s == 0 and (d_aff or d_int):
-                _record_tick(buf, ring, lanes, muscles, measured, k, d_aff, d_int, d_eff,
-                             size)
+                _record_tick(buf, ring, lanes, muscles, measured, predicted, k, d_aff, d_int,
+                             d_eff, size)
             _network_rate(width, buf, coeff[k, c, 0], coeff[k, c, 1], body, joints,
                           muscles, network, d_aff > 0, d_int > 0)
             if s < 3:
@@ -874,6 +919,7 @@ def rates(arm, x: np.ndarray, goal: np.ndarray, t: float, w, origin=None,
                        (_HELD + _R_HAND, None if aff is None else aff.hand),
                        (_HELD + _R_FB, None if aff is None else aff.t_fb),
                        (_HELD + _R_QT, None if aff is None else aff.q_torque),
+                       (_HCT, None if aff is None else aff.copy),
                        (_HELD + _R_N, n_held), (_Y, y_held)):
         if value is not None:
             value = np.asarray(value, dtype=float)

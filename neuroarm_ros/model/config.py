@@ -22,8 +22,8 @@ from neuroarm_ros.model.delays import LoopDelays
 from neuroarm_ros.model.errors import ConfigError, ModelError
 
 __all__ = [
-    'BodyConfig', 'JointConfig', 'MuscleConfig', 'NetworkConfig', 'Scenario', 'SegmentConfig',
-    'config_dir', 'load_body', 'load_network', 'load_scenarios', 'load_yaml',
+    'BodyConfig', 'FEEDBACKS', 'JointConfig', 'MuscleConfig', 'NetworkConfig', 'Scenario',
+    'SegmentConfig', 'config_dir', 'load_body', 'load_network', 'load_scenarios', 'load_yaml',
 ]
 
 JOINTS = ('shoulder', 'elbow', 'wrist')
@@ -222,6 +222,7 @@ class NetworkConfig:
     mu_prime: float
     xi: float
     kappa_prime: float
+    #: The muscle-torque feedback, one of :data:`FEEDBACKS` (docs/MODEL.md "Feedback").
     feedback: str
     dt: float
     #: Loop delays, s (docs/MODEL.md "Loop delays"): plant -> networks, posture ->
@@ -293,6 +294,11 @@ def load_body(path: str | os.PathLike | None = None) -> BodyConfig:
                       str(path))
 
 
+#: The readings of the muscle torque the networks compare N with (docs/MODEL.md "Feedback"):
+#: the measured -G^T F, the paper's -G^T Fbar y, or the measured torque plus the efference
+#: copy of the command's change since (the motoneurons only; "The efference copy").
+FEEDBACKS = ('measured', 'commanded', 'predicted')
+
 #: The readings of delta's clock (docs/MODEL.md "The delta clock").
 DELTA_CLOCKS = ('goal', 'sequence')
 
@@ -332,7 +338,7 @@ def load_network(path: str | os.PathLike | None = None) -> NetworkConfig:
         mu_prime=r.number(m, 'mu_prime', 'motoneuron', positive=True),
         xi=r.number(m, 'xi', 'motoneuron', nonnegative=True),
         kappa_prime=r.number(m, 'kappa_prime', 'motoneuron', nonnegative=True),
-        feedback=r.choice(f, 'torque', 'feedback', ('measured', 'commanded')),
+        feedback=r.choice(f, 'torque', 'feedback', FEEDBACKS),
         dt=dt,
         afferent_delay=delays['afferent'],
         internal_delay=delays['internal'],

@@ -10,7 +10,9 @@ P_j, N_j, y_j are the plant state, torque command and motor command of tick j:
 1. posture:    u_{k+1} = posture_step(u_k, P_{k+1-a}, T_fb, goal, t_k - t_set, w, o, e),
                N_{k+1} = torque_command(u_{k+1}, q of P_{k+1-a}, w);
                T_fb = feedback_torque(T of P_{k+1-a}, y_{k+1-a-e}), the command it ran on;
-2. motoneuron: v_{k+1} = motoneuron_step(v_k, N_{k+1-i}, T_fb),  y_{k+1} = motor_command(v_{k+1});
+2. motoneuron: v_{k+1} = motoneuron_step(v_k, N_{k+1-i}, T_fb, y_{k+1-a-e}),
+               y_{k+1} = motor_command(v_{k+1}) (y_{k+1-a-e} for the efference copy of the
+               ``predicted`` feedback: T_fb + C(y(v)) - C(y_{k+1-a-e}) at every RK4 stage);
 3. plant:      P_{k+1} = plant_step(P_k, y_{k+1-e}).
 
 A message cannot be seen before its tick has been computed, so an afferent delay of 0
@@ -102,12 +104,13 @@ def pipeline_tick(arm: Arm, s: PipelineState, epoch: GoalEpoch) -> np.ndarray:
     s.torque_at(arm, 0, epoch.w)        # N_0 from the initial u, before u moves
     seen = s.plant_at(k + 1 - d.afferent)
     out = arm.plant_outputs(seen)
-    t_fb = arm.feedback_torque(out.T, s.command_at(k + 1 - d.afferent - d.efferent))
+    y_then = s.command_at(k + 1 - d.afferent - d.efferent)     # the command T_fb ran on
+    t_fb = arm.feedback_torque(out.T, y_then)
     s.u = arm.posture_step(s.u, seen.q, out.hand, t_fb, epoch.goal, epoch.since(k * arm.dt),
                            epoch.w, origin=epoch.origin, elapsed=epoch.elapsed, qd=seen.qd)
     n = arm.torque_command(s.u, seen.q, epoch.w, seen.qd)
     n_seen = n if d.internal == 0 else s.torque_at(arm, k + 1 - d.internal, epoch.w)
-    s.v = arm.motoneuron_step(s.v, n_seen, t_fb)
+    s.v = arm.motoneuron_step(s.v, n_seen, t_fb, y_then=y_then)
     s.y = arm.motor_command(s.v)
     y_seen = s.y if d.efferent == 0 else s.command_at(k + 1 - d.efferent)
     s.plant = arm.plant_step(s.plant, y_seen)

@@ -67,6 +67,9 @@ class Afferent(NamedTuple):
     hand: np.ndarray       #: (..., 2) m
     t_fb: np.ndarray       #: (..., 3) N m, the muscle torque fed back (MODEL.md Feedback)
     q_torque: np.ndarray   #: (..., 3) N m, g(q) - alpha(q) (- b qd): N's part without u
+    #: (..., 3) N m, -G^T Fbar y of the command the plant ran on (the efference copy of
+    #: then, MODEL.md "The efference copy"); None unless the feedback is ``predicted``.
+    copy: np.ndarray | None = None
 
 
 class Held(NamedTuple):
@@ -82,8 +85,9 @@ def afferent_signals(arm: Arm, q: np.ndarray, qd: np.ndarray, a: np.ndarray,
     """What the plant in state (q, qd, a), driven by ``y_applied``, feeds back."""
     torque = arm.muscles.torque(arm.muscles.forces(a, q, qd))
     elastic = arm.skeleton.gravity_torque(q) - arm.passive.alpha(q)
+    copy = arm.muscles.commanded_torque(y_applied) if arm.predicts else None
     return Afferent(q, qd, arm.skeleton.hand(q), arm.feedback_torque(torque, y_applied),
-                    arm.posture.held_torque(q, qd, elastic))
+                    arm.posture.held_torque(q, qd, elastic), copy)
 
 
 def held_inputs(arm: Arm, hist, k: int, w, delays: LoopDelays) -> Held:
@@ -127,14 +131,15 @@ def coupled_rate(arm: Arm, x: np.ndarray, goal: np.ndarray, t: float, w,
     seen = held.afferent
     if seen is None:
         seen = Afferent(q, qd, None, arm.feedback_torque(torque, y),
-                        arm.posture.held_torque(q, qd, grav - alpha))
+                        arm.posture.held_torque(q, qd, grav - alpha),
+                        arm.muscles.commanded_torque(y) if arm.predicts else None)
         seen = seen._replace(hand=arm.skeleton.hand(q))
     udot = arm.posture.rate(u, seen.q, seen.hand, seen.t_fb, goal, t, w, seen.q_torque,
                             origin, elapsed)
     n = held.n
     if n is None:
         n = np.asarray(w)[..., None] * (u - seen.q) + seen.q_torque             # Eq. 11
-    vdot = arm.motoneuron.rate(v, n, seen.t_fb)
+    vdot = arm.motoneuron.rate(v, n, arm.motoneuron_feedback(seen.t_fb, seen.copy, v))
     return np.concatenate((qd, qdd, arm.muscles.activation_rate(a, y), udot, vdot), axis=-1)
 
 

@@ -7,8 +7,9 @@ Tick m, with the loop delays a (afferent), i (internal), e (efferent) in ticks
 
 * T_fb = feedback_torque(T_{m-a}, y_{m-a-e}): the muscle torque of the plant's
   ``joint_states`` stamped t_{m-a} and this node's own y of the step that ended there;
-* v_m = motoneuron_step(v_{m-1}, N_{m-i}, T_fb, dt), N_{m-i} the ``torque_command`` stamped
-  t_{m-i};
+* v_m = motoneuron_step(v_{m-1}, N_{m-i}, T_fb, dt, y_{m-a-e}), N_{m-i} the
+  ``torque_command`` stamped t_{m-i} (y_{m-a-e} for the efference copy of the ``predicted``
+  feedback);
 * publish ``motoneuron_state`` = v_m and ``motor_command`` position = y_m = motor_command(v_m),
   both stamped t_m.
 
@@ -124,8 +125,10 @@ class MotoneuronNetwork(ArmNode):
             if not (join.has('torque_command', m) and join.has('joint_states', m)):
                 return
             arm = self.arm
-            t_fb = arm.feedback_torque(join.get('joint_states', m), self._y_at(m))
-            self.v = arm.motoneuron_step(self.v, join.get('torque_command', m), t_fb, self.dt)
+            y_then = self._y_at(m)
+            t_fb = arm.feedback_torque(join.get('joint_states', m), y_then)
+            self.v = arm.motoneuron_step(self.v, join.get('torque_command', m), t_fb, self.dt,
+                                         y_then=y_then)
             self.y = arm.motor_command(self.v)
             self._publish(m)
             join.done(m)
