@@ -7,11 +7,16 @@ the fitted and the held-out goal sets at every delay level, with the loop delays
 the paper as printed (Sec. 3, Table 1; the kappa cap never acts there, kappa decays), the
 one-character reading kappa(t) = 800 (t+1)^+2 with everything else as printed, round 4
 (config/network_round4.yaml, config/body_round4.yaml: fitted without loop delays) and round 5
-(config/network.yaml, config/body.yaml: shipped), each with the per-goal delta clock.
+(config/network.yaml, config/body.yaml: shipped), each with the per-goal delta clock; then
+the efference copy (docs/MODEL.md "The efference copy", feedback.torque: predicted): round 5
+with it, the paper as printed with it, and the efference-copy fit
+(config/network_predicted.yaml with config/body_predicted.yaml, where they exist).
 ``--reversions`` adds round 5 with one coefficient at a time set back to the paper's value:
-what each departure buys. Departures: how many of the searched coefficients differ from
+what each departure buys; ``--efference-reversions`` the same for the efference-copy fit.
+Departures: how many of the searched coefficients differ from
 the paper by more than 1 %, and their summed |log ratio| (|difference| / 2 for exponents).
-Run: ``.venv/bin/python docs/science/pareto.py [--delays 3,1,2] [--reversions] [--json]``.
+Run: ``.venv/bin/python docs/science/pareto.py [--delays 3,1,2] [--reversions]
+[--efference-reversions] [--json]``.
 """
 
 from __future__ import annotations
@@ -28,7 +33,7 @@ import numpy as np  # noqa: E402
 from round5_search import BASE, departure, NAMES, PAPER, score  # noqa: E402
 
 from neuroarm_ros.model import load_arm  # noqa: E402
-from neuroarm_ros.model.config import config_dir  # noqa: E402
+from neuroarm_ros.model.config import config_dir, load_network  # noqa: E402
 from neuroarm_ros.model.delays import LoopDelays  # noqa: E402
 
 
@@ -38,6 +43,11 @@ def from_config(body: str, network: str) -> dict:
     p = {k: getattr(arm.network, k) for k in NAMES if hasattr(arm.network, k)}
     p.update(c_shoulder=arm.body.joints[0].c, c_elbow=arm.body.joints[1].c)
     return p
+
+
+def feedback_of(network: str) -> str:
+    """The feedback.torque reading of a network file."""
+    return load_network(config_dir() / network).feedback
 
 
 def changed(params: dict) -> int:
@@ -51,21 +61,37 @@ def main(argv=None) -> int:
     ap.add_argument('--json', action='store_true')
     ap.add_argument('--reversions', action='store_true',
                     help="also round 5 with each coefficient back at the paper's value")
+    ap.add_argument('--efference-reversions', action='store_true',
+                    help='also the efference-copy fit with each coefficient back at the '
+                         "paper's value")
     args = ap.parse_args(argv)
     delays = (BASE.delays if args.delays is None
               else LoopDelays(*(int(x) for x in args.delays.split(','))))
-    rows = {'paper as printed': dict(PAPER),
-            'paper, kappa (t+1)^+2': dict(PAPER, kappa_exponent=2.0),
-            'round 4': from_config('body_round4.yaml', 'network_round4.yaml'),
-            'round 5': from_config('body.yaml', 'network.yaml')}
+    r5 = from_config('body.yaml', 'network.yaml')
+    rows = {'paper as printed': (dict(PAPER), 'measured'),
+            'paper, kappa (t+1)^+2': (dict(PAPER, kappa_exponent=2.0), 'measured'),
+            'round 4': (from_config('body_round4.yaml', 'network_round4.yaml'), 'measured'),
+            'round 5': (r5, 'measured'),
+            'paper as printed, feedback predicted': (dict(PAPER), 'predicted'),
+            'round 5, feedback predicted': (r5, 'predicted')}
+    if (config_dir() / 'network_predicted.yaml').exists():
+        rows['efference-copy fit'] = (from_config('body_predicted.yaml',
+                                                  'network_predicted.yaml'),
+                                      feedback_of('network_predicted.yaml'))
     if args.reversions:
         for k in NAMES:
-            rows[f'round 5, {k} as printed'] = dict(rows['round 5'], **{k: PAPER[k]})
+            rows[f'round 5, {k} as printed'] = (dict(r5, **{k: PAPER[k]}), 'measured')
+    if args.efference_reversions and 'efference-copy fit' in rows:
+        fit, feedback = rows['efference-copy fit']
+        for k in NAMES:
+            if abs(fit[k] / PAPER[k] - 1.0) > 0.01:
+                rows[f'efference-copy fit, {k} as printed'] = (dict(fit, **{k: PAPER[k]}),
+                                                               feedback)
     out = []
-    for name, params in rows.items():
-        fit, miss_fit = score(params, delays, 'fitted')
-        held, miss_held = score(params, delays, 'held-out')
-        out.append({'set': name, 'changed': changed(params),
+    for name, (params, feedback) in rows.items():
+        fit, miss_fit = score(params, delays, 'fitted', feedback)
+        held, miss_held = score(params, delays, 'held-out', feedback)
+        out.append({'set': name, 'feedback': feedback, 'changed': changed(params),
                     'departure': round(departure(params), 2),
                     'misses fitted': miss_fit, 'misses held-out': miss_held,
                     'shortfall fitted': round(fit, 2), 'shortfall held-out': round(held, 2)})

@@ -17,6 +17,10 @@ to 3 digits, with kappa and xi set back to the paper's):
 
 It prints each generation and writes the best set, with its scorecard misses on the
 fitted and the held-out sets, as JSON (``--evaluate best.json`` re-scores a set).
+``--feedback`` chooses the muscle-torque feedback of config/network.yaml (default the
+shipped ``measured``; ``predicted``: the efference copy, docs/MODEL.md "The efference
+copy"), for the fit and the report alike; ``--start`` takes a JSON whose "params" replace
+those of :data:`START` (the efference-copy fit started from round 5's shipped set).
 """
 
 from __future__ import annotations
@@ -32,6 +36,7 @@ import numpy as np
 
 from neuroarm_ros.model import Arm, load_arm
 from neuroarm_ros.model import fidelity
+from neuroarm_ros.model.config import FEEDBACKS
 from neuroarm_ros.model.delays import LoopDelays
 
 NETWORK = ('mu', 'delta', 'delta_exponent', 'kappa', 'kappa_exponent', 'w_up', 'w_down',
@@ -62,11 +67,15 @@ START = {'mu': 0.00659491,
          'kappa': 800.0}
 
 
-def build(params: dict, delays: LoopDelays) -> Arm:
-    """The shipped arm with ``params``, the per-goal delta clock and ``delays`` as its own."""
+def build(params: dict, delays: LoopDelays, feedback: str = 'measured') -> Arm:
+    """The shipped arm with ``params``, the per-goal delta clock and ``delays`` as its own.
+
+    ``feedback``: the reading of the muscle-torque feedback (config/network.yaml
+    ``feedback.torque``: measured, commanded or predicted).
+    """
     aff, internal, eff = delays.seconds(BASE.dt)
     net = dataclasses.replace(BASE.network, delta_clock='goal', afferent_delay=aff,
-                              internal_delay=internal, efferent_delay=eff,
+                              internal_delay=internal, efferent_delay=eff, feedback=feedback,
                               **{k: params[k] for k in NETWORK})
     joints = list(BASE.body.joints)
     for i, key in ((0, 'c_shoulder'), (1, 'c_elbow')):
@@ -80,11 +89,12 @@ def departure(params: dict) -> float:
                      else abs(np.log(params[k] / PAPER[k])) for k in NAMES))
 
 
-def score(params: dict, delays: LoopDelays, goal_set: str = 'fitted'):
+def score(params: dict, delays: LoopDelays, goal_set: str = 'fitted',
+          feedback: str = 'measured'):
     """(shortfall, misses) of the scorecard of ``goal_set``."""
     with np.errstate(all='ignore'):
-        card = fidelity.scorecard(build(params, delays), delays=delays, goal_set=goal_set,
-                                  solver='compiled')
+        card = fidelity.scorecard(build(params, delays, feedback), delays=delays,
+                                  goal_set=goal_set, solver='compiled')
     return fidelity.shortfall(card), fidelity.misses(card)
 
 
@@ -94,18 +104,18 @@ def decode(z: np.ndarray, start: dict) -> dict:
 
 
 def _job(args) -> float:
-    z, start, delays, weight = args
+    z, start, delays, weight, feedback = args
     params = decode(z, start)
     try:
-        value = score(params, delays)[0]
+        value = score(params, delays, feedback=feedback)[0]
     except Exception:                    # a coefficient set outside the model's domain
         return 1e3
     return value + weight * departure(params) if np.isfinite(value) else 1e3
 
 
-def report(params: dict, delays: LoopDelays) -> dict:
-    fit, miss_fit = score(params, delays, 'fitted')
-    held, miss_held = score(params, delays, 'held-out')
+def report(params: dict, delays: LoopDelays, feedback: str = 'measured') -> dict:
+    fit, miss_fit = score(params, delays, 'fitted', feedback)
+    held, miss_held = score(params, delays, 'held-out', feedback)
     return {'shortfall fitted': round(fit, 3), 'misses fitted': miss_fit,
             'shortfall held-out': round(held, 3), 'misses held-out': miss_held,
             'departure': round(departure(params), 3)}
@@ -124,31 +134,35 @@ def main(argv=None) -> int:
     ap.add_argument('--evaluate', help='score the "params" of this JSON and exit')
     ap.add_argument('--out', default='round5_best.json')
     ap.add_argument('--workers', type=int, default=2)
+    ap.add_argument('--feedback', default='measured', choices=FEEDBACKS,
+                    help='the muscle-torque feedback (config/network.yaml feedback.torque)')
     args = ap.parse_args(argv)
+    fb = args.feedback
     delays = LoopDelays(*(int(x) for x in args.delays.split(',')))
     if args.evaluate:
         params = json.load(open(args.evaluate))['params']
-        print(json.dumps(report(params, delays)))
+        print(json.dumps(report(params, delays, fb)))
         return 0
     start = dict(START)
     if args.start:
         start.update(json.load(open(args.start))['params'])
-    f0 = score(start, delays)[0] + args.departure * departure(start)
-    print('start', round(f0, 3), report(start, delays), flush=True)
+    f0 = score(start, delays, feedback=fb)[0] + args.departure * departure(start)
+    print('start', round(f0, 3), report(start, delays, fb), flush=True)
     es = cma.CMAEvolutionStrategy(np.zeros(len(NAMES)), args.sigma,
                                   {'popsize': args.popsize, 'seed': args.seed, 'verbose': -9})
     best = (f0, start)
     with multiprocessing.get_context('spawn').Pool(args.workers) as pool:   # numba threads
         for gen in range(args.generations):
             zs = es.ask()
-            fs = pool.map(_job, [(z, start, delays, args.departure) for z in zs])
+            fs = pool.map(_job, [(z, start, delays, args.departure, fb) for z in zs])
             es.tell(zs, fs)
             i = int(np.argmin(fs))
             if fs[i] < best[0]:
                 best = (fs[i], decode(zs[i], start))
                 json.dump({'objective': best[0], 'params': best[1],
-                           'report': report(best[1], delays), 'delays': args.delays,
-                           'departure_weight': args.departure}, open(args.out, 'w'), indent=1)
+                           'report': report(best[1], delays, fb), 'delays': args.delays,
+                           'feedback': fb, 'departure_weight': args.departure},
+                          open(args.out, 'w'), indent=1)
             print(f'gen {gen} best {fs[i]:.3f} overall {best[0]:.3f}', flush=True)
     print('best', json.dumps(best[1]), flush=True)
     return 0
