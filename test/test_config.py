@@ -43,12 +43,21 @@ def test_shipped_config_loads_with_si_values():
     assert (net4.w_up, net4.lam, net4.mu_prime, net4.xi) == (10.0, 100.0, 0.02, 25.0)
     assert net4.delta_clock == 'sequence'
     assert (net4.afferent_delay, net4.internal_delay, net4.efferent_delay) == (0.0, 0.0, 0.0)
+    # The efference-copy candidate (docs/MODEL.md "The efference copy"): its own feedback,
+    # the shipped delays, kappa and xi as printed, its own joint viscosity.
+    netp = load_network(CONFIG / 'network_predicted.yaml')
+    assert netp.feedback == 'predicted'
+    delays = (netp.afferent_delay, netp.internal_delay, netp.efferent_delay)
+    assert delays == (0.015, 0.005, 0.010)
+    assert (netp.kappa, netp.xi) == (800.0, 25.0)
+    assert [j.c for j in load_body(CONFIG / 'body_predicted.yaml').joints] == [2.81, 2.84, 0.5]
     assert set(load_scenarios()) >= {'forward', 'upward', 'downward'}
 
 
 def test_every_number_has_unit_and_source():
     for name in ('body.yaml', 'network.yaml', 'body_round4.yaml', 'network_round4.yaml',
-                 'scenarios.yaml', 'fidelity.yaml'):
+                 'body_predicted.yaml', 'network_predicted.yaml', 'scenarios.yaml',
+                 'fidelity.yaml'):
         data = yaml.safe_load((CONFIG / name).read_text())
         found = []
 

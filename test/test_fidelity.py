@@ -116,6 +116,27 @@ def test_shipped_scorecard_is_pinned(shipped):
     assert shipped.to_dict()['misses_by_set'] == {'fitted': 30, 'held-out': 31}
 
 
+def test_efference_copy_candidate_scorecard_is_pinned(shipped):
+    """config/*_predicted.yaml (docs/MODEL.md "The efference copy") beats round 5 on both sets.
+
+    It misses 27 / 29 where the shipped set misses 30 / 31: from held postures every reach
+    has one speed peak (zero and 30 ms) and a held posture is an equilibrium; it is slower.
+    """
+    arm = load_arm(config_dir() / 'body_predicted.yaml', config_dir() / 'network_predicted.yaml')
+    assert arm.network.feedback == 'predicted'
+    card = scorecard(arm, goal_set='all')
+    assert card.to_dict()['misses_by_set'] == {'fitted': 27, 'held-out': 29}
+    rows = {(r.goal_set, r.name, r.delay): r for r in card.rows}
+    ship = {(r.goal_set, r.name, r.delay): r for r in shipped.rows}
+    for goal_set in GOAL_SETS:
+        for key in ((goal_set, 'reach.held.speed_peaks', 'zero'),
+                    (goal_set, 'reach.held.speed_peaks', 'default'),
+                    (goal_set, 'equilibrium.early_speed', 'default')):
+            assert rows[key].passed and not ship[key].passed, key
+        mt = rows[(goal_set, 'amplitude.mt_30cm', 'default')]
+        assert not mt.passed and min(mt.measured) > 1.9          # s: no faster than round 5
+
+
 def test_every_claim_has_a_row_on_each_set_and_delay_level(shipped):
     names = {r.name for r in shipped.rows}
     for start in ('rest', 'held', 'chained'):

@@ -1,0 +1,41 @@
+# Coefficients of the nervous model (Eq. 9-14) for the efference-copy feedback
+# (feedback.torque: predicted, docs/MODEL.md "The efference copy"): a candidate, not the
+# shipped default. Fitted by docs/science/round5_search.py --feedback predicted (CMA-ES on
+# the fitted goal set's scorecard at zero, 1x and 1.5x the loop delays below), best set
+# rounded to 3 digits, kappa and xi set back to the paper's. Use with
+# config/body_predicted.yaml:
+#   neuroarm fidelity --body config/body_predicted.yaml --network config/network_predicted.yaml
+# Every number: {value, unit, source}; units as in config/network.yaml (docs/MODEL.md "Units").
+
+posture:  # Eq. 9-11, 10*
+  mu: {value: 0.00316, unit: rad s^-1 per (N m), source: "paper 0.01; efference-copy fit, MODEL.md 'The efference copy'"}
+  delta: {value: 864.0, unit: dimensionless (weights N m of Eq. 10), source: "paper 500; efference-copy fit, MODEL.md 'The efference copy'"}
+  delta_exponent: {value: -6.62, unit: dimensionless, source: "paper -2 (500/(t+1)^2); efference-copy fit, MODEL.md 'The efference copy'"}
+  delta_clock: {value: goal, unit: "goal | sequence", source: "paper Sec. 3: delta(t), kappa(t) from the goal at t = 0; fit round 5, MODEL.md 'The delta clock'"}
+  kappa: {value: 800.0, unit: N m per position_unit^2, source: "paper Sec. 3, as printed (the scale at t = 0; fitted 628 buys no row: efference-copy fit, MODEL.md 'The efference copy')"}
+  kappa_exponent: {value: 5.57, unit: dimensionless, source: "paper -2 read as growth (Sec. 3: kappa must overtake delta); efference-copy fit, MODEL.md 'The efference copy'"}
+  kappa_max: {value: 35110.0, unit: N m per position_unit^2, source: "chosen in fit round 4, kept in fit round 5 (MODEL.md): reached at t = 0.96 s; mu kappa_max |J|^2 dt <= 0.40 (|J|^2 <= 0.83 m^2), below the RK4 limit 2.79 at 5 ms"}
+  position_unit: {value: 1.0, unit: m, source: "chosen: the unit of x and J in the kappa term; MODEL.md Units"}
+  w_up: {value: 6.17, unit: N m/rad, source: "paper 10 (Sec. 3); efference-copy fit, MODEL.md 'The efference copy'"}
+  w_down: {value: 6.17, unit: N m/rad, source: "paper 4 (downward motion); efference-copy fit, MODEL.md 'The efference copy'"}
+  lambda: {value: 84.4, unit: dimensionless, source: "paper 100 (Sec. 3); efference-copy fit, MODEL.md 'The efference copy' (100 costs 1 / 3 rows at 45 ms)"}
+  damping: {value: 0.0, unit: N m s/rad, source: "paper: Eq. 11 has no velocity term (0); b of N = W (u - q) - alpha(q) + g(q) - b qd, an option for experiments: MODEL.md 'A velocity term in N'"}
+
+motoneuron:  # Eq. 12-14
+  mu_prime: {value: 0.00117, unit: s^-1 per unit of I_v gradient, source: "paper 0.02 (Sec. 3); efference-copy fit, MODEL.md 'The efference copy'"}
+  xi: {value: 25.0, unit: dimensionless, source: "paper Sec. 3, as printed (printed as gamma; fitted 5.65 buys no row: efference-copy fit, MODEL.md 'The efference copy')"}
+  kappa_prime: {value: 47.5, unit: per (N m)^2, source: "paper 5 (Sec. 3); efference-copy fit, MODEL.md 'The efference copy'"}
+
+feedback:
+  torque: {value: predicted, unit: "measured | commanded | predicted", source: "chosen: the efference copy, Miall, Weir, Wolpert & Stein 1993 J Mot Behav 25:203; MODEL.md 'The efference copy'"}
+
+integration:
+  dt: {value: 0.005, unit: s, source: "paper Sec. 3 (RK4, 5 ms)"}
+
+# Loop delays (docs/MODEL.md "Loop delays"), s, each a whole multiple of integration.dt; 30 ms
+# in all, fit round 5's, this set's too. 0 would be the paper's joint integration;
+# d >= 1 tick: the consumer sees the signal of t - d dt, held over each RK4 step.
+delays:
+  afferent: {value: 0.015, unit: s, source: "paper 0 (Sec. 3: Eq. 1, 6, 10*, 13 integrated jointly); chosen: proprioceptive conduction to the networks: about half of the 20-25 ms short-latency stretch reflex loop (Exp Brain Res doi 10.1007/s00221-008-1647-7, REFERENCE.md); fit round 5 was fitted with it, MODEL.md"}
+  internal: {value: 0.005, unit: s, source: "paper 0 (Sec. 3); chosen: posture (cortical) -> motoneuron (spinal) network: fast corticospinal conduction, about 0.3 m at 60 m/s; one tick, the least the graph can carry; fit round 5 was fitted with it, MODEL.md"}
+  efferent: {value: 0.010, unit: s, source: "paper 0 (Sec. 3); chosen: motoneuron conduction plus electromechanical delay beyond the activation lag tau: 10-25 ms (REFERENCE.md), the short end; fit round 5 was fitted with it, MODEL.md"}
