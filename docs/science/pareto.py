@@ -23,18 +23,15 @@ from __future__ import annotations
 
 import argparse
 import json
-from pathlib import Path
 import sys
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
+import numpy as np
+# the fit's script, beside this one: run as a script, this directory is on the path
+from round5_search import BASE, departure, NAMES, PAPER, score
 
-import numpy as np  # noqa: E402
-
-from round5_search import BASE, departure, NAMES, PAPER, score  # noqa: E402
-
-from neuroarm_ros.model import load_arm  # noqa: E402
-from neuroarm_ros.model.config import config_dir, load_network  # noqa: E402
-from neuroarm_ros.model.delays import LoopDelays  # noqa: E402
+from neuroarm_ros.model import load_arm
+from neuroarm_ros.model.config import config_dir, load_network
+from neuroarm_ros.model.delays import LoopDelays
 
 
 def from_config(body: str, network: str) -> dict:
