@@ -8,7 +8,7 @@
     mode: realtime          # realtime | lockstep (all nodes: the networks wait in lockstep)
     body_config: ''         # path of a body YAML; '' = config/body.yaml
     network_config: ''      # path of a network YAML; '' = config/network.yaml
-    realtime_priority: 0    # realtime: SCHED_RR priority of each node process where permitted (root); 0 = normal (docs/TIMING.md)
+    realtime_priority: 20   # realtime: SCHED_RR priority of each node process where permitted (root, CAP_SYS_NICE or an rtprio limit), else normal scheduling; 0 = normal (docs/TIMING.md)
 
 plant:
   ros__parameters:
