@@ -13,6 +13,7 @@
 plant:
   ros__parameters:
     command_timeout: 0.05   # s wall, realtime: no command of the tick this long after it was published -> stale, y = 0 (docs/TIMING.md)
+    catch_up_window: 0.1    # s wall, realtime: a plant held up by its own process by at most this much catches up without a missed deadline (docs/TIMING.md)
     lockstep_timeout: 1.0   # s wall: lockstep wait for a tick's command before stepping on
     resend_period: 0.1      # s wall: the plant re-publishes a waiting tick this often
     real_time_factor: 1.0   # realtime: simulation s per wall s (1 = 200 Hz)

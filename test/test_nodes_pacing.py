@@ -94,3 +94,21 @@ def test_realtime_plant_held_up_longer_than_it_may_catch_up_is_its_miss_and_slip
     pacer.rephase(26 * MS)                     # the plant re-phases its timer
     assert pacer.on_timer(31 * MS, True, HOPS[2]) is Action.STEP
     assert not pacer.behind(31 * MS) and pacer.missed_deadlines == 1
+
+
+def test_realtime_command_late_by_the_plants_own_lag_is_caught_up_not_missed():
+    """Late only because the plant published its source state late: no miss, no slip."""
+    pacer = _realtime(catch_up=20)
+    assert pacer.on_timer(5 * MS, False, HOPS[1]) is Action.WAIT     # due at 5: not here
+    assert pacer.on_command(12 * MS, HOPS[1], source_lag=9 * MS) is Action.STEP
+    assert pacer.missed_deadlines == 0 and pacer.catch_up_steps == 1
+    assert pacer.deadline == 10 * MS and pacer.step_due == 5 * MS   # the schedule kept
+    assert pacer.behind(12 * MS)                                    # 10 is due as well
+    assert pacer.on_command(21 * MS, HOPS[1], source_lag=2 * MS) is Action.STEP_LATE
+    assert pacer.missed == {HOPS[0]: 0, HOPS[1]: 1, HOPS[2]: 0}     # later than its lag
+
+
+def test_realtime_lag_excuses_nothing_beyond_the_catch_up_window():
+    pacer = _realtime(catch_up=2)
+    assert pacer.on_command(20 * MS, HOPS[0], source_lag=30 * MS) is Action.STEP_LATE
+    assert pacer.missed == {HOPS[0]: 1, HOPS[1]: 0, HOPS[2]: 0}

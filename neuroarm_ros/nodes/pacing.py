@@ -15,14 +15,15 @@ time and whether that command is here, what the plant does next (an :class:`Acti
   late, and the plant waits and steps the moment the command arrives
   (:attr:`Action.STEP_LATE`: the plant re-phases its timer, the schedule slips and the run
   falls behind real time; :meth:`Pacer.real_time_factor` reports by how much). A plant whose
-  own timer or process was held up, with the commands here in time, catches up: it steps
-  every tick whose deadline has passed at once (:meth:`RealtimePacer.behind`, counted in
-  ``catch_up_steps``), as long as it is at most ``catch_up`` ticks behind; a stall longer
-  than that is the plant's own miss, and its schedule slips. A command that does not come
-  within ``timeout`` ns of the tick's publication is an outage: the commands are stale and
-  the plant steps on with y = 0 at the timer's pace until one returns. So a realtime run
-  never steps on a command of another tick, and computes what lockstep computes, however
-  many deadlines it misses.
+  own timer or process was held up catches up: it steps every tick whose deadline has passed
+  at once (:meth:`RealtimePacer.behind`, counted in ``catch_up_steps``), and a command that
+  comes late only because the plant published the state it is computed from late by as much
+  (``source_lag``) is no miss either; all this as long as the plant is at most ``catch_up``
+  ticks behind. A stall longer than that is the plant's own miss, and its schedule slips. A
+  command that does not come within ``timeout`` ns of the tick's publication is an outage:
+  the commands are stale and the plant steps on with y = 0 at the timer's pace until one
+  returns. So a realtime run never steps on a command of another tick, and computes what
+  lockstep computes, however many deadlines it misses.
 
 Pure Python, no rclpy: the plant feeds it ``time.monotonic_ns`` values.
 """
@@ -101,6 +102,8 @@ class Pacer:
         self._wait_since = 0
         self._sent = 0
         self._first = None          # (wall ns, sim ns) of the first step
+        #: wall ns the step being taken was due (realtime: its deadline; 0: no schedule)
+        self.step_due = 0
 
     @property
     def missed_deadlines(self) -> int:
@@ -164,11 +167,15 @@ class Pacer:
         """The schedule starts anew at ``now`` (start gate, resume, reset, late step)."""
         self.resume(now)
 
-    def on_command(self, now: int, late_hop: str = HOPS[0]) -> Action:
+    def on_command(self, now: int, late_hop: str = HOPS[0], source_lag: int = 0) -> Action:
         """The command of the current tick arrived at ``now`` (a miss counts on ``late_hop``)."""
         self.had_commands = True
         self.stale = False
         return Action.STEP
+
+    def behind(self, now: int) -> bool:
+        """Whether a later tick is due too (realtime catching up); never without deadlines."""
+        return False
 
     def on_resume(self, now: int, have_command: bool) -> Action:
         """The plant resumes after a pause; step at once if the tick's command was held."""
@@ -254,6 +261,7 @@ class RealtimePacer(Pacer):
         """Forget counters, the run and the schedule (until :meth:`rephase`)."""
         super().restart(now)
         self.catch_up_steps = 0
+        self.step_due = 0
         self._due = False
         self._deadline = _NEVER
         self._last_timer = 0
@@ -264,16 +272,30 @@ class RealtimePacer(Pacer):
         self._due = False
         self._deadline = now + self.period_ns
         self._last_timer = 0
+        self.step_due = 0
 
     def on_resume(self, now: int, have_command: bool) -> Action:
         """After a pause the next deadline is a period on: publish the tick again, wait."""
         self.rephase(now)
         return Action.RESEND
 
-    def on_command(self, now: int, late_hop: str = HOPS[0]) -> Action:
-        """Step now if the deadline has passed (the schedule slips), else at the deadline."""
-        super().on_command(now, late_hop)
-        if not self._due and now > self._deadline:
+    def on_command(self, now: int, late_hop: str = HOPS[0], source_lag: int = 0) -> Action:
+        """Step now if the deadline has passed (the schedule slips), else at the deadline.
+
+        ``source_lag``: ns the plant published the state this command is computed from after
+        that state's own deadline. A command late by no more than that, while the plant is
+        within ``catch_up`` ticks of its schedule, is the plant's own delay coming back: no
+        miss; the plant steps now and keeps its schedule (:attr:`Action.STEP`).
+        """
+        super().on_command(now, late_hop, source_lag)
+        late = now - self._deadline
+        if late > 0 and late <= min(source_lag, self.catch_up * self.period_ns) \
+                and not self.stale:
+            self._pending = False
+            self.catch_up_steps += 1
+            self._next_tick()
+            return Action.STEP
+        if not self._due and late > 0:
             self._pending = self._due = True
         if self._due:
             self._resolve(late_hop)
@@ -297,6 +319,7 @@ class RealtimePacer(Pacer):
         if action is Action.STEP_STALE:
             self._due = False
             self._deadline = now + self.period_ns    # stale steps keep the timer's pace
+            self.step_due = 0
         return action
 
     def behind(self, now: int) -> bool:
@@ -318,4 +341,5 @@ class RealtimePacer(Pacer):
 
     def _next_tick(self) -> None:
         self._due = False
+        self.step_due = self._deadline
         self._deadline += self.period_ns

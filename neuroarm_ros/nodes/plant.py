@@ -15,9 +15,10 @@ steps is the business of its pacer (:mod:`neuroarm_ros.nodes.pacing`, docs/TIMIN
   missed deadline (against the posture or the motoneuron hop, told apart by the arrival of
   the ``torque_command`` that command uses), waits and steps as soon as the command arrives:
   the schedule slips, the real-time factor drops, the numbers stay those of lockstep. A
-  plant held up itself (its timer fired after a later tick's deadline, the commands here)
-  steps the ticks due at once and keeps its schedule (``catch_up_steps``), up to the loop
-  delay; held up longer, it counts a miss against the plant and its schedule slips. No
+  plant held up itself (its timer fired after a later tick's deadline) steps the ticks due at
+  once, and a command late only by as much as the plant published its source states late
+  is stepped on arrival; so it keeps its schedule (``catch_up_steps``), up to
+  ``catch_up_window``; held up longer, it counts a miss against the plant and slips. No
   command for ``command_timeout`` (50 ms) after the tick was published makes the commands
   stale: y = 0 (a silent motoneuron pool, the activations decay) at the timer's pace until
   commands come back. Realtime needs every loop delay >= 1 tick
@@ -110,6 +111,10 @@ class Plant(ArmNode):
                   '[1] do not step before joint_states has this many subscriptions (the two '
                   'networks, plus a recorder or a test probe); 0 = start at once',
                   low=0, high=1000),
+        ParamSpec('catch_up_window', 'double',
+                  '[s] realtime: how far the plant may fall behind its schedule by its own '
+                  'delay (a stall of its process) and catch up without a missed deadline',
+                  low=0.0, high=10.0, read_only=True),
         ParamSpec('marker_rate', 'double',
                   '[Hz] maximum wall rate of arm_markers (0 = none)', low=0.0, high=30.0),
     )
@@ -157,6 +162,8 @@ class Plant(ArmNode):
         self.latency = RingStats(16384)      # joint_states j published -> y_{j+a} arrived, s
         self.latency_posture = RingStats(16384)   # joint_states j published -> N_{j+a}, s
         self._pub_wall = np.zeros(_HISTORY, dtype=np.int64)
+        #: ns each tick was published after its step's deadline (realtime; 0 after a rephase)
+        self._pub_lag = np.zeros(_HISTORY, dtype=np.int64)
         self._pub_tick = np.full(_HISTORY, -1, dtype=np.int64)
         self._diag_ticks = 0
         self._diag_wall = wall_ns()
@@ -166,10 +173,9 @@ class Plant(ArmNode):
         pacer = LockstepPacer if self.lockstep else RealtimePacer
         timing = (self.period_ns, int(self.p[pacer.TIMEOUT_PARAM] * 1e9),
                   int(self.p['resend_period'] * 1e9))
-        # a held-up plant catches up while the commands it needs come from before the
-        # stall: within the loop delay, they do
+        catch_up = int(round(self.p['catch_up_window'] / arm.dt))
         self.pacer = (LockstepPacer(*timing) if self.lockstep else
-                      RealtimePacer(*timing, catch_up=arm.delays.total))
+                      RealtimePacer(*timing, catch_up=catch_up))
         d = input_delays(arm.delays)
         self._afferent = d['motoneuron_network']['joint_states']
         self._internal = d['motoneuron_network']['torque_command']
@@ -235,6 +241,8 @@ class Plant(ArmNode):
         if not resend:
             self._pub_wall[slot] = now
             self._pub_tick[slot] = self.k
+            due = self.pacer.step_due
+            self._pub_lag[slot] = max(now - due, 0) if due else 0
         self.pacer.published(now, resend)
         rate = self.p['marker_rate']
         if rate > 0 and now - self._marker_wall >= 1e9 / rate:
@@ -290,7 +298,7 @@ class Plant(ArmNode):
 
         The posture hop if the ``torque_command`` its motor command uses had not come by the
         deadline, else the motoneuron hop if the motor command had not, else the plant (held
-        up for longer than it may catch up).
+        up for longer than ``catch_up_window``).
         """
         deadline = self.pacer.deadline
         needed = self.needed
@@ -405,16 +413,37 @@ class Plant(ArmNode):
             self.pacer.commands_back(now)
             return     # held until the gate opens or the plant resumes
         was_stale = self.pacer.stale
-        action = self.pacer.on_command(now, self._late_hop())
+        action = self.pacer.on_command(now, self._late_hop(), self._source_lag())
         if was_stale:
             self.get_logger().info('motor commands are back')
         if action is Action.STEP:
             self._step_on()
+            self._catch_up()
         elif action is Action.STEP_LATE:
             if self._step(self._cmd):
                 self._rephase()     # the schedule slips: the next deadline a period from now
         else:
             self._prepare(self._cmd)     # step at the deadline; the arithmetic done now
+
+    def _source_lag(self) -> int:
+        """How late (ns) the states of the needed command were published (realtime).
+
+        The motor command of tick c comes from joint_states of c - a (motoneuron network)
+        and the torque command of c - i, from joint_states of c - i - a (posture network).
+        """
+        lag = 0
+        for tick in (self.needed - self._afferent, self.needed - self._internal - self._afferent):
+            slot = tick % _HISTORY
+            if tick >= 0 and self._pub_tick[slot] == tick:
+                lag = max(lag, int(self._pub_lag[slot]))
+        return lag
+
+    def _catch_up(self) -> None:
+        """Realtime, held up: step the ticks whose deadlines have passed, while commands came."""
+        while self._have_command() and self.pacer.behind(wall_ns()):
+            self._step(self._cmd)
+        if self._have_command():
+            self._prepare(self._cmd)     # the next step's arithmetic, before its deadline
 
     def _step_on(self) -> None:
         """Step with the command of the tick; lockstep: on while the next one is here too."""
@@ -425,6 +454,7 @@ class Plant(ArmNode):
         """Start the timer's schedule now: the next deadline one period on."""
         self._tick_timer.reset()
         self.pacer.rephase(wall_ns())
+        self._pub_lag[:] = 0         # lateness against the old schedule excuses nothing
 
     def _on_torque(self, data: bytes) -> None:
         # (arrival, not the source timestamp: rclpy's EventsExecutor passes no message info)
@@ -465,10 +495,7 @@ class Plant(ArmNode):
             self.jitter.add(abs(interval - self.period_ns) * 1e-9)
         if action is Action.STEP:
             self._step_on()
-            while self._have_command() and self.pacer.behind(wall_ns()):
-                self._step(self._cmd)        # held up: the ticks due since, at once
-            if self._have_command():
-                self._prepare(self._cmd)     # the next step's arithmetic, before its deadline
+            self._catch_up()
         elif action is Action.STEP_LATE:
             if self._step(self._cmd):
                 self._rephase()     # held up too long: the schedule slips
