@@ -40,8 +40,8 @@ from sensor_msgs.msg import JointState
 from neuroarm_ros.nodes.convert import JointStateReader, MessageRejected, point_from_msg
 from neuroarm_ros.nodes.simtime import set_stamp, stamp_ns
 
-__all__ = ['CDR_LE', 'CdrLayout', 'JointStateDecoder', 'PointDecoder', 'clock_layout',
-           'joint_state_layout', 'point_layout', 'stamp_of']
+__all__ = ['CDR_LE', 'CdrLayout', 'JOINT_STATE_FIELDS', 'JointStateDecoder', 'PointDecoder',
+           'clock_layout', 'joint_state_layout', 'point_layout', 'stamp_of']
 
 #: The encapsulation header of little-endian plain CDR.
 CDR_LE = b'\x00\x01\x00\x00'

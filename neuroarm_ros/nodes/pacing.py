@@ -289,8 +289,7 @@ class RealtimePacer(Pacer):
         """
         super().on_command(now, late_hop, source_lag)
         late = now - self._deadline
-        if late > 0 and late <= min(source_lag, self.catch_up * self.period_ns) \
-                and not self.stale:
+        if 0 < late <= min(source_lag, self.catch_up * self.period_ns):
             self._pending = False
             self.catch_up_steps += 1
             self._next_tick()

@@ -440,6 +440,8 @@ class Plant(ArmNode):
 
     def _catch_up(self) -> None:
         """Realtime, held up: step the ticks whose deadlines have passed, while commands came."""
+        if self.lockstep:
+            return     # it steps on arrival: no deadline to catch up with or to prepare for
         while self._have_command() and self.pacer.behind(wall_ns()):
             self._step(self._cmd)
         if self._have_command():
