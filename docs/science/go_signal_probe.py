@@ -19,7 +19,11 @@ reaches up and down. Run:
 
 ``--beta 0`` adds no gating of the probe's own: with a network whose ``posture.go_time``
 is set (network_go.yaml) the model's GO signal acts alone. ``--net NAME=VALUE`` sets
-another network coefficient (a number, or a word: ``feedback=predicted``).
+another network coefficient (a number, or a word: ``feedback=predicted``); the loop delays
+are network fields too (``--net afferent_delay=0``). ``--body NAME=VALUE`` sets a body
+coefficient: ``max_velocity`` (v-bar of Eq. 5, m/s: the force-velocity slope h'(0) = 3 / v-bar,
+candidate h), ``activation_time_constant`` (tau of Eq. 6, s), or ``c_shoulder``, ``c_elbow``,
+``c_wrist`` (the joints' viscosity of Eq. 3, N m s/rad).
 """
 
 from __future__ import annotations
@@ -52,6 +56,19 @@ def _value(text: str):
         return float(text)
     except ValueError:
         return text
+
+
+def body_with(body, extra: dict):
+    """``body`` with the ``--body`` coefficients of ``extra`` (NAME -> number)."""
+    joints = list(body.joints)
+    fields = {}
+    for name, value in extra.items():
+        if name.startswith('c_'):
+            i = [j.name for j in joints].index(name[2:])
+            joints[i] = dataclasses.replace(joints[i], c=float(value))
+        else:
+            fields[name] = float(value)
+    return dataclasses.replace(body, joints=tuple(joints), **fields)
 
 
 def go(t, n, beta):
@@ -127,6 +144,9 @@ def main(argv=None) -> int:
 
     ap.add_argument('--net', action='append', default=[], metavar='NAME=VALUE',
                     help='another network coefficient')
+    ap.add_argument('--body', action='append', default=[], metavar='NAME=VALUE',
+                    help='a body coefficient: max_velocity, activation_time_constant, '
+                         'c_shoulder, c_elbow, c_wrist')
     ap.add_argument('--duration', type=float, default=0.0, help='s (0: the battery\'s)')
     ap.add_argument('--trace', action='store_true',
                     help="also the hand's speed and u's hand distance from the goal at "
@@ -134,7 +154,8 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     base = load_arm(*(config_file(name) for name in args.pair))
     extra = {k: _value(v) for k, v in (item.split('=', 1) for item in args.net)}
-    base = Arm(base.body, dataclasses.replace(base.network, **extra))
+    body = body_with(base.body, dict(item.split('=', 1) for item in args.body))
+    base = Arm(body, dataclasses.replace(base.network, **extra))
     cfg = load_fidelity()
     cx, cz = cfg.sets['fitted'].vertical_centre
     lo, hi = np.array([cx, cz - 0.15]), np.array([cx, cz + 0.15])
