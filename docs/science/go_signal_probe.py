@@ -40,8 +40,9 @@ from neuroarm_ros.model.config import config_dir
 from neuroarm_ros.model.fidelity import load_fidelity, peak_ratio, posture_at
 from neuroarm_ros.model.goal_epoch import GoalEpoch
 from neuroarm_ros.model.metrics import reach_metrics
+from neuroarm_ros.model.muscles import force_length
 from neuroarm_ros.model.reference import Held, coupled_rate, held_inputs, held_state
-from neuroarm_ros.model.state import Q, U
+from neuroarm_ros.model.state import A, Q, QD, U
 
 
 def config_file(name: str):
@@ -69,6 +70,20 @@ def body_with(body, extra: dict):
         else:
             fields[name] = float(value)
     return dataclasses.replace(body, joints=tuple(joints), **fields)
+
+
+def muscle_viscosity(arm: Arm, rec: np.ndarray) -> np.ndarray:
+    """The muscles' own viscosity per joint, (n, B, 3) N m s/rad: no loop delay in it.
+
+    The diagonal of G^T diag(dF/dL-dot) G, dF/dL-dot = fbar k(xi) a h'(eta) / v-bar, the
+    force-velocity slope of Eq. 5 at the state's activations and lengthening velocities.
+    """
+    m = arm.muscles
+    q, qd, a = rec[..., Q], rec[..., QD], rec[..., A]
+    xi = m.lengths(q) / m.optimal_length
+    eta = m.velocities(qd) / m.max_velocity
+    slope = m.max_force * force_length(xi) * a * 3.0 / np.cosh(3.0 * eta) ** 2 / m.max_velocity
+    return np.einsum('...m,mj->...j', slope, m.G ** 2)
 
 
 def go(t, n, beta):
@@ -201,11 +216,14 @@ def main(argv=None) -> int:
             at = [int(round(m.offset / base.dt)) for m in ms]
             print(f'|   offset {ms[0].offset:.2f} / {ms[1].offset:.2f} s: hand to goal '
                   f'{err[at[0], 0]:.1f} / {err[at[1], 1]:.1f} cm |', flush=True)
+            visc = muscle_viscosity(arm, rec)
             for s in (0.2, 0.25, 0.3, 0.4, 0.5, 0.6, 0.75, 1.0):
                 k = int(round(s / base.dt))
                 print(f'|   {s:.2f} s: speed up / down {speed[k, 0]:.2f} / {speed[k, 1]:.2f} '
                       f'm/s, hand to goal {err[k, 0]:.1f} / {err[k, 1]:.1f} cm, '
-                      f"u's hand to goal {gap[k, 0]:.1f} / {gap[k, 1]:.1f} cm |", flush=True)
+                      f"u's hand to goal {gap[k, 0]:.1f} / {gap[k, 1]:.1f} cm, muscle "
+                      f'viscosity up {np.array2string(visc[k, 0], precision=2)} N m s/rad |',
+                      flush=True)
     return 0
 
 

@@ -32,7 +32,8 @@ TIMING_ROWS = ('amplitude.mt_30cm', 'reach.held.peak_ratio', 'asymmetry.upward_p
 #: The paper's values (Sec. 3, Table 1), for the departure measure.
 PAPER = {'mu': 0.01, 'delta': 500.0, 'delta_exponent': -2.0, 'kappa': 800.0,
          'kappa_exponent': -2.0, 'w_up': 10.0, 'w_down': 4.0, 'lam': 100.0,
-         'mu_prime': 0.02, 'xi': 25.0, 'kappa_prime': 5.0, 'c_shoulder': 1.6, 'c_elbow': 0.8}
+         'mu_prime': 0.02, 'xi': 25.0, 'kappa_prime': 5.0, 'c_shoulder': 1.6, 'c_elbow': 0.8,
+         'max_velocity': 3.0}
 #: Searched as they are (|difference| / 2 in the measure), not in log space.
 SIGNED = ('delta_exponent', 'kappa_exponent')
 
@@ -53,7 +54,8 @@ def departure(arm) -> tuple[int, float]:
     """
     net = arm.network
     values = {k: getattr(net, k) for k in PAPER if hasattr(net, k)}
-    values.update(c_shoulder=arm.body.joints[0].c, c_elbow=arm.body.joints[1].c)
+    values.update(c_shoulder=arm.body.joints[0].c, c_elbow=arm.body.joints[1].c,
+                  max_velocity=arm.body.max_velocity)
     n, s = 0, 0.0
     for k, v in values.items():
         s += abs(v - PAPER[k]) / 2.0 if k in SIGNED else abs(np.log(v / PAPER[k]))
