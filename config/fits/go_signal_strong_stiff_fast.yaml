@@ -1,0 +1,48 @@
+# config/fits/go_signal_strong_stiff.yaml continued with the movement times weighted 10 (docs/
+# MODEL.md "Reaching at human speed", what the probes of candidates h and i found): from its
+# rounded best (config/variants/network_go_strong_stiff.yaml) with mu x 2 and beta 0.35 s, the
+# probe's fastest single-peaked neighbour (0.84 / 1.06 s), to see whether the scorecard lets
+# the single-peaked reaches become faster. `NUMBA_NUM_THREADS=1 nice -n 19 neuroarm fit
+# config/fits/go_signal_strong_stiff_fast.yaml --workers 1 --out go_signal_strong_stiff_fast`
+# (16 generations of 8; `--resume` continues a stopped run).
+fit:
+  name: go_signal_strong_stiff_fast
+  base: {network: variants/network_go_strong_stiff.yaml, body: variants/body_go_strong_stiff.yaml}
+  set:
+    posture.delta_clock: goal
+    feedback.torque: measured
+    delays.afferent: 0.015
+    delays.internal: 0.005
+    delays.efferent: 0.010
+  free:
+    posture.kappa_hand_share: {start: 0.853, low: 0.4, high: 1.0, scale: linear}
+    posture.go_time: {start: 0.35, low: 0.02, high: 0.6, scale: log}
+    posture.go_exponent: {start: 2.33, low: 1.0, high: 6.0, scale: linear}
+    posture.mu: {start: 0.00346, low: 0.000346, high: 0.0346, scale: log, paper: 0.01}
+    posture.kappa: {start: 13600.0, low: 800.0, high: 35110.0, scale: log, paper: 800.0}
+    posture.kappa_exponent: {start: 0.507, low: -2.0, high: 6.0, scale: linear, paper: -2.0, departure_scale: 2.0}
+    posture.delta: {start: 786.0, low: 7.86, high: 78600.0, scale: log, paper: 500.0}
+    posture.delta_exponent: {start: -5.42, low: -10.0, high: 0.0, scale: linear, paper: -2.0, departure_scale: 2.0}
+    posture.w_up: {start: 26.0, low: 2.0, high: 60.0, scale: log, paper: 10.0}
+    posture.w_down: {start: 23.9, low: 2.0, high: 60.0, scale: log, paper: 4.0}
+    posture.lambda: {start: 25.0, low: 0.25, high: 2500.0, scale: log, paper: 100.0}
+    posture.damping: {start: 3.24, low: 0.0, high: 8.0, scale: linear}
+    joints.shoulder.c: {start: 2.34, low: 0.234, high: 23.4, scale: log, paper: 1.6}
+    joints.elbow.c: {start: 2.33, low: 0.233, high: 23.3, scale: log, paper: 0.8}
+  objective:
+    fidelity:
+      goal_set: fitted
+      levels: [zero, default, scaled]
+      weights:
+        'reach.*.movement_time': 10.0
+        'amplitude.mt_30cm': 10.0
+        'reach.*.speed_peaks': 3.0
+        'reach.*.peak_ratio': 3.0
+        'amplitude.*': 3.0
+        'asymmetry.*': 3.0
+        'thesis.*': 3.0
+      default_weight: 1.0
+    held_out: held-out
+    departure: 0.0
+    invalid: 1000.0
+  optimiser: {method: cma, popsize: 8, generations: 16, sigma: 0.3, seed: 1}
