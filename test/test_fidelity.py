@@ -258,6 +258,47 @@ def test_strong_slow_direction_candidate_scorecard_is_pinned():
         assert not mt.passed and min(mt.measured) > 1.3          # s: one slow bell
 
 
+def test_muscle_viscosity_candidate_scorecard_is_pinned():
+    """config/variants/body_go_viscous.yaml on (f) (docs/MODEL.md "Reaching at human speed", h).
+
+    The force-velocity slope of Eq. 5 five times the paper's (v-bar 0.6 m/s), a damping outside
+    the delayed loop: (f)'s extra speed peaks stay, and it misses 42 / 41 where (f) misses
+    36 / 38.
+    """
+    arm = load_arm(config_dir() / 'variants' / 'body_go_viscous.yaml',
+                   config_dir() / 'variants' / 'network_go_damped.yaml')
+    assert arm.body.max_velocity == pytest.approx(0.6) and arm.network.go_time > 0
+    card = scorecard(arm, goal_set='all')
+    assert card.to_dict()['misses_by_set'] == {'fitted': 42, 'held-out': 41}
+    rows = {(r.goal_set, r.name, r.delay): r for r in card.rows}
+    for goal_set in GOAL_SETS:
+        peaks = rows[(goal_set, 'reach.held.speed_peaks', 'default')]
+        assert not peaks.passed and max(peaks.measured) >= 4
+
+
+def test_stiff_strong_share_candidate_scorecard_is_pinned():
+    """config/variants/*_go_strong_stiff.yaml (docs/MODEL.md "Reaching at human speed").
+
+    (g) held to a share of 0.4 or more with a stiff W and the velocity term, fitted: one speed
+    peak in every reach, from rest, held postures and chained, on both sets, and a held
+    posture an equilibrium; but 30 cm reaches of 1.1-1.25 s and straight paths
+    (thesis.curvature fails). It misses 36 / 38, as (f).
+    """
+    arm = load_arm(config_dir() / 'variants' / 'body_go_strong_stiff.yaml',
+                   config_dir() / 'variants' / 'network_go_strong_stiff.yaml')
+    assert arm.network.kappa_hand_share > 0.4 and arm.network.damping > 3.0
+    card = scorecard(arm, goal_set='all')
+    assert card.to_dict()['misses_by_set'] == {'fitted': 36, 'held-out': 38}
+    rows = {(r.goal_set, r.name, r.delay): r for r in card.rows}
+    for goal_set in GOAL_SETS:
+        for name in ('reach.rest.speed_peaks', 'reach.held.speed_peaks',
+                     'reach.chained.speed_peaks', 'equilibrium.early_speed'):
+            assert rows[(goal_set, name, 'default')].passed, (goal_set, name)
+        assert not rows[(goal_set, 'thesis.curvature', 'default')].passed
+        mt = rows[(goal_set, 'amplitude.mt_30cm', 'default')]
+        assert not mt.passed and min(mt.measured) > 1.0          # s: one slow bell
+
+
 def test_every_claim_has_a_row_on_each_set_and_delay_level(shipped):
     names = {r.name for r in shipped.rows}
     for start in ('rest', 'held', 'chained'):
