@@ -19,7 +19,11 @@ reaches up and down. Run:
 
 ``--beta 0`` adds no gating of the probe's own: with a network whose ``posture.go_time``
 is set (network_go.yaml) the model's GO signal acts alone. ``--net NAME=VALUE`` sets
-another network coefficient (a number, or a word: ``feedback=predicted``).
+another network coefficient (a number, or a word: ``feedback=predicted``); the loop delays
+are network fields too (``--net afferent_delay=0``). ``--body NAME=VALUE`` sets a body
+coefficient: ``max_velocity`` (v-bar of Eq. 5, m/s: the force-velocity slope h'(0) = 3 / v-bar,
+candidate h), ``activation_time_constant`` (tau of Eq. 6, s), or ``c_shoulder``, ``c_elbow``,
+``c_wrist`` (the joints' viscosity of Eq. 3, N m s/rad).
 """
 
 from __future__ import annotations
@@ -36,8 +40,9 @@ from neuroarm_ros.model.config import config_dir
 from neuroarm_ros.model.fidelity import load_fidelity, peak_ratio, posture_at
 from neuroarm_ros.model.goal_epoch import GoalEpoch
 from neuroarm_ros.model.metrics import reach_metrics
+from neuroarm_ros.model.muscles import force_length
 from neuroarm_ros.model.reference import Held, coupled_rate, held_inputs, held_state
-from neuroarm_ros.model.state import Q, U
+from neuroarm_ros.model.state import A, Q, QD, U
 
 
 def config_file(name: str):
@@ -52,6 +57,33 @@ def _value(text: str):
         return float(text)
     except ValueError:
         return text
+
+
+def body_with(body, extra: dict):
+    """``body`` with the ``--body`` coefficients of ``extra`` (NAME -> number)."""
+    joints = list(body.joints)
+    fields = {}
+    for name, value in extra.items():
+        if name.startswith('c_'):
+            i = [j.name for j in joints].index(name[2:])
+            joints[i] = dataclasses.replace(joints[i], c=float(value))
+        else:
+            fields[name] = float(value)
+    return dataclasses.replace(body, joints=tuple(joints), **fields)
+
+
+def muscle_viscosity(arm: Arm, rec: np.ndarray) -> np.ndarray:
+    """The muscles' own viscosity per joint, (n, B, 3) N m s/rad: no loop delay in it.
+
+    The diagonal of G^T diag(dF/dL-dot) G, dF/dL-dot = fbar k(xi) a h'(eta) / v-bar, the
+    force-velocity slope of Eq. 5 at the state's activations and lengthening velocities.
+    """
+    m = arm.muscles
+    q, qd, a = rec[..., Q], rec[..., QD], rec[..., A]
+    xi = m.lengths(q) / m.optimal_length
+    eta = m.velocities(qd) / m.max_velocity
+    slope = m.max_force * force_length(xi) * a * 3.0 / np.cosh(3.0 * eta) ** 2 / m.max_velocity
+    return np.einsum('...m,mj->...j', slope, m.G ** 2)
 
 
 def go(t, n, beta):
@@ -127,6 +159,9 @@ def main(argv=None) -> int:
 
     ap.add_argument('--net', action='append', default=[], metavar='NAME=VALUE',
                     help='another network coefficient')
+    ap.add_argument('--body', action='append', default=[], metavar='NAME=VALUE',
+                    help='a body coefficient: max_velocity, activation_time_constant, '
+                         'c_shoulder, c_elbow, c_wrist')
     ap.add_argument('--duration', type=float, default=0.0, help='s (0: the battery\'s)')
     ap.add_argument('--trace', action='store_true',
                     help="also the hand's speed and u's hand distance from the goal at "
@@ -134,7 +169,8 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     base = load_arm(*(config_file(name) for name in args.pair))
     extra = {k: _value(v) for k, v in (item.split('=', 1) for item in args.net)}
-    base = Arm(base.body, dataclasses.replace(base.network, **extra))
+    body = body_with(base.body, dict(item.split('=', 1) for item in args.body))
+    base = Arm(body, dataclasses.replace(base.network, **extra))
     cfg = load_fidelity()
     cx, cz = cfg.sets['fitted'].vertical_centre
     lo, hi = np.array([cx, cz - 0.15]), np.array([cx, cz + 0.15])
@@ -180,11 +216,14 @@ def main(argv=None) -> int:
             at = [int(round(m.offset / base.dt)) for m in ms]
             print(f'|   offset {ms[0].offset:.2f} / {ms[1].offset:.2f} s: hand to goal '
                   f'{err[at[0], 0]:.1f} / {err[at[1], 1]:.1f} cm |', flush=True)
+            visc = muscle_viscosity(arm, rec)
             for s in (0.2, 0.25, 0.3, 0.4, 0.5, 0.6, 0.75, 1.0):
                 k = int(round(s / base.dt))
                 print(f'|   {s:.2f} s: speed up / down {speed[k, 0]:.2f} / {speed[k, 1]:.2f} '
                       f'm/s, hand to goal {err[k, 0]:.1f} / {err[k, 1]:.1f} cm, '
-                      f"u's hand to goal {gap[k, 0]:.1f} / {gap[k, 1]:.1f} cm |", flush=True)
+                      f"u's hand to goal {gap[k, 0]:.1f} / {gap[k, 1]:.1f} cm, muscle "
+                      f'viscosity up {np.array2string(visc[k, 0], precision=2)} N m s/rad |',
+                      flush=True)
     return 0
 
 
