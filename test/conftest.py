@@ -16,6 +16,18 @@ from neuroarm_ros.model.config import config_dir
 pytest_plugins = ['neuroarm_ros.testing']
 
 
+def pytest_collection_modifyitems(config, items):
+    """Run the files that hold a ``slow`` test first, each file's tests still together.
+
+    ``make test`` spreads whole files over the cores (pytest-xdist, ``--dist loadfile``).
+    A long file started last would run alone at the end; started first, the short files
+    fill the other core beside it. The order within a file, and of the files within each
+    group, is the collection's.
+    """
+    slow = {item.path for item in items if item.get_closest_marker('slow')}
+    items.sort(key=lambda item: item.path not in slow)
+
+
 @pytest.fixture
 def damped_network(tmp_path) -> Path:
     """config/network.yaml with the velocity term of N on: damping b = 1 N m s/rad."""

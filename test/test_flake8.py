@@ -20,6 +20,7 @@ ROOT = Path(__file__).resolve().parents[1]
 CHECKED = ('neuroarm_ros', 'test', 'launch', 'setup.py')
 
 
+@pytest.mark.slow
 @pytest.mark.flake8
 @pytest.mark.linter
 def test_flake8(monkeypatch: pytest.MonkeyPatch) -> None:
