@@ -122,13 +122,13 @@ def test_bench_graph_two_arms_recorded_under_load(capfd, ros_domain_id):
 
 @pytest.mark.parametrize('error, status', [(KeyboardInterrupt, 130), (RuntimeError('x'), 1)])
 def test_bench_graph_load_stopped_on_error(capsys, monkeypatch, error, status):
-    from neuroarm_ros.cli import bench_graph
+    from neuroarm_ros.cli.bench_graph import runner
     seen = {}
 
     def fail(*args, **kwargs):
         seen['pids'] = _children()
         raise error
-    monkeypatch.setattr(bench_graph, '_realtime', fail)
+    monkeypatch.setattr(runner, 'realtime', fail)
     before = _children()
     assert main(['bench', 'graph', '--json', '--load', '--seconds', '1', '--no-lockstep']) \
         == status
