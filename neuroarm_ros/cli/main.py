@@ -15,6 +15,7 @@ import importlib
 import os
 import sys
 
+from neuroarm_ros import phases
 from neuroarm_ros.cli.args import one_line_errors
 
 __all__ = ['main', 'VERBS']
@@ -80,8 +81,10 @@ def main(argv: list[str] | None = None) -> int:
     """
     own = argv is None
     argv = sys.argv[1:] if argv is None else list(argv)
+    phases.mark('run', 'main')
     parser, modules = _build_parser(argv)
     args = parser.parse_args(argv)
+    phases.mark('run', 'imported')
     try:
         status = int(modules[args.verb].run(args) or 0)
     except KeyboardInterrupt:
@@ -92,6 +95,7 @@ def main(argv: list[str] | None = None) -> int:
                 stream.flush()
             except (OSError, ValueError):
                 pass
+        phases.mark('run', 'exit')
         os._exit(status)
     return status
 

@@ -43,6 +43,7 @@ from typing import TYPE_CHECKING
 
 from neuroarm_ros import interface
 from neuroarm_ros import network as net
+from neuroarm_ros import phases
 from neuroarm_ros.cli.args import finite_float, one_line_errors, positive_float
 from neuroarm_ros.cli.monitor import Monitor
 from neuroarm_ros.cli.reporter import Reporter
@@ -272,10 +273,12 @@ def _run_processes(plan: RunPlan, reporter: Reporter, stop: StopSignals,
         # once, for all of them) before it starts rclpy itself
         modules = [interface.node_info(name).module for name in names]
         preload(modules)
+        phases.mark('run', 'preloaded')
         children = start_children(
             [(name, [sys.executable, '-m', module, *node_arguments(plan, name),
                      '--log-level', plan.log_level]) for name, module in zip(names, modules)],
             env, reporter)
+        phases.mark('run', 'forked')
         for child in children:
             watchdog.watch(child)
         context = start_ros(plan.log_level)
@@ -284,6 +287,7 @@ def _run_processes(plan: RunPlan, reporter: Reporter, stop: StopSignals,
         check_boundary(plan.network, reporter)
         executor = make_executor(context)
         executor.add_node(node)
+        phases.mark('run', 'monitor')
         started = time.monotonic()
         while not stop.signum and not monitor.complete():
             executor.spin_once(timeout_sec=0.05)
@@ -295,7 +299,9 @@ def _run_processes(plan: RunPlan, reporter: Reporter, stop: StopSignals,
         if not status:
             status = stop.exit_status()
     finally:
+        phases.mark('run', 'stopping')
         stop_children(children)
+        phases.mark('run', 'stopped')
         watchdog.close()
         if executor is not None:
             executor.shutdown(timeout_sec=1.0)
@@ -307,6 +313,7 @@ def _run_processes(plan: RunPlan, reporter: Reporter, stop: StopSignals,
         return status
     bag = plan.bag if RECORDER in names else None
     summary = _summary(plan, monitor, reporter, bag, bool(stop.signum))
+    phases.mark('run', 'summary')
     return reporter.report_verdict(monitor.plant, bag, status, summary,
                                    monitor.real_time_factor())
 
@@ -393,6 +400,7 @@ def run(args: argparse.Namespace) -> int:
     except UsageError as exc:
         print(f'neuroarm run: error: {exc}', file=sys.stderr)
         return 2
+    phases.mark('run', 'planned')
     for note in net.apply(plan.network):
         print(f'neuroarm run: note: {note}', file=sys.stderr)
     if plan.record and not plan.bag and recorder_available():

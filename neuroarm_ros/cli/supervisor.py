@@ -165,11 +165,38 @@ def preload(modules) -> float:
     for module in modules:
         importlib.import_module(module)
         _preloaded.add(module)
+    _load_type_support(modules)
     arm = load_arm()
     arm.reachable((0.0, 0.0))        # the workspace raster, shared (model.arm caches it)
     if backend.default() == 'compiled':
         backend.warm_up(arm)
     return time.perf_counter() - start
+
+
+def _load_type_support(modules) -> None:
+    """Load the C type support of every message and service the nodes and rclpy's own use.
+
+    A node loads it at its first publisher, subscription or service of a type (70-80 ms
+    a process, most of it importing rosidl_generator_py); loaded here, before the forks, it
+    is loaded once for all of them. Loading starts no thread.
+    """
+    from rclpy.type_support import check_for_type_support
+    owners = [*modules, 'rclpy.parameter_service', 'rclpy.type_description_service',
+              'rclpy.time_source', 'rcl_interfaces.msg']
+    seen = set()
+    for name in owners:
+        try:
+            module = importlib.import_module(name)
+        except ImportError:
+            continue
+        for value in vars(module).values():
+            if (isinstance(value, type) and value not in seen
+                    and hasattr(type(value), '__import_type_support__')):
+                seen.add(value)
+                try:
+                    check_for_type_support(value)
+                except (AttributeError, ImportError, TypeError):
+                    pass         # the node loads it itself, as without a preload
 
 
 def _fork(argv: list[str], env: dict) -> _Forked:

@@ -31,7 +31,7 @@ from neuroarm_ros.model.errors import ConfigError, ModelError
 __all__ = [
     'BodyConfig', 'FEEDBACKS', 'JointConfig', 'MuscleConfig', 'NetworkConfig', 'Reader',
     'Scenario', 'SegmentConfig', 'config_dir', 'load_body', 'load_layered', 'load_network',
-    'load_scenarios', 'load_yaml',
+    'load_scenarios', 'load_yaml', 'safe_load',
 ]
 
 JOINTS = ('shoulder', 'elbow', 'wrist')
@@ -67,6 +67,20 @@ def config_dir() -> Path:
                       '(set NEUROARM_CONFIG_DIR)')
 
 
+#: The YAML loader: libyaml's (a tenth of the pure-Python loader's time: each node process
+#: reads the body, network and node configs at its start) where PyYAML was built with it.
+_LOADER = getattr(yaml, 'CSafeLoader', yaml.SafeLoader)
+
+
+def safe_load(text):
+    """Parse YAML as ``yaml.safe_load`` does, by libyaml where it is available.
+
+    Raises:
+        yaml.YAMLError: not valid YAML (``problem_mark`` says where, as the pure loader's).
+    """
+    return yaml.load(text, Loader=_LOADER)  # noqa: S506 - a safe loader
+
+
 def load_yaml(path: str | os.PathLike) -> dict:
     """Read a YAML mapping; one-line :class:`ConfigError` on any failure."""
     path = Path(path)
@@ -75,7 +89,7 @@ def load_yaml(path: str | os.PathLike) -> dict:
     except OSError as exc:
         raise ConfigError(f'{path}: cannot read: {exc.strerror}') from None
     try:
-        data = yaml.safe_load(text)
+        data = safe_load(text)
     except yaml.YAMLError as exc:
         mark = getattr(exc, 'problem_mark', None)
         where = f' at line {mark.line + 1}' if mark is not None else ''

@@ -13,8 +13,10 @@ is up is missed; ``topics`` replaces that list, ``regex`` and ``all_topics`` add
 topics found by graph discovery (types and QoS taken from their publishers, as
 ``ros2 bag record`` does). The offered QoS of the publishers goes to the metadata.
 
-SIGINT and SIGTERM: the node keeps taking messages until none arrived for 0.2 s
-(at most ``drain_timeout``, 3 s), then closes the bag (summary, footer, metadata.yaml).
+SIGINT and SIGTERM: the node keeps taking messages until none arrived for 0.2 s, or for
+20 ms once no publisher of its topics is left (the graph's nodes go only once the recorder
+has acknowledged their last messages: what they sent is in its queue), at most
+``drain_timeout`` (3 s); then it closes the bag (summary, footer, metadata.yaml).
 
 Resets: a reset of the plant puts simulation time back to 0. The recorder marks each in
 the bag: metadata.yaml's ``custom_data`` entry ``epoch_starts_ns`` lists the bag times
@@ -39,12 +41,13 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 
+from neuroarm_ros import phases
 from neuroarm_ros.bag.analysis import EPOCH_STARTS_KEY
 from neuroarm_ros.bag.errors import BagError
 from neuroarm_ros.bag.metadata import make_qos
 from neuroarm_ros.bag.writer import BagWriter, DEFAULT_FLUSH_INTERVAL, STORAGES
 from neuroarm_ros.interface import qos_kind, QosKind, RECORDER, TOPICS
-from neuroarm_ros.nodes.compose import make_executor
+from neuroarm_ros.nodes.compose import make_executor, STOP_POLL
 from neuroarm_ros.nodes.qos import profile as qos_profile
 
 __all__ = ['BagRecorder', 'GRAPH_TOPICS', 'default_bag_path', 'main']
@@ -244,6 +247,10 @@ class BagRecorder(Node):
         self.received += 1
         self.last_message = time.monotonic()
 
+    def publishers_left(self) -> bool:
+        """Whether any publisher of a recorded topic is still there (a graph query)."""
+        return any(sub.get_publisher_count() for sub in self._subs.values())
+
     def close(self) -> Path | None:
         """Close the bag (metadata.yaml written); return its path, or None if closed."""
         if not self.writer.is_open:
@@ -258,6 +265,25 @@ class BagRecorder(Node):
         return self.writer.path
 
 
+#: s without a message after which a stopping recorder has taken what was in flight.
+DRAIN_QUIET = 0.2
+#: The same once no publisher of its topics is left: their last messages, acknowledged, are
+#: in its queue already; a publisher killed outright stays counted until its lease ends.
+DRAIN_QUIET_ALONE = 0.02
+
+
+def _drain(node: BagRecorder, executor, timeout: float) -> None:
+    """Take what is in flight until quiet (:data:`DRAIN_QUIET`, ``*_ALONE``), ``timeout`` at most."""
+    deadline = time.monotonic() + timeout
+    while True:
+        now = time.monotonic()
+        quiet = now - node.last_message
+        if (now >= deadline or quiet >= DRAIN_QUIET
+                or (quiet >= DRAIN_QUIET_ALONE and not node.publishers_left())):
+            return
+        executor.spin_once(timeout_sec=0.01)
+
+
 def main(args: list[str] | None = None) -> int:
     """Run the recorder until SIGINT/SIGTERM; return the exit status."""
     stop = {'signal': None}
@@ -265,7 +291,9 @@ def main(args: list[str] | None = None) -> int:
     def on_signal(signum, _frame):
         stop['signal'] = signum
 
+    phases.mark(RECORDER, 'main')
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    phases.mark(RECORDER, 'rclpy_init')
     signal.signal(signal.SIGINT, on_signal)
     signal.signal(signal.SIGTERM, on_signal)
     try:
@@ -283,21 +311,23 @@ def main(args: list[str] | None = None) -> int:
         rclpy.try_shutdown()
         return 1
     executor.add_node(node)
+    phases.mark(RECORDER, 'constructed')
     drain_timeout = 3.0     # > the nodes' FLUSH_TIMEOUT: their last messages come in
     try:
         while stop['signal'] is None:
-            executor.spin_once(timeout_sec=0.1)
-        # Drain: keep taking what is in flight until quiet for 0.2 s (at most drain_timeout).
-        deadline = time.monotonic() + drain_timeout
-        while time.monotonic() < deadline and time.monotonic() - node.last_message < 0.2:
-            executor.spin_once(timeout_sec=0.05)
+            executor.spin_once(timeout_sec=STOP_POLL)
+        phases.mark(RECORDER, 'stopping')
+        _drain(node, executor, drain_timeout)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
+        phases.mark(RECORDER, 'drained')
         node.close()
+        phases.mark(RECORDER, 'closed')
         executor.shutdown()
         node.destroy_node()
         rclpy.try_shutdown()
+        phases.mark(RECORDER, 'exit')
     return 0
 
 

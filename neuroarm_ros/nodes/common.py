@@ -26,14 +26,15 @@ from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 from rclpy.task import Future
 
-from neuroarm_ros.nodes.compose import make_executor
+from neuroarm_ros import phases
+from neuroarm_ros.nodes.compose import make_executor, STOP_POLL
 from neuroarm_ros.nodes.diagnostics import Diagnostics
 from neuroarm_ros.nodes.pacing import realtime_refusal
 from neuroarm_ros.nodes.params import declare, ParameterError, ParamSpec
 from neuroarm_ros.nodes.simtime import dt_ns
 
 __all__ = ['ArmNode', 'COMMON_PARAMS', 'MODES', 'StartupError', 'make_executor', 'run_node',
-           'STEADY']
+           'STEADY', 'STOP_POLL']
 
 #: Timing modes of the graph (plant parameter ``mode``, shared by all nodes).
 MODES = ('realtime', 'lockstep')
@@ -171,7 +172,9 @@ def run_node(node_class: type[ArmNode], args: list[str] | None = None) -> int:
     Status 2 and one line on stderr for a refused parameter or config file; 0 after Ctrl-C,
     SIGTERM or the node finishing its work; the node's ``exit_code`` otherwise.
     """
+    phases.mark(node_class.NAME, 'main')
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    phases.mark(node_class.NAME, 'rclpy_init')
     stop = []
 
     def on_signal(signum, _frame):
@@ -187,6 +190,7 @@ def run_node(node_class: type[ArmNode], args: list[str] | None = None) -> int:
         return 2
     executor = make_executor()
     executor.add_node(node)
+    phases.mark(node_class.NAME, 'constructed')
     # what start-up made (modules, the model, the workspace raster) lives as long as the
     # process: out of the garbage collector's sight, so its passes stay short
     gc.freeze()
@@ -195,12 +199,15 @@ def run_node(node_class: type[ArmNode], args: list[str] | None = None) -> int:
         # spin_once in a loop: rclpy's EventsExecutor hangs in spin_until_future_complete
         # without a timeout (rclpy 7.1.6)
         while node.context.ok() and not node.finished.done() and not stop:
-            executor.spin_once(timeout_sec=0.1)
+            executor.spin_once(timeout_sec=STOP_POLL)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
+        phases.mark(node_class.NAME, 'stopping')
         executor.shutdown(timeout_sec=1.0)
         flush(node)
+        phases.mark(node_class.NAME, 'flushed')
         node.destroy_node()
         rclpy.try_shutdown()
+        phases.mark(node_class.NAME, 'exit')
     return node.exit_code

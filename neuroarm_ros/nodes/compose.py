@@ -19,13 +19,18 @@ from typing import Mapping, Sequence
 from neuroarm_ros import interface
 
 __all__ = ['build_in_process', 'EXECUTOR_ENV', 'EXECUTORS', 'executor_kind', 'make_executor',
-           'node_class']
+           'node_class', 'STOP_POLL']
 
 #: The executors a neuroarm process may spin: rclpy's EventsExecutor (the default) or its
 #: SingleThreadedExecutor.
 EXECUTORS = ('events', 'single')
 #: The environment variable that chooses the executor (``single`` or ``events``).
 EXECUTOR_ENV = 'NEUROARM_EXECUTOR'
+#: s a node process's spin waits for work at most before it looks for SIGINT / SIGTERM
+#: (every node and the recorder): a signal does not wake the executor's wait (its Python
+#: handler runs once the wait returns), so this bounds how late a process starts to stop.
+#: An idle wake-up costs some microseconds.
+STOP_POLL = 0.02
 
 
 def executor_kind(kind: str | None = None) -> str:

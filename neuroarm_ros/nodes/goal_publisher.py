@@ -28,6 +28,7 @@ from geometry_msgs.msg import PointStamped
 import numpy as np
 import yaml
 
+from neuroarm_ros.model.config import safe_load
 from neuroarm_ros.nodes import chaos
 from neuroarm_ros.nodes.cdr import PointDecoder
 from neuroarm_ros.nodes.common import ArmNode, run_node, StartupError
@@ -64,7 +65,7 @@ def load_goals(path: str | Path, arm) -> list[np.ndarray]:
     """
     path = Path(path)
     try:
-        data = yaml.safe_load(path.read_text(encoding='utf-8'))
+        data = safe_load(path.read_text(encoding='utf-8'))
     except (OSError, yaml.YAMLError) as exc:
         raise StartupError(f'{path}: cannot read goals: {str(exc).splitlines()[0]}') from None
     if not isinstance(data, dict) or not isinstance(data.get('goals'), list) \

@@ -25,7 +25,6 @@ from rcl_interfaces.msg import (
 from rclpy.exceptions import ParameterException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
-import yaml
 
 __all__ = ['ParamSpec', 'ParameterError', 'declare', 'node_defaults', 'nodes_yaml',
            'unknown_overrides']
@@ -110,8 +109,9 @@ def nodes_yaml() -> Path:
 def node_defaults(node_name: str, path: Path | None = None) -> dict[str, Any]:
     """The defaults of ``node_name``: its ``ros__parameters`` over those of ``/**``."""
     path = nodes_yaml() if path is None else path
+    from neuroarm_ros.model.config import safe_load
     with open(path, encoding='utf-8') as stream:
-        data = yaml.safe_load(stream) or {}
+        data = safe_load(stream) or {}
     values: dict[str, Any] = {}
     for key in ('/**', node_name):
         section = data.get(key) or {}

@@ -67,6 +67,7 @@ from sensor_msgs.msg import JointState
 from std_srvs.srv import SetBool, Trigger
 from visualization_msgs.msg import MarkerArray
 
+from neuroarm_ros import phases
 from neuroarm_ros.model.criteria import RUN_JOINT_MARGIN
 from neuroarm_ros.nodes import chaos
 from neuroarm_ros.nodes.cdr import (
@@ -149,11 +150,14 @@ class Plant(ArmNode):
         self._hand = point_layout(FRAME)
         self._clock_out = clock_layout()
         self._markers = MarkerPicture()
-        self._pub_js = self.create_publisher(JointState, 'joint_states', SIGNAL_QOS)
         self._pub_hand = self.create_publisher(PointStamped, 'hand', SIGNAL_QOS)
         self._pub_ms = self.create_publisher(JointState, 'muscle_states', SIGNAL_QOS)
         self._pub_clock = self.create_publisher(ClockMsg, 'clock', CLOCK_QOS)
         self._pub_markers = self.create_publisher(MarkerArray, 'arm_markers', MARKER_QOS)
+        # joint_states last: a participant announces its writers in the order they are made,
+        # over one reliable channel, so a subscriber that acknowledged tick 0 of joint_states
+        # (the start gate's proof) has matched every other writer of the plant too
+        self._pub_js = self.create_publisher(JointState, 'joint_states', SIGNAL_QOS)
         # only the stamps: which hop a missed deadline counts against; created first, so an
         # executor that has both ready takes torque_command k before motor_command k
         self.create_subscription(JointState, 'torque_command', self._on_torque, SIGNAL_QOS,
@@ -294,7 +298,10 @@ class Plant(ArmNode):
             lambda: (self.lockstep and not self._first_command_here()
                      and bool(self.count_publishers('motor_command'))))
         if step.announce:
+            phases.mark('plant', 'gate_subscribers')
             self._publish_tick(resend=True)      # for the subscribers to acknowledge
+        if step.open:
+            phases.mark('plant', 'gate_open')
         if step.unacked:
             self.get_logger().warning(
                 f'joint_states not acknowledged by every subscriber after '
@@ -355,6 +362,8 @@ class Plant(ArmNode):
         self.state = state
         self.outputs = outputs
         self.k += 1
+        if self.k == 1:
+            phases.mark('plant', 'first_step')
         self.commands.stepped(self.k, stale)
         self.t_ns += self.dt_ns
         self.ticks_total += 1
@@ -364,6 +373,7 @@ class Plant(ArmNode):
         duration = self.p['duration']
         if duration > 0 and self.t_ns >= round(duration * 1e9):
             self.finished_sim = True
+            phases.mark('plant', 'last_tick')
         self._publish_tick()
         if self.finished_sim:
             self.publish_diagnostics()

@@ -18,8 +18,10 @@ from typing import NamedTuple
 
 __all__ = ['ACK_WAIT_MAX', 'GateStep', 'START_GRACE', 'StartGate']
 
-#: Wall ns between the subscribers' arrival and the first step (discovery to settle).
-START_GRACE = 200_000_000
+#: Wall ns between the subscribers' arrival and the first step (discovery to settle). The
+#: acknowledgements of tick 0 prove the links; the grace is a margin over them (it was 200
+#: ms, 0.2 s of every start, from before the gate waited for acknowledgements).
+START_GRACE = 20_000_000
 #: Wall ns the gate waits at most for the subscribers to acknowledge tick 0 (a
 #: subscriber's side of discovery took over 5 s on a loaded 2-core machine).
 ACK_WAIT_MAX = 30_000_000_000
