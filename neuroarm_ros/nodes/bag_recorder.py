@@ -273,7 +273,7 @@ DRAIN_QUIET_ALONE = 0.02
 
 
 def _drain(node: BagRecorder, executor, timeout: float) -> None:
-    """Take what is in flight until quiet (:data:`DRAIN_QUIET`, ``*_ALONE``), ``timeout`` at most."""
+    """Take what is in flight until quiet (:data:`DRAIN_QUIET`, ``*_ALONE``), or ``timeout``."""
     deadline = time.monotonic() + timeout
     while True:
         now = time.monotonic()
