@@ -17,12 +17,17 @@
   as the initial peer, tried for participant ids 0..31 (maxInitialPeersRange, as rmw_fastrtps
   uses for LOCALHOST): up to 32 ROS processes a domain on this machine.
   Measured with `ss -ulpn`: test/test_network_boundary.py.
+  A new participant announces itself 10 times 20 ms apart (Fast DDS's default: 5 times
+  100 ms apart), then every 250 ms: the nodes of a run, made within some 100 ms of each
+  other, find each other in tens of milliseconds, not in a few hundred.
   Writers: a reliable writer asks its readers to acknowledge what they have not yet by a
-  heartbeat every 100 ms (Fast DDS's default: 3 s). A node at its end waits for its last
-  messages to be acknowledged (nodes.common.flush); with 3 s a message published just after
-  a heartbeat kept it waiting up to 2 s (its limit), on loopback and shared memory where an
-  acknowledgement takes under a millisecond. Heartbeats go only while something is
-  unacknowledged.
+  heartbeat every 50 ms (Fast DDS's default: 3 s). The plant's start gate waits for its
+  subscribers to acknowledge tick 0, and a node at its end for its last messages to be
+  acknowledged (nodes.common.flush): each waits for the next heartbeat, on loopback and
+  shared memory where an acknowledgement takes under a millisecond. With 3 s a node's last
+  messages kept it waiting up to 2 s (its limit); with 100 ms the gate waited 50-200 ms.
+  Heartbeats go only while something is unacknowledged (20 a second a writer while the
+  graph runs, against its 200 messages).
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -49,6 +54,13 @@
         <useBuiltinTransports>false</useBuiltinTransports>
         <builtin>
           <discovery_config>
+            <initialAnnouncements>
+              <count>10</count>
+              <period>
+                <sec>0</sec>
+                <nanosec>20000000</nanosec>
+              </period>
+            </initialAnnouncements>
             <leaseAnnouncement>
               <sec>0</sec>
               <nanosec>250000000</nanosec>
@@ -75,7 +87,7 @@
       <times>
         <heartbeatPeriod>
           <sec>0</sec>
-          <nanosec>100000000</nanosec>
+          <nanosec>50000000</nanosec>
         </heartbeatPeriod>
       </times>
     </data_writer>

@@ -255,21 +255,21 @@ def load_run(path: str | Path, namespace: str | None = None, *,
         BagError: Unreadable bag (see :func:`neuroarm_ros.bag.reader.open_bag`).
         BagContentError: Expected topics missing or of another type.
     """
-    with open_bag(path) as reader:
+    with open_bag(path) as reader:           # opened once: opening parses all its QoS
         types = {c.topic: c.msgtype for c in reader.connections}
-    marked = _marked_starts(_custom_data(path))
-    ns = find_namespace(types, namespace)
-    names = {rel: f'{ns}/{rel}' for rel in (*EXPECTED_TOPICS, *OPTIONAL_TOPICS)}
-    missing = [names[r] for r in EXPECTED_TOPICS if names[r] not in types]
-    if missing:
-        raise BagContentError(f'bag {path} lacks the topics {", ".join(missing)} '
-                              f'(has: {", ".join(sorted(types)) or "none"})')
-    for rel, want in {**EXPECTED_TOPICS, **OPTIONAL_TOPICS}.items():
-        got = types.get(names[rel])
-        if got is not None and got != want:
-            raise BagContentError(f'topic {names[rel]} has type {got}, expected {want}')
-    raw_topics = [names[r] for r in ('goal', 'hand', 'joint_states', 'muscle_states')]
-    raw = read_raw(path, raw_topics)
+        marked = _marked_starts(_custom_data(path))
+        ns = find_namespace(types, namespace)
+        names = {rel: f'{ns}/{rel}' for rel in (*EXPECTED_TOPICS, *OPTIONAL_TOPICS)}
+        missing = [names[r] for r in EXPECTED_TOPICS if names[r] not in types]
+        if missing:
+            raise BagContentError(f'bag {path} lacks the topics {", ".join(missing)} '
+                                  f'(has: {", ".join(sorted(types)) or "none"})')
+        for rel, want in {**EXPECTED_TOPICS, **OPTIONAL_TOPICS}.items():
+            got = types.get(names[rel])
+            if got is not None and got != want:
+                raise BagContentError(f'topic {names[rel]} has type {got}, expected {want}')
+        raw_topics = [names[r] for r in ('goal', 'hand', 'joint_states', 'muscle_states')]
+        raw = read_raw(path, raw_topics, reader)
     empty = [names[r] for r in ('hand', 'joint_states', 'muscle_states')
              if not raw[names[r]].data]
     if empty:

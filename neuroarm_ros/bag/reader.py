@@ -178,7 +178,8 @@ def read_messages(path: str | Path, topics: Sequence[str] | None = None,
     return out
 
 
-def read_raw(path: str | Path, topics: Sequence[str]) -> dict[str, RawMessages]:
+def read_raw(path: str | Path, topics: Sequence[str], reader: Reader | None = None,
+             ) -> dict[str, RawMessages]:
     """Read the serialized messages of some topics of a bag, without deserializing them.
 
     Only the chunks holding these topics are read (mcap); the caller decodes the bytes
@@ -187,6 +188,8 @@ def read_raw(path: str | Path, topics: Sequence[str]) -> dict[str, RawMessages]:
     Args:
         path: The bag.
         topics: The topic names to read.
+        reader: The bag opened already (:func:`open_bag`): opening one parses its metadata
+            and every topic's QoS, a tenth of a second for a bag of the graph.
 
     Returns:
         topic -> its messages, in bag order (topics the bag lacks are absent).
@@ -194,21 +197,23 @@ def read_raw(path: str | Path, topics: Sequence[str]) -> dict[str, RawMessages]:
     Raises:
         BagError: See :func:`open_bag`; also on data that cannot be read to the end.
     """
+    if reader is None:
+        with open_bag(path) as opened:
+            return read_raw(path, topics, opened)
     out: dict[str, RawMessages] = {}
-    with open_bag(path) as reader:
-        conns = [c for c in reader.connections if c.topic in topics]
-        for conn in conns:
-            out.setdefault(conn.topic, RawMessages(conn.topic, conn.msgtype, [], []))
-        if not conns:
-            return out
-        try:
-            for conn, stamp, data in reader.messages(connections=conns):
-                entry = out[conn.topic]
-                entry.bag_ns.append(stamp)
-                entry.data.append(bytes(data))
-        except (ReaderError, OSError, sqlite3.Error, struct.error, KeyError, ValueError,
-                IndexError, AssertionError) as exc:
-            raise BagFormatError(f'bag {path} cannot be read to the end: {exc}') from None
+    conns = [c for c in reader.connections if c.topic in topics]
+    for conn in conns:
+        out.setdefault(conn.topic, RawMessages(conn.topic, conn.msgtype, [], []))
+    if not conns:
+        return out
+    try:
+        for conn, stamp, data in reader.messages(connections=conns):
+            entry = out[conn.topic]
+            entry.bag_ns.append(stamp)
+            entry.data.append(bytes(data))
+    except (ReaderError, OSError, sqlite3.Error, struct.error, KeyError, ValueError,
+            IndexError, AssertionError) as exc:
+        raise BagFormatError(f'bag {path} cannot be read to the end: {exc}') from None
     return out
 
 

@@ -49,9 +49,9 @@ from neuroarm_ros.cli.monitor import Monitor
 from neuroarm_ros.cli.reporter import Reporter
 from neuroarm_ros.cli.run_plan import (node_arguments, NODES, overrides, plan_from_args,
                                        RECORDER, RunPlan, UsageError)
-from neuroarm_ros.cli.supervisor import (check_boundary, Child, child_env, preload,
+from neuroarm_ros.cli.supervisor import (can_fork, check_boundary, Child, child_env, preload,
                                          recorder_available, start_children, start_ros,
-                                         stop_children, StopSignals, Watchdog)
+                                         stop_children, StopSignals, Watchdog, Zygote)
 from neuroarm_ros.cli.verdict import EXIT_STATUS_HELP
 
 if TYPE_CHECKING:
@@ -250,7 +250,7 @@ def _summary(plan: RunPlan, monitor: Monitor, reporter: Reporter, bag: str | Non
 
 
 def _run_processes(plan: RunPlan, reporter: Reporter, stop: StopSignals,
-                   parts: tuple[Child, ...] = ()) -> int:
+                   parts: tuple[Child, ...] = (), zygote: Zygote | None = None) -> int:
     import time
 
     from rclpy.node import Node
@@ -271,13 +271,15 @@ def _run_processes(plan: RunPlan, reporter: Reporter, stop: StopSignals,
     try:
         # the nodes are forked from this process (rclpy, numba and the node modules imported
         # once, for all of them) before it starts rclpy itself
+        # (by the zygote, which preloaded them while this process made the plan)
         modules = [interface.node_info(name).module for name in names]
-        preload(modules)
-        phases.mark('run', 'preloaded')
-        children = start_children(
-            [(name, [sys.executable, '-m', module, *node_arguments(plan, name),
-                     '--log-level', plan.log_level]) for name, module in zip(names, modules)],
-            env, reporter)
+        specs = [(name, [sys.executable, '-m', module, *node_arguments(plan, name),
+                         '--log-level', plan.log_level]) for name, module in zip(names, modules)]
+        children = zygote.start_children(specs, env, reporter) if zygote is not None else None
+        if children is None:
+            preload(modules)
+            phases.mark('run', 'preloaded')
+            children = start_children(specs, env, reporter)
         phases.mark('run', 'forked')
         for child in children:
             watchdog.watch(child)
@@ -393,8 +395,31 @@ def _view_options(args: argparse.Namespace) -> list[str]:
     return out
 
 
+def _zygote(args: argparse.Namespace) -> Zygote | None:
+    """The zygote of a run of processes (:class:`Zygote`), made before anything is checked.
+
+    None in process, with ``NEUROARM_FORK=0``, or where it cannot be made: the nodes are then
+    forked from this process after its own preload, or started as new interpreters.
+    """
+    if args.in_process or not can_fork():
+        return None
+    try:
+        return Zygote(interface.node_info(name).module for name in (RECORDER, *NODES))
+    except OSError:
+        return None
+
+
 def run(args: argparse.Namespace) -> int:
     """Run the graph; return the exit status (0 done, 1 failure, 2 bad arguments)."""
+    zygote = _zygote(args)
+    try:
+        return _run(args, zygote)
+    finally:
+        if zygote is not None:
+            zygote.close()
+
+
+def _run(args: argparse.Namespace, zygote: Zygote | None) -> int:
     try:
         plan = plan_from_args(args)
     except UsageError as exc:
@@ -429,7 +454,7 @@ def run(args: argparse.Namespace) -> int:
         if plan.in_process:
             status = _run_in_process(plan, reporter, stop, parts)
         else:
-            status = _run_processes(plan, reporter, stop, parts)
+            status = _run_processes(plan, reporter, stop, parts, zygote)
         return status
     finally:
         if view is not None:

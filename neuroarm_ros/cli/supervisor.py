@@ -19,14 +19,17 @@ what is left; a :class:`Watchdog` process kills the groups if this process dies 
 
 from __future__ import annotations
 
+import array
 import collections
 import fcntl
 import importlib
 import importlib.util
 import io
+import json
 import os
 from pathlib import Path
 import signal
+import socket
 import subprocess
 import sys
 import threading
@@ -36,13 +39,14 @@ import warnings
 
 from neuroarm_ros import interface
 from neuroarm_ros import network as net
+from neuroarm_ros import phases
 
 if TYPE_CHECKING:
     from neuroarm_ros.cli.reporter import Reporter
 
 __all__ = ['can_fork', 'check_boundary', 'Child', 'child_env', 'FORK_ENV', 'preload',
            'recorder_available', 'start_children', 'start_ros', 'RECORDER_STOP_GRACE',
-           'STOP_GRACE', 'stop_children', 'StopSignals', 'Watchdog']
+           'STOP_GRACE', 'stop_children', 'StopSignals', 'Watchdog', 'Zygote']
 
 #: The environment variable that turns forking off: ``0`` starts every node as a new
 #: interpreter (``neuroarm bench startup`` compares the two).
@@ -285,7 +289,7 @@ class Child:
     """A node process in a session of its own; its output relayed line by line."""
 
     def __init__(self, name: str, argv: list[str], env: dict, reporter: Reporter,
-                 fork: bool = False, relay: bool = True):
+                 fork: bool = False, relay: bool = True, proc: _Forked | None = None):
         """Start ``argv``; each line it prints goes to ``reporter.line`` as ``[name] line``.
 
         Args:
@@ -296,11 +300,15 @@ class Child:
             fork: fork this process for ``argv`` = ``[python, -m, module, ...]`` where
                 :func:`can_fork` and ``module`` was preloaded (:func:`preload`).
             relay: start relaying the output now (else :meth:`start_relay`).
+            proc: the node forked already (by a :class:`Zygote`): watch and relay it.
         """
         self.name = name
-        self.forked = (fork and len(argv) > 2 and argv[1] == '-m' and argv[2] in _preloaded
-                       and can_fork())
-        if self.forked:
+        self.forked = proc is not None or (
+            fork and len(argv) > 2 and argv[1] == '-m' and argv[2] in _preloaded
+            and can_fork())
+        if proc is not None:
+            self.proc = proc
+        elif self.forked:
             self.proc = _fork(argv, env)
         else:
             self.proc = subprocess.Popen(
@@ -355,6 +363,132 @@ def start_children(specs: list[tuple[str, list[str]]], env: dict, reporter: Repo
         for child in children:
             child.start_relay()
     return children
+
+
+#: prctl(2) option: orphaned descendants are re-parented to this process, not to init.
+_PR_SET_CHILD_SUBREAPER = 36
+
+
+class Zygote:
+    """A process forked at the start of a run that preloads the nodes and forks them on request.
+
+    ``neuroarm run`` makes it first thing, before it checks its arguments and loads the model
+    (0.3-0.4 s), so that the preload (:func:`preload`: rclpy, numba's compiled steps, the
+    node modules; 0.7-0.8 s) runs meanwhile, on the other core. Once the plan is made,
+    :meth:`start_children` sends it the nodes' command lines and environment; it forks each
+    node as :func:`_fork` does (a session of its own, ``module.main()`` run as ``-m`` would)
+    and sends back their pids and output pipes (descriptors over a Unix socket), then exits.
+    This process is the nodes' subreaper (``PR_SET_CHILD_SUBREAPER``): once the zygote has
+    exited they are its children, watched, signalled and reaped as forked ones are. The
+    zygote is in a session of its own (a Ctrl-C at the terminal is this process's to handle)
+    and ends by itself when this process goes before asking (end of file on its socket).
+    """
+
+    def __init__(self, modules):
+        """Fork the zygote; it preloads ``modules`` at once.
+
+        Raises:
+            OSError: no fork, no Unix socket or no subreaper here.
+        """
+        import ctypes
+        libc = ctypes.CDLL(None, use_errno=True)
+        if libc.prctl(_PR_SET_CHILD_SUBREAPER, 1, 0, 0, 0) != 0:
+            raise OSError(ctypes.get_errno(), 'prctl(PR_SET_CHILD_SUBREAPER)')
+        self._sock, theirs = socket.socketpair(socket.AF_UNIX, socket.SOCK_SEQPACKET)
+        for stream in (sys.stdout, sys.stderr):
+            stream.flush()
+        with warnings.catch_warnings():
+            # numpy's BLAS threads (pthread_atfork-safe) are the only others this early
+            warnings.simplefilter('ignore', DeprecationWarning)
+            pid = os.fork()
+        if pid == 0:                        # pragma: no cover - the zygote
+            self._sock.close()
+            _zygote(theirs, list(modules))
+        theirs.close()
+        self.pid = pid
+        self._done = False
+
+    def start_children(self, specs: list[tuple[str, list[str]]], env: dict,
+                       reporter: Reporter) -> list[Child] | None:
+        """Have the zygote fork ``(name, argv)`` nodes in ``env``; relay their output.
+
+        Returns:
+            The children, or None if the zygote could not (it died, or was used already):
+            the caller starts them itself then.
+        """
+        if self._done:
+            return None
+        self._done = True
+        try:
+            self._sock.sendall(json.dumps({'argvs': [argv for _, argv in specs],
+                                           'env': dict(env)}).encode())
+            data, fds, _, _ = socket.recv_fds(self._sock, 1 << 16, len(specs))
+            pids = json.loads(data) if data else None
+        except (OSError, ValueError):
+            pids, fds = None, []
+        finally:
+            self._reap()
+        if not pids or len(pids) != len(specs) or len(fds) != len(specs):
+            for pid in pids or []:
+                _kill_group(pid)
+            for fd in fds:
+                os.close(fd)
+            return None
+        children = [Child(name, argv, env, reporter, relay=False,
+                          proc=_Forked(argv, pid, open(fd, 'r', buffering=1,
+                                                       errors='replace')))
+                    for (name, argv), pid, fd in zip(specs, pids, fds)]
+        for child in children:
+            child.start_relay()
+        return children
+
+    def close(self) -> None:
+        """End the zygote if it is still there (a run that started no node)."""
+        self._done = True
+        self._sock.close()
+        self._reap(kill=True)
+
+    def _reap(self, kill: bool = False) -> None:
+        if self.pid is None:
+            return
+        try:
+            if kill:
+                os.kill(self.pid, signal.SIGKILL)
+            os.waitpid(self.pid, 0)
+        except OSError:
+            pass
+        self.pid = None
+
+
+def _kill_group(pgid: int) -> None:
+    try:
+        os.killpg(pgid, signal.SIGKILL)
+    except OSError:
+        pass
+
+
+def _zygote(sock: socket.socket, modules: list[str]) -> None:  # pragma: no cover - forked
+    """The zygote's life: preload, fork the nodes asked for, send their pids and pipes, exit."""
+    code = 1
+    try:
+        os.setsid()
+        try:
+            preload(modules)
+        except Exception:  # noqa: BLE001 - a node imports what it needs itself then
+            pass
+        phases.mark('zygote', 'preloaded')
+        data = sock.recv(1 << 22)
+        if data:
+            request = json.loads(data)
+            procs = [_fork(argv, request['env']) for argv in request['argvs']]
+            fds = [proc.stdout.fileno() for proc in procs]
+            sock.sendmsg([json.dumps([proc.pid for proc in procs]).encode()],
+                         [(socket.SOL_SOCKET, socket.SCM_RIGHTS, array.array('i', fds))])
+        code = 0
+    except BaseException:  # noqa: B036 - whatever happens, never return into the run's code
+        pass
+    finally:
+        os._exit(code)
 
 
 class Watchdog:
