@@ -111,3 +111,91 @@ def test_a_forked_node_runs_its_main_in_a_session_of_its_own(tmp_path):
     assert fields[fields.index('env') + 1] == 'given'
     assert pipe not in fields[fields.index('fds') + 1:]     # what exec would close is closed
     assert after == 'after rclpy False'                     # no fork once rclpy ran here
+
+
+#: A zygote node module: once the file FORKEE_GO exists (the zygote has gone), reports its
+#: parent and session, then exits (status 3) or, given ``wait``, waits to be killed.
+ZYGOTE_NODE = r"""
+import os, sys, time
+def main():
+    deadline = time.monotonic() + 60
+    while not os.path.exists(os.environ['FORKEE_GO']) and time.monotonic() < deadline:
+        time.sleep(0.01)
+    print('node', os.getpid(), 'ppid', os.getppid(), 'sid', os.getsid(0),
+          'env', os.environ.get('FORKEE_VALUE'), 'argv', *sys.argv[1:], flush=True)
+    if sys.argv[1:] == ['wait']:
+        time.sleep(120)
+    return 3
+"""
+
+#: In a fresh process: a zygote preloads the module; this process makes its "plan", then
+#: has the zygote fork two nodes; one exits, one is killed; both are reaped here.
+ZYGOTE_SCRIPT = r"""
+import io, os, signal, sys
+sys.path.insert(0, sys.argv[1])
+from neuroarm_ros.cli import supervisor
+from neuroarm_ros.cli.reporter import Reporter
+zygote = supervisor.Zygote(['zygote_node'])
+zpid = zygote.pid
+out = io.StringIO()
+done, waiting = zygote.start_children(
+    [('done', [sys.executable, '-m', 'zygote_node', 'x']),
+     ('waiting', [sys.executable, '-m', 'zygote_node', 'wait'])],
+    {'FORKEE_VALUE': 'given', 'FORKEE_GO': sys.argv[1] + '/go'}, Reporter(out))
+print('zygote gone', not os.path.exists(f'/proc/{zpid}'))
+open(sys.argv[1] + '/go', 'w').close()
+print('again', zygote.start_children([('x', [sys.executable, '-m', 'zygote_node'])], {},
+                                     Reporter(out)))
+print('done', done.forked, done.proc.wait(timeout=60.0))
+waiting.signal(signal.SIGKILL)
+print('killed', waiting.proc.wait(timeout=60.0))
+for child in (done, waiting):
+    child.join_output()
+    print('reaped', not os.path.exists(f'/proc/{child.proc.pid}'))
+print('me', os.getpid())
+print(out.getvalue().strip())
+zygote.close()
+"""
+
+
+def test_a_zygote_forks_the_nodes_and_this_process_reaps_them(tmp_path):
+    """The zygote's nodes run their main as forked ones do, and become this process's."""
+    (tmp_path / 'zygote_node.py').write_text(ZYGOTE_NODE)
+    env = {k: v for k, v in os.environ.items() if k != supervisor.FORK_ENV}
+    proc = subprocess.run([sys.executable, '-c', ZYGOTE_SCRIPT, str(tmp_path)], env=env,
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    lines = proc.stdout.splitlines()
+    assert lines[0] == 'zygote gone True'            # it forked them and exited
+    assert lines[1] == 'again None'                  # one use only: the caller starts them
+    assert lines[2] == 'done True 3'                 # the node's own exit status
+    assert lines[3] == f'killed {-signal.SIGKILL}'
+    assert lines[4:6] == ['reaped True', 'reaped True']     # no zombie left
+    me = lines[6].split()[1]
+    nodes = {line.split()[0]: line.split()[1:] for line in lines[7:]}
+    assert set(nodes) == {'[done]', '[waiting]'}
+    for name, fields in nodes.items():
+        pid = fields[1]
+        assert fields[fields.index('ppid') + 1] == me, fields    # this process's child
+        assert fields[fields.index('sid') + 1] == pid             # a session of its own
+        assert fields[fields.index('env') + 1] == 'given'
+    assert nodes['[done]'][-1] == 'x' and nodes['[waiting]'][-1] == 'wait'
+
+
+#: A zygote closed unused (a run whose arguments were refused) leaves no process.
+UNUSED_SCRIPT = r"""
+import os, sys
+from neuroarm_ros.cli import supervisor
+zygote = supervisor.Zygote([])
+pid = zygote.pid
+zygote.close()
+print('gone', not os.path.exists(f'/proc/{pid}'))
+"""
+
+
+def test_an_unused_zygote_is_ended_and_reaped():
+    env = {k: v for k, v in os.environ.items() if k != supervisor.FORK_ENV}
+    proc = subprocess.run([sys.executable, '-c', UNUSED_SCRIPT], env=env,
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.split() == ['gone', 'True']

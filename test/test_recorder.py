@@ -253,3 +253,30 @@ def test_loss_free_200_hz_for_20_s(tmp_path):
     counts = _counts(bag)
     for rel in SIGNALS + ['hand', 'clock']:
         assert counts[f'/arm/{rel}'] == n, (rel, counts)
+
+
+def test_a_stop_just_after_the_publishers_left_loses_nothing(tmp_path):
+    """As at the end of a run: the graph's nodes go once their messages are acknowledged.
+
+    The stop comes the moment the publisher has exited, with its last messages perhaps
+    still in the recorder's queue, not on disk: the recorder, draining, takes them (its
+    drain ends early only once no publisher is left and its queue is quiet).
+    """
+    n = 1000
+    bag = tmp_path / 'bag'
+    with domain_coordinator.domain_id() as domain:
+        rec = _start_recorder(bag, domain, f'depth:={n}')
+        try:
+            pub = _publish(n, LOCKSTEP_RATE, domain, ack=ACK_EVERY)
+            out, _ = pub.communicate(timeout=STALL_S)
+            assert pub.returncode == 0, out
+            rec.send_signal(signal.SIGINT)
+            log, _ = rec.communicate(timeout=STALL_S)
+        finally:
+            if rec.poll() is None:
+                rec.kill()
+    assert rec.returncode == 0, log
+    counts = _counts(bag)
+    for rel in SIGNALS + ['hand']:
+        assert counts[f'/arm/{rel}'] == n, (rel, counts, out)
+    assert _values(bag, '/arm/hand') == [float(i) for i in range(n)]

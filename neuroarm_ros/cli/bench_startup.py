@@ -24,6 +24,11 @@ The median of ``--runs`` (default 5) runs of each case is reported, the cases be
 and realtime as processes, without recording, and a recorded lockstep reach
 (``--record-duration``, default 3 s). Targets: start <= 1.5 s, stop <= 0.5 s, the recorded
 3 s lockstep reach <= 3 s wall.
+
+``--phases``: where the time goes. Each run writes its phases (:mod:`neuroarm_ros.phases`:
+the run's imports and plan, the zygote's preload, each node's construction, the plant's
+start gate and first step, each process's stop, flush and exit) and the bench reports, per
+case, the median of each phase's time since the command started.
 """
 
 from __future__ import annotations
@@ -40,6 +45,7 @@ import sys
 import tempfile
 import time
 
+from neuroarm_ros import phases
 from neuroarm_ros.cli.args import positive_float, positive_int
 
 __all__ = ['add_arguments', 'HELP', 'run', 'TARGETS']
@@ -65,6 +71,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help='time the neuroarm_ros of this checkout (repeatable: the trees '
                              'are run interleaved, to compare two commits under the same load; '
                              'default: this one)')
+    parser.add_argument('--phases', action='store_true',
+                        help='also report when each phase of start and stop was reached '
+                             '(median seconds since the command started)')
     parser.add_argument('--json', action='store_true', help='print one JSON object')
 
 
@@ -140,9 +149,12 @@ def _argv(case: str, duration: float, record_duration: float, bag: str) -> list[
     return argv
 
 
-def _one(probe: _Probe, argv: list[str], timeout: float, tree: str | None) -> dict:
+def _one(probe: _Probe, argv: list[str], timeout: float, tree: str | None,
+         phases_file: str | None = None) -> dict:
     probe.arm()
     env = dict(os.environ)
+    if phases_file is not None:
+        env[phases.ENV] = phases_file
     if tree is not None:
         # that checkout's neuroarm run puts itself on its own Fast DDS profile
         from neuroarm_ros import network as net
@@ -180,9 +192,25 @@ def _one(probe: _Probe, argv: list[str], timeout: float, tree: str | None) -> di
         tail = out.strip().splitlines()[-1:] or ['']
         raise RuntimeError(f'{" ".join(argv[2:])}{where}: exit status {proc.returncode}: '
                            f'{tail[0]}')
-    return {'wall_s': end - start, 'cpu_s': _children_cpu() - cpu0,
-            'start_s': probe.first_step - start if probe.first_step else float('nan'),
-            'stop_s': end - probe.last_tick if probe.last_tick else float('nan')}
+    figures = {'wall_s': end - start, 'cpu_s': _children_cpu() - cpu0,
+               'start_s': probe.first_step - start if probe.first_step else float('nan'),
+               'stop_s': end - probe.last_tick if probe.last_tick else float('nan')}
+    if phases_file is not None:
+        figures['phases'] = _phases(phases_file, start, end)
+    return figures
+
+
+def _phases(path: str, start: float, end: float) -> dict[str, float]:
+    """``who phase`` -> s since ``start`` (its first mark), and ``exit`` (the command's)."""
+    out: dict[str, float] = {}
+    for mark in phases.read(path):
+        out.setdefault(f'{mark.who} {mark.phase}', mark.t - start)
+    out['bench exited'] = end - start
+    try:
+        os.unlink(path)
+    except OSError:
+        pass
+    return out
 
 
 def _children_cpu() -> float:
@@ -198,11 +226,13 @@ def _median(runs: list[dict], key: str) -> float:
 
 
 def measure(cases: list[str], runs: int, duration: float, record_duration: float,
-            log=lambda text: None, trees: list[str] | None = None) -> dict:
+            log=lambda text: None, trees: list[str] | None = None,
+            with_phases: bool = False) -> dict:
     """Run each case ``runs`` times, interleaved; the medians and every run's figures.
 
     With ``trees``, each case in each checkout, interleaved; the results are keyed
-    ``case@tree`` then.
+    ``case@tree`` then. With ``with_phases``, each case's ``phases``: the median time of
+    each phase since the command started (``who phase`` -> s).
     """
     probe = _Probe()
     tmp = tempfile.mkdtemp(prefix='neuroarm_bench_startup_')
@@ -215,7 +245,7 @@ def measure(cases: list[str], runs: int, duration: float, record_duration: float
                 bag = os.path.join(tmp, f'{case}_{i}')
                 timeout = 60.0 + 20.0 * max(duration, record_duration)
                 figures = _one(probe, _argv(case, duration, record_duration, bag), timeout,
-                               tree)
+                               tree, os.path.join(tmp, 'phases') if with_phases else None)
                 log(f'{key} run {i + 1}: start {figures["start_s"]:.2f} s, stop '
                     f'{figures["stop_s"]:.2f} s, wall {figures["wall_s"]:.2f} s, CPU '
                     f'{figures["cpu_s"]:.2f} s')
@@ -231,6 +261,11 @@ def measure(cases: list[str], runs: int, duration: float, record_duration: float
                      for key in ('start_s', 'stop_s', 'wall_s', 'cpu_s')}
         out[case]['each'] = figures
         out[case]['unseen'] = sum(1 for r in figures if r['start_s'] != r['start_s'])
+        if with_phases:
+            keys = {k for r in figures for k in r.get('phases', {})}
+            medians = {k: statistics.median(r['phases'][k] for r in figures
+                                            if k in r.get('phases', {})) for k in keys}
+            out[case]['phases'] = dict(sorted(medians.items(), key=lambda kv: kv[1]))
     return out
 
 
@@ -257,7 +292,8 @@ def run(args: argparse.Namespace) -> int:
     log = (lambda text: None) if args.json else (lambda text: print(text, flush=True))
     try:
         trees = [os.path.abspath(t) for t in args.tree] if args.tree else None
-        result = measure(cases, args.runs, args.duration, args.record_duration, log, trees)
+        result = measure(cases, args.runs, args.duration, args.record_duration, log, trees,
+                         with_phases=args.phases)
     except RuntimeError as exc:
         print(f'neuroarm bench startup: error: {exc}', file=sys.stderr)
         return 1
@@ -267,10 +303,15 @@ def run(args: argparse.Namespace) -> int:
         return 0
     print(f'median of {args.runs} runs (load average {result["load_average"]:.1f} on '
           f'{result["cpu_count"]} cores):')
-    for case in (k for k in result if isinstance(result[k], dict) and 'each' in result[k]):
+    cases_run = [k for k in result if isinstance(result[k], dict) and 'each' in result[k]]
+    for case in cases_run:
         r = result[case]
         print(f'  {case:10s} start {r["start_s"]:5.2f} s  stop {r["stop_s"]:5.2f} s  '
               f'wall {r["wall_s"]:5.2f} s  CPU {r["cpu_s"]:5.2f} s')
+    for case in (c for c in cases_run if result[c].get('phases')):
+        print(f'phases of {case} (median s since the command started):')
+        for key, value in result[case]['phases'].items():
+            print(f'  {value:6.3f}  {key}')
     print(f'targets: start <= {TARGETS["start_s"]} s, stop <= {TARGETS["stop_s"]} s, the '
           f'recorded {args.record_duration:g} s lockstep reach <= '
           f'{TARGETS["recorded_wall_s"]} s wall; met: '
