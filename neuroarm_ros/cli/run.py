@@ -269,18 +269,16 @@ def _run_processes(plan: RunPlan, reporter: Reporter, stop: StopSignals,
     context = executor = node = monitor = None
     status = 0
     try:
-        # the nodes are forked from this process (rclpy, numba and the node modules imported
-        # once, for all of them) before it starts rclpy itself
-        # (by the zygote, which preloaded them while this process made the plan)
         modules = [interface.node_info(name).module for name in names]
         specs = [(name, [sys.executable, '-m', module, *node_arguments(plan, name),
                          '--log-level', plan.log_level]) for name, module in zip(names, modules)]
-        children = zygote.start_children(specs, env, reporter) if zygote is not None else None
-        if children is None:
+        if zygote is None:
+            # forked from this process (rclpy, numba and the node modules imported once, for
+            # all of them) before it starts rclpy itself
             preload(modules)
             phases.mark('run', 'preloaded')
             children = start_children(specs, env, reporter)
-        phases.mark('run', 'forked')
+            phases.mark('run', 'forked')
         for child in children:
             watchdog.watch(child)
         context = start_ros(plan.log_level)
@@ -290,6 +288,15 @@ def _run_processes(plan: RunPlan, reporter: Reporter, stop: StopSignals,
         executor = make_executor(context)
         executor.add_node(node)
         phases.mark('run', 'monitor')
+        if zygote is not None:
+            # forked by the zygote, which preloaded them while this process made its plan
+            # and its own node (so that node is there, and discovered, as the nodes start);
+            # if the zygote cannot, they start as new interpreters (this process runs rclpy)
+            children = (zygote.start_children(specs, env, reporter)
+                        or start_children(specs, env, reporter, fork=False))
+            phases.mark('run', 'forked')
+            for child in children:
+                watchdog.watch(child)
         started = time.monotonic()
         while not stop.signum and not monitor.complete():
             executor.spin_once(timeout_sec=0.05)
