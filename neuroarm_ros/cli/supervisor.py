@@ -154,10 +154,11 @@ def _middleware_threads() -> list[str]:
     return names
 
 
-def preload(modules) -> float:
+def preload(modules, who: str = 'run') -> float:
     """Import rclpy and ``modules`` and load the compiled steps, for forked nodes to share.
 
-    Returns the seconds it took. A no-op where :func:`can_fork` is false.
+    Returns the seconds it took. A no-op where :func:`can_fork` is false. Its phases are
+    marked as ``who``'s (:mod:`neuroarm_ros.phases`).
     """
     if not can_fork():
         return 0.0
@@ -166,12 +167,16 @@ def preload(modules) -> float:
     from rclpy import experimental  # noqa: F401  (the EventsExecutor)
 
     from neuroarm_ros.model import backend, load_arm
+    phases.mark(who, 'preload_rclpy')
     for module in modules:
         importlib.import_module(module)
         _preloaded.add(module)
+    phases.mark(who, 'preload_nodes')
     _load_type_support(modules)
+    phases.mark(who, 'preload_type_support')
     arm = load_arm()
     arm.reachable((0.0, 0.0))        # the workspace raster, shared (model.arm caches it)
+    phases.mark(who, 'preload_arm')
     if backend.default() == 'compiled':
         backend.warm_up(arm)
     return time.perf_counter() - start
@@ -473,7 +478,7 @@ def _zygote(sock: socket.socket, modules: list[str]) -> None:  # pragma: no cove
     try:
         os.setsid()
         try:
-            preload(modules)
+            preload(modules, 'zygote')
         except Exception:  # noqa: BLE001 - a node imports what it needs itself then
             pass
         phases.mark('zygote', 'preloaded')
