@@ -145,3 +145,36 @@ def test_bench_graph_refused_combinations_exit_2(capsys, bad, message):
     assert main(['bench', 'graph', *bad]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and message in err[0]
+
+
+def test_bench_startup_phases_of_a_run_from_the_zygote(capfd, ros_domain_id):
+    """``bench startup --phases``: every phase of start and stop, in the order they happen.
+
+    The nodes are forked by the run's zygote once it has preloaded, each reaches its first
+    spin and exits after its flush; the recorder drains and closes the bag before the run
+    reads it. Only the order is asserted, never a time.
+    """
+    from neuroarm_ros.cli.run_plan import NODES, RECORDER
+    before = _children()
+    assert main(['bench', 'startup', '--json', '--runs', '1', '--cases', 'lockstep,recorded',
+                 '--duration', '0.5', '--record-duration', '0.5', '--phases']) == 0
+    got = json.loads(capfd.readouterr().out)
+    for case in ('lockstep', 'recorded'):
+        ph = got[case]['phases']
+        assert list(ph.values()) == sorted(ph.values())
+        order = ['run main', 'run planned', 'zygote preloaded', 'run forked',
+                 'plant constructed', 'plant gate_subscribers', 'plant gate_open',
+                 'plant first_step', 'plant last_tick', 'run stopping', 'run stopped',
+                 'run exit', 'bench exited']
+        assert [ph[key] for key in order] == sorted(ph[key] for key in order), (case, ph)
+        nodes = [*NODES, *([RECORDER] if case == 'recorded' else [])]
+        for name in nodes:
+            assert ph['zygote preloaded'] <= ph[f'{name} main'] < ph[f'{name} constructed']
+            assert ph['run stopping'] <= ph[f'{name} stopping'] < ph[f'{name} exit'] \
+                <= ph['run stopped'], (case, name, ph)
+        if case == 'recorded':
+            assert (ph['bag_recorder drained'] < ph['bag_recorder closed']
+                    < ph['run summary']), ph
+        else:
+            assert f'{RECORDER} main' not in ph
+    assert _children() == before                    # no zygote, node or recorder left
