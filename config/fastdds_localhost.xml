@@ -21,13 +21,14 @@
   100 ms apart), then every 250 ms: the nodes of a run, made within some 100 ms of each
   other, find each other in tens of milliseconds, not in a few hundred.
   Writers: a reliable writer asks its readers to acknowledge what they have not yet by a
-  heartbeat every 50 ms (Fast DDS's default: 3 s). The plant's start gate waits for its
+  heartbeat every 100 ms (Fast DDS's default: 3 s). The plant's start gate waits for its
   subscribers to acknowledge tick 0, and a node at its end for its last messages to be
   acknowledged (nodes.common.flush): each waits for the next heartbeat, on loopback and
   shared memory where an acknowledgement takes under a millisecond. With 3 s a node's last
-  messages kept it waiting up to 2 s (its limit); with 100 ms the gate waited 50-200 ms.
-  Heartbeats go only while something is unacknowledged (20 a second a writer while the
-  graph runs, against its 200 messages).
+  messages kept it waiting up to 2 s (its limit). Heartbeats go only while something is
+  unacknowledged, which at 200 Hz is always: 50 ms took an arm 2-3 % of a core more
+  (`neuroarm bench graph`, realtime, two interleaved pairs) for some 25 ms less at the
+  start gate and at the flush.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -87,7 +88,7 @@
       <times>
         <heartbeatPeriod>
           <sec>0</sec>
-          <nanosec>50000000</nanosec>
+          <nanosec>100000000</nanosec>
         </heartbeatPeriod>
       </times>
     </data_writer>
