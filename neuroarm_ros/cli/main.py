@@ -83,17 +83,10 @@ def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     phases.mark('run', 'main')
     if own:
-        from neuroarm_ros.cli import supervisor
-        supervisor.zygote_for(argv)       # neuroarm run: its zygote preloads meanwhile
-    try:
-        parser, modules = _build_parser(argv)
-        args = parser.parse_args(argv)
-    except BaseException:
-        if own:                           # refused arguments, --help: no run to fork for
-            zygote = supervisor.take_zygote()
-            if zygote is not None:
-                zygote.close()
-        raise
+        from neuroarm_ros.cli.supervisor import zygote_for
+        zygote_for(argv)            # neuroarm run: its zygote preloads meanwhile
+    parser, modules = _build_parser(argv)
+    args = parser.parse_args(argv)
     phases.mark('run', 'imported')
     try:
         status = int(modules[args.verb].run(args) or 0)
