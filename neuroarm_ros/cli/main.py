@@ -82,9 +82,6 @@ def main(argv: list[str] | None = None) -> int:
     own = argv is None
     argv = sys.argv[1:] if argv is None else list(argv)
     phases.mark('run', 'main')
-    if own:
-        from neuroarm_ros.cli.supervisor import zygote_for
-        zygote_for(argv)            # neuroarm run: its zygote preloads meanwhile
     parser, modules = _build_parser(argv)
     args = parser.parse_args(argv)
     phases.mark('run', 'imported')

@@ -51,8 +51,7 @@ from neuroarm_ros.cli.run_plan import (node_arguments, NODES, overrides, plan_fr
                                        RECORDER, RunPlan, UsageError)
 from neuroarm_ros.cli.supervisor import (can_fork, check_boundary, Child, child_env, preload,
                                          recorder_available, start_children, start_ros,
-                                         stop_children, StopSignals, take_zygote, Watchdog,
-                                         Zygote)
+                                         stop_children, StopSignals, Watchdog, Zygote)
 from neuroarm_ros.cli.verdict import EXIT_STATUS_HELP
 
 if TYPE_CHECKING:
@@ -406,18 +405,11 @@ def _view_options(args: argparse.Namespace) -> list[str]:
 def _zygote(args: argparse.Namespace) -> Zygote | None:
     """The zygote of a run of processes (:class:`Zygote`), made before anything is checked.
 
-    The one ``neuroarm`` made first thing (:func:`~neuroarm_ros.cli.supervisor.zygote_for`),
-    else a new one. None in process, with ``NEUROARM_FORK=0``, or where it cannot be made:
-    the nodes are then forked from this process after its own preload, or started as new
-    interpreters.
+    None in process, with ``NEUROARM_FORK=0``, or where it cannot be made: the nodes are then
+    forked from this process after its own preload, or started as new interpreters.
     """
-    zygote = take_zygote()      # made by neuroarm's main before this module was imported
-    if args.in_process:
-        if zygote is not None:
-            zygote.close()
+    if args.in_process or not can_fork():
         return None
-    if zygote is not None or not can_fork():
-        return zygote
     try:
         return Zygote(interface.node_info(name).module for name in (RECORDER, *NODES))
     except OSError:

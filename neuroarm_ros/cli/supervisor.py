@@ -46,8 +46,7 @@ if TYPE_CHECKING:
 
 __all__ = ['can_fork', 'check_boundary', 'Child', 'child_env', 'FORK_ENV', 'preload',
            'recorder_available', 'start_children', 'start_ros', 'RECORDER_STOP_GRACE',
-           'STOP_GRACE', 'stop_children', 'StopSignals', 'take_zygote', 'Watchdog', 'Zygote',
-           'zygote_for']
+           'STOP_GRACE', 'stop_children', 'StopSignals', 'Watchdog', 'Zygote']
 
 #: The environment variable that turns forking off: ``0`` starts every node as a new
 #: interpreter (``neuroarm bench startup`` compares the two).
@@ -464,37 +463,6 @@ class Zygote:
         except OSError:
             pass
         self.pid = None
-
-
-#: The zygote :func:`zygote_for` made for this process's ``neuroarm run`` (None: none yet).
-_early: Zygote | None = None
-
-
-def zygote_for(argv: list[str]) -> None:
-    """Make the zygote of ``neuroarm run`` ``argv`` now, before its verb module is imported.
-
-    Called by ``neuroarm`` with its own command line first thing, so that the preload also
-    runs while the run imports its modules (0.2 s): for a run of processes only (not
-    ``--in-process``, not ``--help``, not where :func:`can_fork` is false). A zygote that is
-    never taken (the arguments are refused) ends when this process does.
-    """
-    global _early
-    verb = next((a for a in argv if not a.startswith('-')), None)
-    if (verb != 'run' or _early is not None or not can_fork()
-            or any(a in ('--in-process', '-h', '--help') for a in argv)):
-        return
-    try:
-        _early = Zygote(interface.node_info(name).module
-                        for name in (interface.RECORDER, *interface.NODE_NAMES))
-    except OSError:
-        _early = None
-
-
-def take_zygote() -> Zygote | None:
-    """The zygote :func:`zygote_for` made (once; then None)."""
-    global _early
-    zygote, _early = _early, None
-    return zygote
 
 
 def _kill_group(pgid: int) -> None:
