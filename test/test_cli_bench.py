@@ -162,18 +162,14 @@ def test_bench_startup_phases_of_a_run_from_the_zygote(capfd, ros_domain_id):
     for case in ('lockstep', 'recorded'):
         ph = got[case]['phases']
         assert list(ph.values()) == sorted(ph.values())
-        order = ['run main', 'run planned', 'zygote forked_numpy_nodes', 'zygote preloaded',
-                 'run forked',
+        order = ['run main', 'run planned', 'zygote preloaded', 'run forked',
                  'plant constructed', 'plant gate_subscribers', 'plant gate_open',
                  'plant first_step', 'plant last_tick', 'run stopping', 'run stopped',
                  'run exit', 'bench exited']
         assert [ph[key] for key in order] == sorted(ph[key] for key in order), (case, ph)
         nodes = [*NODES, *([RECORDER] if case == 'recorded' else [])]
         for name in nodes:
-            # the nodes that step no compiled model are forked before those steps are loaded
-            forked = 'zygote ' + ('preloaded' if name in ('plant', 'posture_network')
-                                  else 'forked_numpy_nodes')
-            assert ph[forked] <= ph[f'{name} main'] < ph[f'{name} constructed'], (name, ph)
+            assert ph['zygote preloaded'] <= ph[f'{name} main'] < ph[f'{name} constructed']
             assert ph['run stopping'] <= ph[f'{name} stopping'] < ph[f'{name} exit'] \
                 <= ph['run stopped'], (case, name, ph)
         if case == 'recorded':

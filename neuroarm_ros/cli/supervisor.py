@@ -154,12 +154,11 @@ def _middleware_threads() -> list[str]:
     return names
 
 
-def preload(modules, who: str = 'run', steps: bool = True) -> float:
+def preload(modules, who: str = 'run') -> float:
     """Import rclpy and ``modules`` and load the compiled steps, for forked nodes to share.
 
     Returns the seconds it took. A no-op where :func:`can_fork` is false. Its phases are
-    marked as ``who``'s (:mod:`neuroarm_ros.phases`). ``steps`` False: all but the compiled
-    steps (:func:`_warm_up_steps`).
+    marked as ``who``'s (:mod:`neuroarm_ros.phases`).
     """
     if not can_fork():
         return 0.0
@@ -167,7 +166,7 @@ def preload(modules, who: str = 'run', steps: bool = True) -> float:
     import rclpy  # noqa: F401
     from rclpy import experimental  # noqa: F401  (the EventsExecutor)
 
-    from neuroarm_ros.model import load_arm
+    from neuroarm_ros.model import backend, load_arm
     phases.mark(who, 'preload_rclpy')
     for module in modules:
         importlib.import_module(module)
@@ -178,30 +177,9 @@ def preload(modules, who: str = 'run', steps: bool = True) -> float:
     arm = load_arm()
     arm.reachable((0.0, 0.0))        # the workspace raster, shared (model.arm caches it)
     phases.mark(who, 'preload_arm')
-    if steps:
-        _warm_up_steps()
-    return time.perf_counter() - start
-
-
-def _warm_up_steps() -> None:
-    """Load the compiled steps (numba's cache), where the nodes use them."""
-    from neuroarm_ros.model import backend, load_arm
     if backend.default() == 'compiled':
-        backend.warm_up(load_arm())
-
-
-def _steps_compiled(module: str) -> bool:
-    """Whether the graph node of ``module`` steps its arm with the default (compiled) steps.
-
-    From its class's ``STEPS`` (:class:`~neuroarm_ros.nodes.common.ArmNode`); a module that
-    is no node of the table's, or not imported: True (it may need them).
-    """
-    for name in (interface.RECORDER, *interface.NODE_NAMES):
-        info = interface.node_info(name)
-        if info.module == module:
-            cls = getattr(sys.modules.get(module), info.cls, None)
-            return cls is None or getattr(cls, 'STEPS', 'numpy') is None
-    return True
+        backend.warm_up(arm)
+    return time.perf_counter() - start
 
 
 def _load_type_support(modules) -> None:
@@ -399,14 +377,12 @@ _PR_SET_CHILD_SUBREAPER = 36
 class Zygote:
     """A process forked at the start of a run that preloads the nodes and forks them on request.
 
-    ``neuroarm run`` makes it once its modules are imported (the zygote shares them), before
-    it checks its arguments, loads the model and makes its own node (0.3-0.4 s), so that the
-    preload (:func:`preload`: rclpy, the node modules, the model, numba's compiled steps;
-    0.7-0.8 s) runs meanwhile, on the other core. Once the plan is made,
+    ``neuroarm run`` makes it first thing, before it checks its arguments and loads the model
+    (0.3-0.4 s), so that the preload (:func:`preload`: rclpy, numba's compiled steps, the
+    node modules; 0.7-0.8 s) runs meanwhile, on the other core. Once the plan is made,
     :meth:`start_children` sends it the nodes' command lines and environment; it forks each
-    node as :func:`_fork` does (a session of its own, ``module.main()`` run as ``-m`` would;
-    the nodes that step no compiled model before the compiled steps are loaded) and sends
-    back their pids and output pipes (descriptors over a Unix socket), then exits.
+    node as :func:`_fork` does (a session of its own, ``module.main()`` run as ``-m`` would)
+    and sends back their pids and output pipes (descriptors over a Unix socket), then exits.
     This process is the nodes' subreaper (``PR_SET_CHILD_SUBREAPER``): once the zygote has
     exited they are its children, watched, signalled and reaped as forked ones are. The
     zygote is in a session of its own (a Ctrl-C at the terminal is this process's to handle)
@@ -497,48 +473,25 @@ def _kill_group(pgid: int) -> None:
 
 
 def _zygote(sock: socket.socket, modules: list[str]) -> None:  # pragma: no cover - forked
-    """The zygote's life: preload, fork the nodes asked for, send their pids and pipes, exit.
-
-    The nodes that step no compiled model (the recorder, the goal publisher, the motoneuron
-    network) are forked as soon as the request comes, before the compiled steps are loaded
-    (numba's start-up, the longest part of the preload): they start, and are discovered,
-    meanwhile; the plant and the posture network after. If the pids cannot be sent (the run
-    is gone), the nodes are killed.
-    """
+    """The zygote's life: preload, fork the nodes asked for, send their pids and pipes, exit."""
     code = 1
-    procs: dict[int, _Forked] = {}
     try:
         os.setsid()
         try:
-            preload(modules, 'zygote', steps=False)
+            preload(modules, 'zygote')
         except Exception:  # noqa: BLE001 - a node imports what it needs itself then
             pass
+        phases.mark('zygote', 'preloaded')
         data = sock.recv(1 << 22)
         if data:
             request = json.loads(data)
-            argvs, env = request['argvs'], request['env']
-            compiled = [len(argv) < 3 or _steps_compiled(argv[2]) for argv in argvs]
-            for i, argv in enumerate(argvs):
-                if not compiled[i]:
-                    procs[i] = _fork(argv, env)
-            phases.mark('zygote', 'forked_numpy_nodes')
-            if any(compiled):
-                try:
-                    _warm_up_steps()
-                except Exception:  # noqa: BLE001 - the node compiles or loads them itself
-                    pass
-            phases.mark('zygote', 'preloaded')
-            for i, argv in enumerate(argvs):
-                if compiled[i]:
-                    procs[i] = _fork(argv, env)
-            ordered = [procs[i] for i in range(len(argvs))]
-            fds = [proc.stdout.fileno() for proc in ordered]
-            sock.sendmsg([json.dumps([proc.pid for proc in ordered]).encode()],
+            procs = [_fork(argv, request['env']) for argv in request['argvs']]
+            fds = [proc.stdout.fileno() for proc in procs]
+            sock.sendmsg([json.dumps([proc.pid for proc in procs]).encode()],
                          [(socket.SOL_SOCKET, socket.SCM_RIGHTS, array.array('i', fds))])
         code = 0
     except BaseException:  # noqa: B036 - whatever happens, never return into the run's code
-        for proc in procs.values():
-            _kill_group(proc.pid)
+        pass
     finally:
         os._exit(code)
 
