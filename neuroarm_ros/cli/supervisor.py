@@ -377,9 +377,10 @@ _PR_SET_CHILD_SUBREAPER = 36
 class Zygote:
     """A process forked at the start of a run that preloads the nodes and forks them on request.
 
-    ``neuroarm run`` makes it first thing, before it checks its arguments and loads the model
-    (0.3-0.4 s), so that the preload (:func:`preload`: rclpy, numba's compiled steps, the
-    node modules; 0.7-0.8 s) runs meanwhile, on the other core. Once the plan is made,
+    ``neuroarm run`` makes it once its modules are imported (the zygote shares them), before
+    it checks its arguments, loads the model and makes its own node (0.3-0.4 s), so that the
+    preload (:func:`preload`: rclpy, the node modules, the model, numba's compiled steps;
+    0.7-0.8 s) runs meanwhile, on the other core. Once the plan is made,
     :meth:`start_children` sends it the nodes' command lines and environment; it forks each
     node as :func:`_fork` does (a session of its own, ``module.main()`` run as ``-m`` would)
     and sends back their pids and output pipes (descriptors over a Unix socket), then exits.
@@ -473,8 +474,12 @@ def _kill_group(pgid: int) -> None:
 
 
 def _zygote(sock: socket.socket, modules: list[str]) -> None:  # pragma: no cover - forked
-    """The zygote's life: preload, fork the nodes asked for, send their pids and pipes, exit."""
+    """The zygote's life: preload, fork the nodes asked for, send their pids and pipes, exit.
+
+    If the pids cannot be sent (the run is gone), the nodes are killed.
+    """
     code = 1
+    procs: list[_Forked] = []
     try:
         os.setsid()
         try:
@@ -485,13 +490,15 @@ def _zygote(sock: socket.socket, modules: list[str]) -> None:  # pragma: no cove
         data = sock.recv(1 << 22)
         if data:
             request = json.loads(data)
-            procs = [_fork(argv, request['env']) for argv in request['argvs']]
+            for argv in request['argvs']:
+                procs.append(_fork(argv, request['env']))
             fds = [proc.stdout.fileno() for proc in procs]
             sock.sendmsg([json.dumps([proc.pid for proc in procs]).encode()],
                          [(socket.SOL_SOCKET, socket.SCM_RIGHTS, array.array('i', fds))])
         code = 0
     except BaseException:  # noqa: B036 - whatever happens, never return into the run's code
-        pass
+        for proc in procs:
+            _kill_group(proc.pid)
     finally:
         os._exit(code)
 
