@@ -4,8 +4,9 @@
 
 Starts ``plant``, ``posture_network``, ``motoneuron_network`` and ``goal_publisher`` (and the
 ``bag_recorder`` unless ``--no-record``) as ``python -m neuroarm_ros.nodes.<name>`` would,
-forked from this process once it has imported what they share
-(:func:`~neuroarm_ros.cli.supervisor.preload`; ``NEUROARM_FORK=0``: new interpreters), each
+forked by its zygote, a process forked at the start that imports what they share while the
+run checks its arguments (:class:`~neuroarm_ros.cli.supervisor.Zygote`;
+``NEUROARM_FORK=0``: new interpreters), each
 in a session (process group) of its own, in the environment of ``--network`` (localhost by
 default: loopback and shared memory only; see :mod:`neuroarm_ros.network`), set in this
 process too before rclpy starts. ``--nodes`` starts a part of the graph (the rest runs

@@ -4,11 +4,12 @@
 
 Each node runs as a :class:`Child` in a session (process group) of its own, in the
 environment of :func:`child_env`, its output relayed line by line. A node process is either
-a new interpreter (``python -m neuroarm_ros.nodes.<name>``) or, where :func:`can_fork`, a
-fork of this process after :func:`preload` imported rclpy, numpy, numba and the node modules
-and loaded the compiled steps once for all of them: :func:`start_children` forks them all
-before any relay thread starts, and before this process starts rclpy (no middleware thread
-exists to be lost in a fork). A forked node runs the module's ``main`` as ``-m`` would, with
+a new interpreter (``python -m neuroarm_ros.nodes.<name>``), or forked by a :class:`Zygote`
+(``neuroarm run``: a process that preloads while the run makes its plan), or, where
+:func:`can_fork`, a fork of this process after :func:`preload` imported rclpy, numpy, numba
+and the node modules and loaded the compiled steps once for all of them:
+:func:`start_children` forks them all before any relay thread starts, and before this
+process starts rclpy (no middleware thread exists to be lost in a fork). A forked node runs the module's ``main`` as ``-m`` would, with
 the descriptors an exec would keep (0-2), and never returns into this process's code.
 :func:`stop_children` sends SIGINT to every group, then SIGKILL after :data:`STOP_GRACE` to
 what is left; a :class:`Watchdog` process kills the groups if this process dies without doing so.
