@@ -9,8 +9,9 @@ a new interpreter (``python -m neuroarm_ros.nodes.<name>``), or forked by a :cla
 :func:`can_fork`, a fork of this process after :func:`preload` imported rclpy, numpy, numba
 and the node modules and loaded the compiled steps once for all of them:
 :func:`start_children` forks them all before any relay thread starts, and before this
-process starts rclpy (no middleware thread exists to be lost in a fork). A forked node runs the module's ``main`` as ``-m`` would, with
-the descriptors an exec would keep (0-2), and never returns into this process's code.
+process starts rclpy (no middleware thread exists to be lost in a fork). A forked node
+runs the module's ``main`` as ``-m`` would, with the descriptors an exec would keep (0-2),
+and never returns into this process's code.
 :func:`stop_children` sends SIGINT to every group, then SIGKILL after :data:`STOP_GRACE` to
 what is left; a :class:`Watchdog` process kills the groups if this process dies without doing so.
 :func:`start_ros` starts rclpy in this process (for the run's own node, and the nodes of
