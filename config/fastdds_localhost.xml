@@ -28,7 +28,9 @@
   messages kept it waiting up to 2 s (its limit). Heartbeats go only while something is
   unacknowledged, which at 200 Hz is always: 50 ms took an arm 2-3 % of a core more
   (`neuroarm bench graph`, realtime, two interleaved pairs) for some 25 ms less at the
-  start gate and at the flush.
+  start gate and at the flush. The plant's joint_states writer alone asks every 50 ms
+  (rmw_fastrtps gives a writer the profile named as its topic, in the root namespace): the
+  start gate waits for its acknowledgement of tick 0.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -89,6 +91,14 @@
         <heartbeatPeriod>
           <sec>0</sec>
           <nanosec>100000000</nanosec>
+        </heartbeatPeriod>
+      </times>
+    </data_writer>
+    <data_writer profile_name="/joint_states">
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>50000000</nanosec>
         </heartbeatPeriod>
       </times>
     </data_writer>
