@@ -4,8 +4,9 @@
 
 Starts ``plant``, ``posture_network``, ``motoneuron_network`` and ``goal_publisher`` (and the
 ``bag_recorder`` unless ``--no-record``) as ``python -m neuroarm_ros.nodes.<name>`` would,
-forked from this process once it has imported what they share
-(:func:`~neuroarm_ros.cli.supervisor.preload`; ``NEUROARM_FORK=0``: new interpreters), each
+forked by its zygote, a process forked at the start that imports what they share while the
+run checks its arguments (:class:`~neuroarm_ros.cli.supervisor.Zygote`;
+``NEUROARM_FORK=0``: new interpreters), each
 in a session (process group) of its own, in the environment of ``--network`` (localhost by
 default: loopback and shared memory only; see :mod:`neuroarm_ros.network`), set in this
 process too before rclpy starts. ``--nodes`` starts a part of the graph (the rest runs
@@ -43,14 +44,15 @@ from typing import TYPE_CHECKING
 
 from neuroarm_ros import interface
 from neuroarm_ros import network as net
+from neuroarm_ros import phases
 from neuroarm_ros.cli.args import finite_float, one_line_errors, positive_float
 from neuroarm_ros.cli.monitor import Monitor
 from neuroarm_ros.cli.reporter import Reporter
 from neuroarm_ros.cli.run_plan import (node_arguments, NODES, overrides, plan_from_args,
                                        RECORDER, RunPlan, UsageError)
-from neuroarm_ros.cli.supervisor import (check_boundary, Child, child_env, preload,
+from neuroarm_ros.cli.supervisor import (can_fork, check_boundary, Child, child_env, preload,
                                          recorder_available, start_children, start_ros,
-                                         stop_children, StopSignals, Watchdog)
+                                         stop_children, StopSignals, Watchdog, Zygote)
 from neuroarm_ros.cli.verdict import EXIT_STATUS_HELP
 
 if TYPE_CHECKING:
@@ -249,7 +251,7 @@ def _summary(plan: RunPlan, monitor: Monitor, reporter: Reporter, bag: str | Non
 
 
 def _run_processes(plan: RunPlan, reporter: Reporter, stop: StopSignals,
-                   parts: tuple[Child, ...] = ()) -> int:
+                   parts: tuple[Child, ...] = (), zygote: Zygote | None = None) -> int:
     import time
 
     from rclpy.node import Node
@@ -268,14 +270,16 @@ def _run_processes(plan: RunPlan, reporter: Reporter, stop: StopSignals,
     context = executor = node = monitor = None
     status = 0
     try:
-        # the nodes are forked from this process (rclpy, numba and the node modules imported
-        # once, for all of them) before it starts rclpy itself
         modules = [interface.node_info(name).module for name in names]
-        preload(modules)
-        children = start_children(
-            [(name, [sys.executable, '-m', module, *node_arguments(plan, name),
-                     '--log-level', plan.log_level]) for name, module in zip(names, modules)],
-            env, reporter)
+        specs = [(name, [sys.executable, '-m', module, *node_arguments(plan, name),
+                         '--log-level', plan.log_level]) for name, module in zip(names, modules)]
+        if zygote is None:
+            # forked from this process (rclpy, numba and the node modules imported once, for
+            # all of them) before it starts rclpy itself
+            preload(modules)
+            phases.mark('run', 'preloaded')
+            children = start_children(specs, env, reporter)
+            phases.mark('run', 'forked')
         for child in children:
             watchdog.watch(child)
         context = start_ros(plan.log_level)
@@ -284,6 +288,16 @@ def _run_processes(plan: RunPlan, reporter: Reporter, stop: StopSignals,
         check_boundary(plan.network, reporter)
         executor = make_executor(context)
         executor.add_node(node)
+        phases.mark('run', 'monitor')
+        if zygote is not None:
+            # forked by the zygote, which preloaded them while this process made its plan
+            # and its own node (so that node is there, and discovered, as the nodes start);
+            # if the zygote cannot, they start as new interpreters (this process runs rclpy)
+            children = (zygote.start_children(specs, env, reporter)
+                        or start_children(specs, env, reporter, fork=False))
+            phases.mark('run', 'forked')
+            for child in children:
+                watchdog.watch(child)
         started = time.monotonic()
         while not stop.signum and not monitor.complete():
             executor.spin_once(timeout_sec=0.05)
@@ -295,7 +309,9 @@ def _run_processes(plan: RunPlan, reporter: Reporter, stop: StopSignals,
         if not status:
             status = stop.exit_status()
     finally:
+        phases.mark('run', 'stopping')
         stop_children(children)
+        phases.mark('run', 'stopped')
         watchdog.close()
         if executor is not None:
             executor.shutdown(timeout_sec=1.0)
@@ -307,6 +323,7 @@ def _run_processes(plan: RunPlan, reporter: Reporter, stop: StopSignals,
         return status
     bag = plan.bag if RECORDER in names else None
     summary = _summary(plan, monitor, reporter, bag, bool(stop.signum))
+    phases.mark('run', 'summary')
     return reporter.report_verdict(monitor.plant, bag, status, summary,
                                    monitor.real_time_factor())
 
@@ -386,13 +403,37 @@ def _view_options(args: argparse.Namespace) -> list[str]:
     return out
 
 
+def _zygote(args: argparse.Namespace) -> Zygote | None:
+    """The zygote of a run of processes (:class:`Zygote`), made before anything is checked.
+
+    None in process, with ``NEUROARM_FORK=0``, or where it cannot be made: the nodes are then
+    forked from this process after its own preload, or started as new interpreters.
+    """
+    if args.in_process or not can_fork():
+        return None
+    try:
+        return Zygote(interface.node_info(name).module for name in (RECORDER, *NODES))
+    except OSError:
+        return None
+
+
 def run(args: argparse.Namespace) -> int:
     """Run the graph; return the exit status (0 done, 1 failure, 2 bad arguments)."""
+    zygote = _zygote(args)
+    try:
+        return _run(args, zygote)
+    finally:
+        if zygote is not None:
+            zygote.close()
+
+
+def _run(args: argparse.Namespace, zygote: Zygote | None) -> int:
     try:
         plan = plan_from_args(args)
     except UsageError as exc:
         print(f'neuroarm run: error: {exc}', file=sys.stderr)
         return 2
+    phases.mark('run', 'planned')
     for note in net.apply(plan.network):
         print(f'neuroarm run: note: {note}', file=sys.stderr)
     if plan.record and not plan.bag and recorder_available():
@@ -421,7 +462,7 @@ def run(args: argparse.Namespace) -> int:
         if plan.in_process:
             status = _run_in_process(plan, reporter, stop, parts)
         else:
-            status = _run_processes(plan, reporter, stop, parts)
+            status = _run_processes(plan, reporter, stop, parts, zygote)
         return status
     finally:
         if view is not None:

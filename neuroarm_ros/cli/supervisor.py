@@ -4,12 +4,14 @@
 
 Each node runs as a :class:`Child` in a session (process group) of its own, in the
 environment of :func:`child_env`, its output relayed line by line. A node process is either
-a new interpreter (``python -m neuroarm_ros.nodes.<name>``) or, where :func:`can_fork`, a
-fork of this process after :func:`preload` imported rclpy, numpy, numba and the node modules
-and loaded the compiled steps once for all of them: :func:`start_children` forks them all
-before any relay thread starts, and before this process starts rclpy (no middleware thread
-exists to be lost in a fork). A forked node runs the module's ``main`` as ``-m`` would, with
-the descriptors an exec would keep (0-2), and never returns into this process's code.
+a new interpreter (``python -m neuroarm_ros.nodes.<name>``), or forked by a :class:`Zygote`
+(``neuroarm run``: a process that preloads while the run makes its plan), or, where
+:func:`can_fork`, a fork of this process after :func:`preload` imported rclpy, numpy, numba
+and the node modules and loaded the compiled steps once for all of them:
+:func:`start_children` forks them all before any relay thread starts, and before this
+process starts rclpy (no middleware thread exists to be lost in a fork). A forked node
+runs the module's ``main`` as ``-m`` would, with the descriptors an exec would keep (0-2),
+and never returns into this process's code.
 :func:`stop_children` sends SIGINT to every group, then SIGKILL after :data:`STOP_GRACE` to
 what is left; a :class:`Watchdog` process kills the groups if this process dies without doing so.
 :func:`start_ros` starts rclpy in this process (for the run's own node, and the nodes of
@@ -19,14 +21,17 @@ what is left; a :class:`Watchdog` process kills the groups if this process dies 
 
 from __future__ import annotations
 
+import array
 import collections
 import fcntl
 import importlib
 import importlib.util
 import io
+import json
 import os
 from pathlib import Path
 import signal
+import socket
 import subprocess
 import sys
 import threading
@@ -36,13 +41,14 @@ import warnings
 
 from neuroarm_ros import interface
 from neuroarm_ros import network as net
+from neuroarm_ros import phases
 
 if TYPE_CHECKING:
     from neuroarm_ros.cli.reporter import Reporter
 
 __all__ = ['can_fork', 'check_boundary', 'Child', 'child_env', 'FORK_ENV', 'preload',
            'recorder_available', 'start_children', 'start_ros', 'RECORDER_STOP_GRACE',
-           'STOP_GRACE', 'stop_children', 'StopSignals', 'Watchdog']
+           'STOP_GRACE', 'stop_children', 'StopSignals', 'Watchdog', 'Zygote']
 
 #: The environment variable that turns forking off: ``0`` starts every node as a new
 #: interpreter (``neuroarm bench startup`` compares the two).
@@ -150,10 +156,11 @@ def _middleware_threads() -> list[str]:
     return names
 
 
-def preload(modules) -> float:
+def preload(modules, who: str = 'run') -> float:
     """Import rclpy and ``modules`` and load the compiled steps, for forked nodes to share.
 
-    Returns the seconds it took. A no-op where :func:`can_fork` is false.
+    Returns the seconds it took. A no-op where :func:`can_fork` is false. Its phases are
+    marked as ``who``'s (:mod:`neuroarm_ros.phases`).
     """
     if not can_fork():
         return 0.0
@@ -162,14 +169,45 @@ def preload(modules) -> float:
     from rclpy import experimental  # noqa: F401  (the EventsExecutor)
 
     from neuroarm_ros.model import backend, load_arm
+    phases.mark(who, 'preload_rclpy')
     for module in modules:
         importlib.import_module(module)
         _preloaded.add(module)
+    phases.mark(who, 'preload_nodes')
+    _load_type_support(modules)
+    phases.mark(who, 'preload_type_support')
     arm = load_arm()
     arm.reachable((0.0, 0.0))        # the workspace raster, shared (model.arm caches it)
+    phases.mark(who, 'preload_arm')
     if backend.default() == 'compiled':
         backend.warm_up(arm)
     return time.perf_counter() - start
+
+
+def _load_type_support(modules) -> None:
+    """Load the C type support of every message and service the nodes and rclpy's own use.
+
+    A node loads it at its first publisher, subscription or service of a type (70-80 ms
+    a process, most of it importing rosidl_generator_py); loaded here, before the forks, it
+    is loaded once for all of them. Loading starts no thread.
+    """
+    from rclpy.type_support import check_for_type_support
+    owners = [*modules, 'rclpy.parameter_service', 'rclpy.type_description_service',
+              'rclpy.time_source', 'rcl_interfaces.msg']
+    seen = set()
+    for name in owners:
+        try:
+            module = importlib.import_module(name)
+        except ImportError:
+            continue
+        for value in vars(module).values():
+            if (isinstance(value, type) and value not in seen
+                    and hasattr(type(value), '__import_type_support__')):
+                seen.add(value)
+                try:
+                    check_for_type_support(value)
+                except (AttributeError, ImportError, TypeError):
+                    pass         # the node loads it itself, as without a preload
 
 
 def _fork(argv: list[str], env: dict) -> _Forked:
@@ -258,7 +296,7 @@ class Child:
     """A node process in a session of its own; its output relayed line by line."""
 
     def __init__(self, name: str, argv: list[str], env: dict, reporter: Reporter,
-                 fork: bool = False, relay: bool = True):
+                 fork: bool = False, relay: bool = True, proc: _Forked | None = None):
         """Start ``argv``; each line it prints goes to ``reporter.line`` as ``[name] line``.
 
         Args:
@@ -269,11 +307,15 @@ class Child:
             fork: fork this process for ``argv`` = ``[python, -m, module, ...]`` where
                 :func:`can_fork` and ``module`` was preloaded (:func:`preload`).
             relay: start relaying the output now (else :meth:`start_relay`).
+            proc: the node forked already (by a :class:`Zygote`): watch and relay it.
         """
         self.name = name
-        self.forked = (fork and len(argv) > 2 and argv[1] == '-m' and argv[2] in _preloaded
-                       and can_fork())
-        if self.forked:
+        self.forked = proc is not None or (
+            fork and len(argv) > 2 and argv[1] == '-m' and argv[2] in _preloaded
+            and can_fork())
+        if proc is not None:
+            self.proc = proc
+        elif self.forked:
             self.proc = _fork(argv, env)
         else:
             self.proc = subprocess.Popen(
@@ -328,6 +370,139 @@ def start_children(specs: list[tuple[str, list[str]]], env: dict, reporter: Repo
         for child in children:
             child.start_relay()
     return children
+
+
+#: prctl(2) option: orphaned descendants are re-parented to this process, not to init.
+_PR_SET_CHILD_SUBREAPER = 36
+
+
+class Zygote:
+    """A process forked at the start of a run that preloads the nodes and forks them on request.
+
+    ``neuroarm run`` makes it once its modules are imported (the zygote shares them), before
+    it checks its arguments, loads the model and makes its own node (0.3-0.4 s), so that the
+    preload (:func:`preload`: rclpy, the node modules, the model, numba's compiled steps;
+    0.7-0.8 s) runs meanwhile, on the other core. Once the plan is made,
+    :meth:`start_children` sends it the nodes' command lines and environment; it forks each
+    node as :func:`_fork` does (a session of its own, ``module.main()`` run as ``-m`` would)
+    and sends back their pids and output pipes (descriptors over a Unix socket), then exits.
+    This process is the nodes' subreaper (``PR_SET_CHILD_SUBREAPER``): once the zygote has
+    exited they are its children, watched, signalled and reaped as forked ones are. The
+    zygote is in a session of its own (a Ctrl-C at the terminal is this process's to handle)
+    and ends by itself when this process goes before asking (end of file on its socket).
+    """
+
+    def __init__(self, modules):
+        """Fork the zygote; it preloads ``modules`` at once.
+
+        Raises:
+            OSError: no fork, no Unix socket or no subreaper here.
+        """
+        import ctypes
+        libc = ctypes.CDLL(None, use_errno=True)
+        if libc.prctl(_PR_SET_CHILD_SUBREAPER, 1, 0, 0, 0) != 0:
+            raise OSError(ctypes.get_errno(), 'prctl(PR_SET_CHILD_SUBREAPER)')
+        self._sock, theirs = socket.socketpair(socket.AF_UNIX, socket.SOCK_SEQPACKET)
+        for stream in (sys.stdout, sys.stderr):
+            stream.flush()
+        with warnings.catch_warnings():
+            # numpy's BLAS threads (pthread_atfork-safe) are the only others this early
+            warnings.simplefilter('ignore', DeprecationWarning)
+            pid = os.fork()
+        if pid == 0:                        # pragma: no cover - the zygote
+            self._sock.close()
+            _zygote(theirs, list(modules))
+        theirs.close()
+        self.pid = pid
+        self._done = False
+
+    def start_children(self, specs: list[tuple[str, list[str]]], env: dict,
+                       reporter: Reporter) -> list[Child] | None:
+        """Have the zygote fork ``(name, argv)`` nodes in ``env``; relay their output.
+
+        Returns:
+            The children, or None if the zygote could not (it died, or was used already):
+            the caller starts them itself then.
+        """
+        if self._done:
+            return None
+        self._done = True
+        try:
+            self._sock.sendall(json.dumps({'argvs': [argv for _, argv in specs],
+                                           'env': dict(env)}).encode())
+            data, fds, _, _ = socket.recv_fds(self._sock, 1 << 16, len(specs))
+            pids = json.loads(data) if data else None
+        except (OSError, ValueError):
+            pids, fds = None, []
+        finally:
+            self._reap()
+        if not pids or len(pids) != len(specs) or len(fds) != len(specs):
+            for pid in pids or []:
+                _kill_group(pid)
+            for fd in fds:
+                os.close(fd)
+            return None
+        children = [Child(name, argv, env, reporter, relay=False,
+                          proc=_Forked(argv, pid, open(fd, 'r', buffering=1,
+                                                       errors='replace')))
+                    for (name, argv), pid, fd in zip(specs, pids, fds)]
+        for child in children:
+            child.start_relay()
+        return children
+
+    def close(self) -> None:
+        """End the zygote if it is still there (a run that started no node)."""
+        self._done = True
+        self._sock.close()
+        self._reap(kill=True)
+
+    def _reap(self, kill: bool = False) -> None:
+        if self.pid is None:
+            return
+        try:
+            if kill:
+                os.kill(self.pid, signal.SIGKILL)
+            os.waitpid(self.pid, 0)
+        except OSError:
+            pass
+        self.pid = None
+
+
+def _kill_group(pgid: int) -> None:
+    try:
+        os.killpg(pgid, signal.SIGKILL)
+    except OSError:
+        pass
+
+
+def _zygote(sock: socket.socket, modules: list[str]) -> None:  # pragma: no cover - forked
+    """The zygote's life: preload, fork the nodes asked for, send their pids and pipes, exit.
+
+    If the pids cannot be sent (the run is gone), the nodes are killed.
+    """
+    code = 1
+    procs: list[_Forked] = []
+    try:
+        os.setsid()
+        try:
+            preload(modules, 'zygote')
+        except Exception:  # noqa: BLE001 - a node imports what it needs itself then
+            pass
+        phases.mark('zygote', 'preloaded')
+        data = sock.recv(1 << 22)
+        if data:
+            request = json.loads(data)
+            for argv in request['argvs']:
+                procs.append(_fork(argv, request['env']))
+            fds = [proc.stdout.fileno() for proc in procs]
+            sock.sendmsg([json.dumps([proc.pid for proc in procs]).encode()],
+                         [(socket.SOL_SOCKET, socket.SCM_RIGHTS, array.array('i', fds))])
+        code = 0
+    except BaseException:  # noqa: B036 - whatever happens, never return into the run's code
+        for proc in procs:
+            _kill_group(proc.pid)
+    finally:
+        os._exit(code)
 
 
 class Watchdog:
