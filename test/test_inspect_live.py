@@ -287,28 +287,70 @@ def test_errors_are_one_line_and_non_zero(graph):
         assert result.stdout == ''
 
 
-@pytest.mark.xfail(strict=False, reason=(
-    'open: in two of four fresh-clone suites an echo ended by Ctrl-C did not stop within 60 s '
-    '(it passes alone and beside a CPU-bound process); the cause is not found'))
-def test_ctrl_c_ends_echo_cleanly(graph):
-    """SIGINT ends a running echo, without a traceback (a hang fails; speed is no verdict)."""
-    proc = _start(graph.domain, 'echo', f'{NS}/joint_states')
+def _start_with_sigint(disposition, domain: int, *argv: str) -> subprocess.Popen:
+    """Start the CLI with SIGINT inherited as ``disposition`` (SIG_IGN or SIG_DFL).
+
+    A background job of a non-interactive shell starts with SIGINT ignored, and so does
+    everything it starts (a test suite run so, and its subprocesses); Python then installs
+    no KeyboardInterrupt handler. Set here for the child whatever this process has.
+    """
+    previous = signal.signal(signal.SIGINT, disposition)
     try:
-        deadline = time.monotonic() + RUN_TIMEOUT_S
-        for line in proc.stdout:
-            if line == '---\n' or time.monotonic() > deadline:
-                break
-        proc.send_signal(signal.SIGINT)
-        try:
-            _, err = proc.communicate(timeout=60.0)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            _, err = proc.communicate()
-            pytest.fail('echo went on 60 s after SIGINT; its stacks (faulthandler):\n'
-                        + err[-6000:])
+        return _start(domain, *argv)
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def _read_until(stream, marker: str) -> bool:
+    """Read lines until one contains ``marker`` (True) or the stream ends (False)."""
+    for line in stream:
+        if marker in line:
+            return True
+    return False
+
+
+def _stopped_by_sigint(proc: subprocess.Popen) -> tuple[int, str]:
+    """SIGINT now, then wait for the end: (status, stderr); a hang fails, not its speed."""
+    proc.send_signal(signal.SIGINT)
+    try:
+        _, err = proc.communicate(timeout=60.0)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        _, err = proc.communicate()
+        pytest.fail('echo went on 60 s after SIGINT; its stacks (faulthandler):\n'
+                    + err[-6000:])
+    return proc.returncode, err
+
+
+# Where the SIGINT lands: at once (anywhere from the interpreter's start to rclpy's),
+# while waiting for a publisher of a topic nobody publishes, while printing messages. The
+# disposition the inspector inherits: the default, or ignored (a suite run as a background
+# job: there an echo went on after SIGINT for ever).
+@pytest.mark.parametrize('when, disposition', [
+    ('start', signal.SIG_DFL),
+    ('waiting', signal.SIG_IGN),
+    ('message', signal.SIG_IGN),
+    ('message', signal.SIG_DFL),
+])
+def test_ctrl_c_ends_echo_cleanly(graph, when, disposition):
+    """SIGINT ends an echo, wherever it lands, without a traceback; a hang fails."""
+    topic = f'{NS}/nobody_publishes' if when == 'waiting' else f'{NS}/joint_states'
+    argv = ['echo', topic] + (['sensor_msgs/msg/JointState'] if when == 'waiting' else [])
+    proc = _start_with_sigint(disposition, graph.domain, *argv)
+    try:
+        if when == 'waiting':       # printed after the first discovery wait (5 s)
+            assert _read_until(proc.stderr, 'waiting for a publisher on'), proc.poll()
+        elif when == 'message':
+            assert _read_until(proc.stdout, '---'), proc.poll()
+        status, err = _stopped_by_sigint(proc)
     finally:
         if proc.poll() is None:
             proc.kill()
             proc.communicate()
-    assert proc.returncode in (0, 130)
-    assert 'Traceback' not in err
+    if when == 'start':
+        # killed by the signal before Python handles it (the default disposition), or 130
+        assert status in (130, -signal.SIGINT), (status, err)
+        assert status != 130 or 'Traceback' not in err, err
+    else:
+        assert status == 130, (status, err)
+        assert 'Traceback' not in err, err

@@ -9,6 +9,10 @@ subscription QoS follows what the publishers offer.
 
 Exit status: 0 on success, 1 when the topic, type or message did not show up
 (one line on stderr), 2 for bad arguments, 130 after Ctrl-C (143 after SIGTERM).
+SIGINT and SIGTERM end it even when it was started with SIGINT ignored, as a background job
+of a non-interactive shell (or a test suite run as one) starts it: Python raises no
+KeyboardInterrupt then, so the handlers are set explicitly, as ``neuroarm run`` sets its
+own.
 rclpy is imported only when a sub-command runs, so ``neuroarm --help`` works
 without it.
 """
@@ -56,6 +60,43 @@ TOPICS_QUIET_S = 0.3
 
 class _Terminated(Exception):
     """SIGTERM arrived."""
+
+
+class _StopSignals:
+    """SIGINT and SIGTERM: raise at once, and stay requested for the spin loop.
+
+    The exception is raised where the signal lands (it interrupts a blocked write, too),
+    and :meth:`requested` keeps answering it, so that one raised where Python swallows it
+    (a destructor, a callback's cleanup) still ends the next turn of
+    :meth:`~neuroarm_ros.inspect.graph.Session.spin_until`.
+    """
+
+    SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+    def __init__(self) -> None:
+        """Nothing requested; the handlers are not set until :meth:`install`."""
+        self.exc: type[BaseException] | None = None
+        self._previous: dict = {}
+
+    def install(self) -> None:
+        """Set the handlers, whatever the inherited dispositions (SIG_IGN included)."""
+        for sig in self.SIGNALS:
+            self._previous[sig] = signal.signal(sig, self)
+
+    def restore(self) -> None:
+        """Put the previous handlers back."""
+        for sig, handler in self._previous.items():
+            signal.signal(sig, handler)
+        self._previous.clear()
+
+    def __call__(self, signum, _frame) -> None:
+        """The handler: remember the stop, raise it here."""
+        self.exc = KeyboardInterrupt if signum == signal.SIGINT else _Terminated
+        raise self.exc()
+
+    def requested(self) -> type[BaseException] | None:
+        """The exception of the stop requested so far (None: none)."""
+        return self.exc
 
 
 # --- argparse types -------------------------------------------------------------------------
@@ -493,12 +534,21 @@ _COMMANDS = {
 }
 
 
-def _on_sigterm(_signum, _frame) -> None:
-    raise _Terminated()
-
-
 def run(args: argparse.Namespace) -> int:
     """Run the chosen ``neuroarm inspect`` sub-command; return the exit status."""
+    stop = _StopSignals()
+    try:
+        stop.install()          # first: a Ctrl-C from now on ends the inspector
+        return _run(args, stop)
+    except KeyboardInterrupt:
+        return 130
+    except _Terminated:
+        return 143
+    finally:
+        stop.restore()
+
+
+def _run(args: argparse.Namespace, stop: _StopSignals) -> int:
     prog = f'neuroarm inspect {args.inspect_command}'
     if getattr(args, 'once', False) and getattr(args, 'count', None) is not None:
         print(f'{prog}: error: give --once or --count, not both', file=sys.stderr)
@@ -516,10 +566,9 @@ def run(args: argparse.Namespace) -> int:
         return 2
     for note in net.apply(network):
         print(f'{prog}: note: {note}', file=sys.stderr)
-    previous = signal.signal(signal.SIGTERM, _on_sigterm)
     try:
         with Session(namespace=args.namespace, domain_id=args.domain,
-                     network=network) as session:
+                     network=network, interrupted=stop.requested) as session:
             return _COMMANDS[args.inspect_command](session, args)
     except InspectError as exc:
         print(f'{prog}: error: {exc}', file=sys.stderr)
@@ -539,5 +588,3 @@ def run(args: argparse.Namespace) -> int:
         except OSError:
             pass
         return 0
-    finally:
-        signal.signal(signal.SIGTERM, previous)

@@ -80,13 +80,15 @@ def main(argv: list[str] | None = None) -> int:
     """
     own = argv is None
     argv = sys.argv[1:] if argv is None else list(argv)
-    parser, modules = _build_parser(argv)
-    args = parser.parse_args(argv)
-    try:
-        status = int(modules[args.verb].run(args) or 0)
+    module = None
+    try:       # a Ctrl-C while the verb's module loads is one too: 130, no traceback
+        parser, modules = _build_parser(argv)
+        args = parser.parse_args(argv)
+        module = modules[args.verb]
+        status = int(module.run(args) or 0)
     except KeyboardInterrupt:
         status = 130
-    if own and getattr(modules[args.verb], 'EXIT_AT_ONCE', False):
+    if own and (module is None or getattr(module, 'EXIT_AT_ONCE', False)):
         for stream in (sys.stdout, sys.stderr):
             try:
                 stream.flush()

@@ -186,14 +186,19 @@ class Session:
         namespace: Namespace of the node; relative topic names resolve under it.
         domain_id: ROS domain id, or None for ``ROS_DOMAIN_ID`` (default 0).
         network: The network boundary to start rclpy in (:mod:`neuroarm_ros.network`).
+        interrupted: Asked at every turn of :meth:`spin_until`: the exception class of a
+            stop requested meanwhile (a signal), raised there; None: go on.
     """
 
     def __init__(self, namespace: str = '', domain_id: int | None = None,
-                 network: net.Network = net.DEFAULT_NETWORK) -> None:
+                 network: net.Network = net.DEFAULT_NETWORK,
+                 interrupted: Callable[[], type[BaseException] | None] | None = None
+                 ) -> None:
         """Remember the settings; rclpy starts in ``__enter__``."""
         self._namespace = namespace or '/'
         self._domain_id = domain_id
         self._network = network
+        self._interrupted = interrupted
         self.context: Context | None = None
         self.node: Node | None = None
         self.executor: SingleThreadedExecutor | None = None
@@ -267,8 +272,16 @@ class Session:
 
         Returns:
             Whether ``done()`` became true.
+
+        Raises:
+            BaseException: what ``interrupted`` answers, once it answers one.
         """
-        while not done():
+        while True:
+            stop = self._interrupted() if self._interrupted is not None else None
+            if stop is not None:
+                raise stop()
+            if done():
+                break
             now = time.monotonic()
             if deadline is not None and now >= deadline:
                 return False
