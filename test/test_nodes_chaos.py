@@ -31,32 +31,6 @@ def arm():
     return load_arm()
 
 
-def _kill_and_restart(harness, nodes, js, goals):
-    """Kill the motoneuron network mid-run, start a new one, reset: the run again."""
-    from std_srvs.srv import Trigger
-
-    from neuroarm_ros.nodes.motoneuron_network import MotoneuronNetwork
-    plant, arm = nodes['plant'], nodes['plant'].arm
-    js.clear()
-    goals.clear()
-    assert harness.call(Trigger, 'reset', Trigger.Request(), 30.0).success
-    assert harness.wait_for(lambda: plant.resets == 2 and plant.k >= 30, 120.0)
-    harness.remove(nodes['motoneuron'])
-    # no motoneuron network: after lockstep_timeout the plant steps on with y = 0
-    assert harness.wait_for(lambda: plant.stale, 120.0)
-    killed_at = plant.k
-    harness.add(MotoneuronNetwork(arm, context=harness.context, parameter_overrides=[
-        Parameter('mode', value='lockstep')]))
-    assert harness.wait_for(lambda: not plant.stale and plant.k > killed_at + 5, 120.0)
-    assert harness.call(Trigger, 'reset', Trigger.Request(), 30.0).success
-    assert harness.wait_for(lambda: plant.resets == 3 and plant.finished_sim, 120.0)
-    steps = int(round(bd.Scenario().duration / arm.dt))
-    dt_ns = plant.dt_ns
-    assert harness.wait_for(
-        lambda: len(bd.segments(bd._stamped(js, dt_ns))[-1]) >= steps + 1, 10.0)
-    return killed_at, bd._stamped(js, dt_ns), bd._switch_tick(goals.messages, dt_ns)
-
-
 @pytest.fixture(scope='module', params=[11, 12])
 def in_process(request, arm):
     """One in-process scenario run under chaos seed ``param``, then the kill and restart."""
@@ -69,7 +43,7 @@ def in_process(request, arm):
         try:
             # the SingleThreadedExecutor: the EventsExecutor may still call into a destroyed
             # node (the kill)
-            yield bd.in_process_run(context, arm, after=_kill_and_restart, events=False)
+            yield bd.in_process_run(context, arm, after=bd.kill_and_restart, events=False)
         finally:
             context.try_shutdown()
             mp.undo()
@@ -81,31 +55,18 @@ def test_in_process_lockstep_under_chaos_equals_the_pipeline_through_pauses_and_
     assert outcome.ok, outcome
 
 
-@pytest.mark.xfail(strict=False, reason=(
-    'open: after the motoneuron network is killed and restarted, the reset that follows can '
-    'leave the pipeline from tick 4 (q4 = q5: a step with y = 0), seen once in 11 seeds in a '
-    'fresh-clone suite'))
 def test_in_process_network_killed_and_restarted_then_reset_equals_the_pipeline(
         in_process, arm):
-    """Before the kill, and after the reset that follows the restart: the pipeline's ticks."""
-    from neuroarm_ros.model.pipeline import simulate_pipeline
-    outcome, (killed_at, stamped, switch) = in_process
-    assert killed_at >= 30
-    cut, again = bd.segments(stamped)      # from the reset before the kill, and after
-    duration = bd.Scenario().duration
-    # the reset before the kill came after the switch: the second goal, in force, applies
-    # anew from tick 0; the goal publisher's first goal (restarted) comes at tick 41
-    second = simulate_pipeline(arm, np.array(bd.GOALS[1]), duration)
-    ticks = list(range(30))
-    np.testing.assert_allclose(np.array([cut[k] for k in ticks]), second.q[ticks],
-                               rtol=0, atol=bd.ATOL)
-    assert switch is not None
-    both = simulate_pipeline(arm, np.array(bd.GOALS[0]), duration,
-                             switches=[(switch, np.array(bd.GOALS[1]))])
-    steps = int(round(duration / arm.dt))
-    assert sorted(again) == list(range(steps + 1))
-    np.testing.assert_allclose(np.array([again[k] for k in range(steps + 1)]), both.q,
-                               rtol=0, atol=bd.ATOL)
+    """Before the kill, and after the reset that follows the restart: the pipeline's ticks.
+
+    The reset before the kill comes after the switch: the second goal, in force, applies
+    anew from tick 0, and the goal publisher's restarted first goal, stamped ``goal_lead``
+    on, waits for its tick, whenever it reaches the posture network (it came before the new
+    run's first tick once in a few seeds, and took the old goal's place there).
+    """
+    _, (killed_at, stamped, switch) = in_process
+    ok, error, detail = bd.check_restart(arm, killed_at, stamped, switch)
+    assert ok, (error, detail)
 
 
 def test_processes_lockstep_under_chaos_equal_the_pipeline_through_pauses_and_a_reset(
@@ -138,6 +99,26 @@ def test_check_fails_a_run_shifted_by_one_tick(arm):
     shifted = [(k, both.q[max(k - 1, 0)]) for k in range(steps + 1)]
     ok, error, _ = bd.check(arm, before + shifted, switch, scenario)
     assert not ok and error > 1e-6
+
+
+def test_check_restart_fails_a_run_that_starts_late_before_the_kill(arm):
+    """The failure the kill-and-restart check was built to find: q4 = q5 before the kill."""
+    from neuroarm_ros.model.pipeline import simulate_pipeline
+    scenario = bd.Scenario()
+    steps = int(round(scenario.duration / arm.dt))
+    switch = 130
+    second = simulate_pipeline(arm, np.array(bd.GOALS[1]), scenario.duration)
+    both = simulate_pipeline(arm, np.array(bd.GOALS[0]), scenario.duration,
+                             switches=[(switch, np.array(bd.GOALS[1]))])
+    cut = [(k, second.q[k]) for k in range(40)]
+    again = [(k, both.q[k]) for k in range(steps + 1)]
+    ok, error, _ = bd.check_restart(arm, 35, cut + again, switch, scenario)
+    assert ok and error == 0.0
+    late = [(k, second.q[k if k < 5 else k - 1]) for k in range(40)]
+    ok, error, detail = bd.check_restart(arm, 35, late + again, switch, scenario)
+    assert not ok and error > 1e-9 and 'tick 5 before the kill' in detail
+    ok, _, detail = bd.check_restart(arm, 35, cut + again[:-3], switch, scenario)
+    assert not ok and 'after the last reset' in detail
 
 
 def test_chaos_spec_parses_and_refuses_in_one_line():

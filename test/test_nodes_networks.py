@@ -192,6 +192,36 @@ def test_posture_second_goal_continues_the_delta_clock(ros, arm):
     assert rig.node.t_sequence_ns == rig.dt_ns     # a new movement sequence
 
 
+def test_posture_after_a_reset_a_goal_before_the_first_tick_waits_for_its_stamp(ros, arm):
+    """The goal in force applies from tick 0 of the new run; one stamped later, at its tick.
+
+    The goal publisher restarts its sequence when it sees the reset, stamped ``goal_lead``
+    on; that goal can reach the network before the new run's first tick is computed (here:
+    after the reset's joint_states, before its hand). It must not take the old goal's place
+    at tick 0, or the run waits for its tick (lockstep: the plant went stale).
+    """
+    rig = _PostureRig(ros, arm, max_goal_rate=1000.0)
+    rest, y = arm.rest_state(), np.full(8, 0.1)
+    out = arm.plant_outputs(rest)
+    rig.goal.publish(_point(*GOAL))
+    assert ros.wait_for(lambda: rig.node._next_goal is not None, 5.0)
+    for k in range(3):
+        rig.drive(k, rest, y)
+    rig.js.publish(_js(arm.joint_names, 0, rest.q, out.T))    # the reset, its hand to come
+    assert ros.wait_for(lambda: rig.node.resets == 1, 5.0)
+    rig.torque.clear()
+    second, switch = np.array([0.40, -0.30]), 6
+    rig.goal.publish(_point(*second, ns=switch * rig.dt_ns))
+    assert ros.wait_for(lambda: rig.node.accepted_goals == 2, 5.0)
+    rig.hand.publish(_point(*out.hand, ns=0))
+    np.testing.assert_allclose(
+        rig.torque_at(0).effort,
+        arm.torque_command(rest.q, rest.q, arm.weight(GOAL, out.hand)), rtol=0, atol=1e-12)
+    for k in range(switch):
+        rig.drive(k, rest, y)
+    assert rig.node.goal_ticks == [(0, tuple(GOAL)), (switch, tuple(second))]
+
+
 def test_posture_goal_takes_effect_at_the_tick_of_its_stamp(ros, arm):
     """A goal stamped t_g switches at tick g however early it came; an old stamp, next tick."""
     rig = _PostureRig(ros, arm, max_goal_rate=1000.0)

@@ -10,6 +10,10 @@ during which the plant is reset, and the whole sequence again after the reset. E
 with the first goal, those after it with the second goal switched in at the tick of its
 stamp. The bench counts the runs that differed (goal: none). A run as processes is
 ``neuroarm run``; ``--in-process`` composes the graph in this process, one executor.
+``--restart`` (in process) goes on after the passes (:func:`kill_and_restart`): a reset, the
+motoneuron network killed 30 ticks into the run and a new one started, another reset; the
+ticks before the kill and the whole pass after the last reset must be the pipeline's too
+(:func:`check_restart`).
 """
 
 from __future__ import annotations
@@ -29,8 +33,8 @@ import numpy as np
 
 from neuroarm_ros.cli.args import nonnegative_float, positive_int
 
-__all__ = ['add_arguments', 'check', 'GOALS', 'in_process_run', 'Outcome', 'process_run',
-           'run', 'Scenario', 'segments']
+__all__ = ['add_arguments', 'check', 'check_restart', 'GOALS', 'in_process_run',
+           'kill_and_restart', 'Outcome', 'process_run', 'run', 'Scenario', 'segments']
 
 #: The goal sequence of every run: (x, z) m, frame shoulder.
 GOALS = ((0.45, 0.20), (0.40, -0.30))
@@ -128,6 +132,103 @@ def check(arm, stamped: list[tuple[int, np.ndarray]], switch: int | None,
     ok = worst <= ATOL
     detail = (f'{len(before)} ticks before the reset, {len(after)} after, second goal at '
               f'tick {switch}')
+    return ok, worst, detail
+
+
+def kill_and_restart(harness, nodes, js, goals, scenario: Scenario = Scenario(),
+                     timeout: float = 120.0) -> tuple[int, list, int | None]:
+    """After the passes (in process): reset, kill the motoneuron network, start a new one, reset.
+
+    The plant is reset and runs to tick ``scenario.reset_at``; the motoneuron network is
+    destroyed there (the plant then steps on with y = 0, stale); a new one joins the running
+    graph, and once the commands are back the plant is reset again and runs its pass.
+    Use as ``after`` of :func:`in_process_run` with ``events=False``.
+
+    Returns:
+        (the plant's tick when the commands went stale, joint_states (tick, q) in arrival
+        order since the first reset here, the tick of the second goal after the last reset).
+
+    Raises:
+        TimeoutError: a step of it did not happen within ``timeout`` s.
+    """
+    from rclpy.parameter import Parameter
+    from std_srvs.srv import Trigger
+
+    from neuroarm_ros.nodes.motoneuron_network import MotoneuronNetwork
+
+    def wait(what: str, condition, seconds: float = timeout) -> None:
+        if not harness.wait_for(condition, seconds):
+            raise TimeoutError(f'kill and restart: {what} (plant at tick {plant.k}, resets '
+                               f'{plant.resets}, stale {plant.stale})')
+
+    def reset() -> None:
+        if not harness.call(Trigger, 'reset', Trigger.Request(), timeout).success:
+            raise TimeoutError('kill and restart: the reset failed')
+    plant, arm = nodes['plant'], nodes['plant'].arm
+    resets = plant.resets
+    js.clear()
+    goals.clear()
+    reset()
+    wait(f'no tick {scenario.reset_at} after the reset',
+         lambda: plant.resets == resets + 1 and plant.k >= scenario.reset_at)
+    harness.remove(nodes['motoneuron'])
+    # no motoneuron network: after lockstep_timeout the plant steps on with y = 0
+    wait('the plant did not go stale without a motoneuron network', lambda: plant.stale)
+    killed_at = plant.k
+    nodes['motoneuron'] = MotoneuronNetwork(arm, context=harness.context, parameter_overrides=[
+        Parameter('mode', value='lockstep')])
+    harness.add(nodes['motoneuron'])
+    wait('the motor commands did not come back',
+         lambda: not plant.stale and plant.k > killed_at + 5)
+    reset()
+    wait('the pass after the last reset did not finish',
+         lambda: plant.resets == resets + 2 and plant.finished_sim)
+    steps = int(round(scenario.duration / arm.dt))
+    dt_ns = plant.dt_ns
+    harness.wait_for(lambda: len(segments(_stamped(js, dt_ns))[-1]) >= steps + 1, 10.0)
+    return killed_at, _stamped(js, dt_ns), _switch_tick(goals.messages, dt_ns)
+
+
+def check_restart(arm, killed_at: int, stamped: list[tuple[int, np.ndarray]],
+                  switch: int | None, scenario: Scenario = Scenario()
+                  ) -> tuple[bool, float, str]:
+    """Compare the joint_states of :func:`kill_and_restart` with the pipeline.
+
+    Before the kill, the run after the first reset holds its ticks 0 to
+    ``scenario.reset_at - 1`` of the second goal (the one in force at that reset, applied
+    anew from tick 0; the goal publisher's restarted first goal takes effect later, at its
+    stamp); after the last reset every tick of the pass is the pipeline's with the first
+    goal and the second switched in at ``switch``.
+    """
+    from neuroarm_ros.model.pipeline import simulate_pipeline
+    runs = segments(stamped)
+    steps = int(round(scenario.duration / arm.dt))
+    if len(runs) != 2:
+        return False, math.inf, f'{len(runs)} runs between the resets, expected 2'
+    cut, again = runs
+    if killed_at < scenario.reset_at:
+        return False, math.inf, f'killed at tick {killed_at}, before {scenario.reset_at}'
+    ticks = list(range(scenario.reset_at))
+    if any(k not in cut for k in ticks):
+        return False, math.inf, f'before the kill ticks {sorted(cut)[:3]}...{max(cut)}'
+    if switch is None or not 0 < switch < steps:
+        return False, math.inf, f'second goal at tick {switch} after the last reset'
+    if sorted(again) != list(range(steps + 1)):
+        return False, math.inf, f'after the last reset {len(again)} of {steps + 1} ticks'
+    second = simulate_pipeline(arm, np.array(GOALS[1]), scenario.duration)
+    both = simulate_pipeline(arm, np.array(GOALS[0]), scenario.duration,
+                             switches=[(switch, np.array(GOALS[1]))])
+    worst, first_bad = 0.0, None
+    for got, ref, span in ((cut, second, ticks), (again, both, range(steps + 1))):
+        for k in span:
+            err = float(np.nan_to_num(np.abs(got[k] - ref.q[k]), nan=np.inf).max())
+            if err > ATOL and first_bad is None:
+                first_bad = f'tick {k} {"before the kill" if got is cut else "after"}'
+            worst = max(worst, err)
+    ok = worst <= ATOL
+    detail = (f'killed at tick {killed_at}; {len(ticks)} ticks before the kill, '
+              f'{len(again)} after the last reset, second goal at tick {switch}'
+              + ('' if ok else f'; first difference at {first_bad}'))
     return ok, worst, detail
 
 
@@ -345,6 +446,29 @@ def _join_state(nodes) -> str:
     return '; '.join(parts)
 
 
+def _in_process(context, arm, restart: bool) -> Outcome:
+    """One in-process run; with ``restart``, the kill and restart after it, both checked."""
+    if not restart:
+        return in_process_run(context, arm)[0]
+    started = time.monotonic()
+
+    def after(harness, nodes, js, goals):
+        try:
+            return check_restart(arm, *kill_and_restart(harness, nodes, js, goals))
+        except TimeoutError as exc:
+            return False, math.inf, f'unfinished: {exc}'
+    # the SingleThreadedExecutor: the EventsExecutor may still call into a destroyed node
+    outcome, extra = in_process_run(context, arm, after=after, events=False)
+    if extra is None:
+        return outcome
+    ok, error, detail = extra
+    wall = time.monotonic() - started
+    if detail.startswith('unfinished'):
+        return Outcome(False, math.inf, f'{detail} (after: {outcome.detail})', wall)
+    return Outcome(outcome.ok and ok, max(outcome.error, error),
+                   f'{outcome.detail}; then {detail}', wall)
+
+
 # --- the verb -------------------------------------------------------------------------------
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Declare the options of ``bench determinism``."""
@@ -358,6 +482,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--seed', type=int, default=1, help='seed of the first run (default 1)')
     parser.add_argument('--in-process', action='store_true',
                         help='compose the graph in this process (default: neuroarm run)')
+    parser.add_argument('--restart', action='store_true',
+                        help='in process, then a reset, the motoneuron network killed and '
+                             'a new one started, another reset: those ticks too')
     parser.add_argument('--json', action='store_true', help='print one JSON object')
 
 
@@ -373,12 +500,12 @@ def run(args: argparse.Namespace) -> int:
     results = []
     for i in range(args.runs):
         spec = str(ChaosSpec(args.seed + i, args.chaos_ms, args.stall_ms))
-        if args.in_process:
+        if args.in_process or args.restart:
             os.environ[ENV] = spec
             context = Context()
             rclpy.init(context=context, domain_id=int(os.environ.get('ROS_DOMAIN_ID', '0')))
             try:
-                outcome, _ = in_process_run(context, load_arm())
+                outcome = _in_process(context, load_arm(), args.restart)
             finally:
                 context.try_shutdown()
                 os.environ.pop(ENV, None)
@@ -396,7 +523,8 @@ def run(args: argparse.Namespace) -> int:
         print(json.dumps({'runs': len(results), 'differed': differed,
                           'unfinished': unfinished,
                           'chaos_ms': args.chaos_ms, 'stall_ms': args.stall_ms,
-                          'in_process': args.in_process,
+                          'in_process': args.in_process or args.restart,
+                          'restart': args.restart,
                           'results': [{'chaos': s, 'ok': o.ok,
                                        'max_error_rad': o.error if math.isfinite(o.error)
                                        else None,

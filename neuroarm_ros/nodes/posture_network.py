@@ -46,7 +46,10 @@ saturated (docs/MODEL.md "Outages").
 
 A tick stamped earlier than the last one seen is a reset of the plant: u, the goal epoch and
 the buffers start again (the goal in force, or one still pending, applies from tick 0 of the
-new run, its origin taken anew). A joint_states tick
+new run, its origin taken anew; a goal that comes after the reset, before that first tick, takes
+effect at the tick of its own stamp, not in its place, whichever of the two the network sees
+first: the goal publisher's restarted sequence, stamped ``goal_lead`` on, races the network's
+first tick of the new run). A joint_states tick
 received twice (lockstep resend) is answered with the last messages again; one later than the
 next tick needs, while that one has not come, means the ticks between were lost: the network
 goes on from the tick that uses it, u held, and counts them ``skipped``.
@@ -124,6 +127,8 @@ class PostureNetwork(ArmNode):
         self.goal: np.ndarray | None = None
         self._next_goal: np.ndarray | None = None
         self._next_goal_tick = -1        # the tick it takes effect at (-1: the next computed)
+        #: after a reset, the goal the new run starts with (the old run's, in force or pending)
+        self._carried: np.ndarray | None = None
         self._goal_wall = 0
         self.accepted_goals = 0
         self.late_goals = 0
@@ -150,10 +155,15 @@ class PostureNetwork(ArmNode):
         self.u: np.ndarray | None = None
         #: the goal in force, its w, delta origin and clocks (None: no goal yet)
         self.epoch: GoalEpoch | None = None
-        if self.goal is not None and self._next_goal is None:
-            self._next_goal = self.goal      # the goal applies anew from the rest posture
-        # a pending goal's tick was the old run's: it applies from the new origin (waiting
-        # for its tick held the network, and so the plant, at tick 0 for good)
+        # the goal in force applies anew from the rest posture; a pending goal's tick was the
+        # old run's: it applies from the new origin (waiting for its tick held the network,
+        # and so the plant, at tick 0 for good). Kept apart from the goals that come next, so
+        # that one coming before the new run's first tick waits for its own tick.
+        for goal in (self._next_goal, self.goal, self._carried):
+            if goal is not None:
+                self._carried = goal
+                break
+        self._next_goal = None
         self._next_goal_tick = -1
         self.goal = None
         self.goal_ticks = []
@@ -257,7 +267,8 @@ class PostureNetwork(ArmNode):
             return
         self._goal_wall = now
         self.accepted_goals += 1
-        current = self._next_goal if self._next_goal is not None else self.goal
+        current = next((g for g in (self._next_goal, self.goal, self._carried)
+                        if g is not None), None)
         if current is not None and np.array_equal(goal, current):
             return
         self._next_goal = goal
@@ -311,8 +322,17 @@ class PostureNetwork(ArmNode):
                 and join.latest < m + self._loop_rest)     # (else the plant went stale)
 
     def _start(self, m: int) -> bool:
-        """Tick m as the network's first, with its first goal: u_m = q_m, N_m."""
+        """Tick m as the network's first, with its first goal: u_m = q_m, N_m.
+
+        After a reset the run starts at once with the old run's goal (:attr:`_carried`),
+        unless a goal that came since takes effect by tick m (then that one); a later one
+        waits for its tick (:meth:`_step`).
+        """
         join = self.join
+        carried = self._carried is not None and (
+            self._next_goal is None or self._next_goal_tick > m)
+        if carried:
+            return self._first(m, carried=True)
         if self._next_goal is None:
             return False
         target = max(m, self._next_goal_tick)           # the first goal's own tick
@@ -325,19 +345,28 @@ class PostureNetwork(ArmNode):
             self.skipped += target - m
             join.rebase(target)
             m = target
+        return self._first(m)
+
+    def _first(self, m: int, carried: bool = False) -> bool:
+        """Compute tick m as the first of the run, with the pending (or ``carried``) goal."""
+        join = self.join
         if not (join.has('joint_states', m) and join.has('hand', m)):
             return False
         q, qd, _ = join.get('joint_states', m)
         self.u = q.copy()
-        self._apply_goal(m, join.get('hand', m), None)
+        self._apply_goal(m, join.get('hand', m), None, carried)
         self._publish(m, self.arm.torque_command(self.u, q, self.epoch.w, qd))
         join.done(m)
         return True
 
-    def _apply_goal(self, tick: int, hand: np.ndarray, previous: GoalEpoch | None) -> None:
-        """The pending goal takes effect at ``tick``: a new epoch (w, origin, clocks)."""
-        self.goal = self._next_goal
-        self._next_goal = None
+    def _apply_goal(self, tick: int, hand: np.ndarray, previous: GoalEpoch | None,
+                    carried: bool = False) -> None:
+        """The pending (or ``carried``) goal takes effect at ``tick``: a new epoch."""
+        if carried:
+            self.goal = self._carried
+        else:
+            self.goal, self._next_goal = self._next_goal, None
+        self._carried = None
         self.epoch = GoalEpoch.begin(self.arm, self.goal, hand, self.u, tick * self.dt,
                                      previous)
         self.goal_ticks.append((tick, (float(self.goal[0]), float(self.goal[1]))))
