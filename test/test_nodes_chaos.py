@@ -17,7 +17,6 @@ import numpy as np
 import pytest
 import rclpy
 from rclpy.context import Context
-from rclpy.parameter import Parameter
 
 from neuroarm_ros.cli import bench_determinism as bd
 from neuroarm_ros.model import load_arm
