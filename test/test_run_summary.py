@@ -96,7 +96,7 @@ def test_the_summary_is_the_analysis_of_the_bag(runs, env, name):
     analysis = _analyze(env, bag)
     assert _ticks_line(summary) == _ticks_line(analysis) != []
     ticks = int(_ticks_line(summary)[0].split()[0])
-    assert ticks > 300                          # it saw the run's samples, not none
+    assert ticks > 300, out + err               # it saw the run's samples, not none
     assert 'FAILED' not in out
     # every reach of the bag is one the run reported as reached
     reached = [ln for ln in analysis if ln.startswith('reach ') and ': reached after' in ln]

@@ -13,10 +13,12 @@ is up is missed; ``topics`` replaces that list, ``regex`` and ``all_topics`` add
 topics found by graph discovery (types and QoS taken from their publishers, as
 ``ros2 bag record`` does). The offered QoS of the publishers goes to the metadata.
 
-SIGINT and SIGTERM: the node keeps taking messages until none arrived for 0.2 s, or for
-20 ms once no publisher of its topics is left (the graph's nodes go only once the recorder
-has acknowledged their last messages: what they sent is in its queue), at most
-``drain_timeout`` (3 s); then it closes the bag (summary, footer, metadata.yaml).
+SIGINT and SIGTERM: the node keeps taking messages until its queue has been quiet for about
+0.2 s (20 turns of its executor in a row without a message), or for two such turns once no
+publisher of its topics is left (the graph's nodes go only once the recorder has
+acknowledged their last messages: what they sent is in its queue), at most
+``drain_timeout`` (3 s); then it closes the bag (summary, footer, metadata.yaml). Turns, not
+wall time: a recorder held off the CPU still finds and takes what its queue holds.
 
 Resets: a reset of the plant puts simulation time back to 0. The recorder marks each in
 the bag: metadata.yaml's ``custom_data`` entry ``epoch_starts_ns`` lists the bag times
@@ -265,23 +267,34 @@ class BagRecorder(Node):
         return self.writer.path
 
 
-#: s without a message after which a stopping recorder has taken what was in flight.
-DRAIN_QUIET = 0.2
+#: Turns of the executor in a row that brought no message (each waits up to
+#: :data:`DRAIN_TURN` s) after which a stopping recorder has taken what was in flight:
+#: about 0.2 s of quiet.
+DRAIN_IDLE_TURNS = 20
 #: The same once no publisher of its topics is left: their last messages, acknowledged, are
-#: in its queue already; a publisher killed outright stays counted until its lease ends.
-DRAIN_QUIET_ALONE = 0.02
+#: in its queue already, so two empty turns mean it is empty (a publisher killed outright
+#: stays counted until its lease ends).
+DRAIN_IDLE_TURNS_ALONE = 2
+#: s an executor turn of the drain waits for a message.
+DRAIN_TURN = 0.01
 
 
 def _drain(node: BagRecorder, executor, timeout: float) -> None:
-    """Take what is in flight until quiet (:data:`DRAIN_QUIET`, ``*_ALONE``), or ``timeout``."""
+    """Take what is in flight until the queue is quiet (:data:`DRAIN_IDLE_TURNS`), or ``timeout``.
+
+    Quiet is counted in turns of the executor that found no message, not in wall time: a
+    recorder that the scheduler holds off the CPU for a while finds its queue as full as it
+    was, and takes the rest before it closes the bag.
+    """
     deadline = time.monotonic() + timeout
-    while True:
-        now = time.monotonic()
-        quiet = now - node.last_message
-        if (now >= deadline or quiet >= DRAIN_QUIET
-                or (quiet >= DRAIN_QUIET_ALONE and not node.publishers_left())):
+    idle = 0
+    while time.monotonic() < deadline:
+        before = node.received
+        executor.spin_once(timeout_sec=DRAIN_TURN)
+        idle = idle + 1 if node.received == before else 0
+        if idle >= DRAIN_IDLE_TURNS or (idle >= DRAIN_IDLE_TURNS_ALONE
+                                        and not node.publishers_left()):
             return
-        executor.spin_once(timeout_sec=0.01)
 
 
 def main(args: list[str] | None = None) -> int:
