@@ -8,8 +8,8 @@ Bullock & Grossberg's VITE model). ``--clock gated``: delta and kappa are read a
 gated time s(t) = int_0^t G, so that u descends the same potential, only at the speed G
 gives. The probe runs the numpy reference's coupled rate with its held delayed inputs at
 the shipped dt and delays, and prints per configuration the movement time, speed peaks,
-peak ratio, relative time to peak speed and final error of the fitted column's 30 cm
-reaches up and down. Run:
+peak ratio, relative time to peak speed, curvature (the path's largest distance from the
+chord over its length) and final error of the fitted column's 30 cm reaches up and down. Run:
 
     .venv/bin/python docs/science/go_signal_probe.py --n 2 --beta 0.2 0.4 --mu 2 4
     .venv/bin/python docs/science/go_signal_probe.py --net kappa=8000 --net kappa_exponent=0 \
@@ -176,8 +176,8 @@ def main(argv=None) -> int:
     lo, hi = np.array([cx, cz - 0.15]), np.array([cx, cz + 0.15])
     steps = int(round((args.duration or cfg.duration) / base.dt))
     print('| n | beta | mu x | w | b | lambda | MT up / down s | peaks | peak ratio | '
-          'rel. peak time | final error mm |')
-    print('|---|---|---|---|---|---|---|---|---|---|---|')
+          'rel. peak time | curvature | final error mm |')
+    print('|---|---|---|---|---|---|---|---|---|---|---|---|')
     for n, beta, mu, w, b, lam in itertools.product(args.n, args.beta, args.mu, args.w,
                                                     args.b, args.lam):
         p = {'mu': base.network.mu * mu}
@@ -207,6 +207,7 @@ def main(argv=None) -> int:
               f'{two("d", [m.speed_peaks for m in ms])} | '
               f'{two(".2f", [peak_ratio(m) for m in ms])} | '
               f'{two(".2f", [m.peak_time_rel for m in ms])} | '
+              f'{two(".3f", [m.curvature for m in ms])} | '
               f'{two(".1f", [m.final_error * 1e3 for m in ms])} |', flush=True)
         if args.trace:
             uhand = arm.skeleton.hand(rec[..., U])
