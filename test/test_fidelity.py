@@ -299,6 +299,32 @@ def test_stiff_strong_share_candidate_scorecard_is_pinned():
         assert not mt.passed and min(mt.measured) > 1.0          # s: one slow bell
 
 
+def test_curved_strong_share_candidate_scorecard_is_pinned():
+    """config/variants/*_go_strong_curved.yaml (docs/MODEL.md "Reaching at human speed").
+
+    The stiff strong-share fit with the share held in [0.3, 0.6]: one speed peak in every
+    reach on both sets and a held posture an equilibrium, as the stiff fit, and upward paths
+    curved on the fitted set (thesis.curvature, which the stiff fit fails); but 30 cm reaches
+    slower still (1.3-1.45 s). It misses 34 / 36.
+    """
+    arm = load_arm(config_dir() / 'variants' / 'body_go_strong_curved.yaml',
+                   config_dir() / 'variants' / 'network_go_strong_curved.yaml')
+    assert 0.3 <= arm.network.kappa_hand_share <= 0.6
+    card = scorecard(arm, goal_set='all')
+    assert card.to_dict()['misses_by_set'] == {'fitted': 34, 'held-out': 36}
+    rows = {(r.goal_set, r.name, r.delay): r for r in card.rows}
+    for goal_set in GOAL_SETS:
+        for name in ('reach.rest.speed_peaks', 'reach.held.speed_peaks',
+                     'reach.chained.speed_peaks', 'equilibrium.early_speed',
+                     'thesis.gravity', 'thesis.rest_curvature'):
+            assert rows[(goal_set, name, 'default')].passed, (goal_set, name)
+        assert not rows[(goal_set, 'thesis.passive', 'default')].passed
+        mt = rows[(goal_set, 'amplitude.mt_30cm', 'default')]
+        assert not mt.passed and min(mt.measured) > 1.3          # s: one slower bell
+    assert rows[('fitted', 'thesis.curvature', 'default')].passed
+    assert not rows[('held-out', 'thesis.curvature', 'default')].passed
+
+
 def test_every_claim_has_a_row_on_each_set_and_delay_level(shipped):
     names = {r.name for r in shipped.rows}
     for start in ('rest', 'held', 'chained'):
