@@ -147,6 +147,10 @@ open(sys.argv[1] + '/go', 'w').close()
 print('again', zygote.start_children([('x', [sys.executable, '-m', 'zygote_node'])], {},
                                      Reporter(out)))
 print('done', done.forked, done.proc.wait(timeout=60.0))
+import time
+deadline = time.monotonic() + 60.0     # killed once it has reported, however late it ran
+while '[waiting]' not in out.getvalue() and time.monotonic() < deadline:
+    time.sleep(0.01)
 waiting.signal(signal.SIGKILL)
 print('killed', waiting.proc.wait(timeout=60.0))
 for child in (done, waiting):
