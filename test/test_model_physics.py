@@ -214,3 +214,15 @@ def test_plant_ok_flags_divergence():
     assert ARM.plant_ok(s)
     assert not ARM.plant_ok(PlantState(s.q, np.array([np.nan, 0, 0]), s.a))
     assert not ARM.plant_ok(PlantState(s.q, np.array([1e4, 0, 0]), s.a))
+
+
+@pytest.mark.parametrize('margin', [0.0, 0.1])
+def test_workspace_raster_holds_the_hand_of_every_grid_posture(margin):
+    mask, cell, origin = ARM._raster(margin)
+    axes = [np.linspace(lo + margin, hi - margin, 64) for lo, hi in ARM.soft_range]
+    grid = np.stack(np.meshgrid(*axes, indexing='ij'), axis=-1).reshape(-1, 3)
+    idx = np.floor((ARM.skeleton.hand(grid) - origin) / cell).astype(int)
+    expected = np.zeros_like(mask)
+    expected[idx[:, 0], idx[:, 1]] = True
+    np.testing.assert_array_equal(mask, expected)
+    assert ARM.reachable(ARM.skeleton.hand(grid[12345])) and not ARM.reachable((0.0, 0.0))

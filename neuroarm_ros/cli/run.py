@@ -46,7 +46,6 @@ from neuroarm_ros import interface
 from neuroarm_ros import network as net
 from neuroarm_ros import phases
 from neuroarm_ros.cli.args import finite_float, one_line_errors, positive_float
-from neuroarm_ros.cli.monitor import Monitor
 from neuroarm_ros.cli.reporter import Reporter
 from neuroarm_ros.cli.run_plan import (node_arguments, NODES, overrides, plan_from_args,
                                        RECORDER, RunPlan, UsageError)
@@ -57,6 +56,7 @@ from neuroarm_ros.cli.verdict import EXIT_STATUS_HELP
 
 if TYPE_CHECKING:
     from neuroarm_ros.bag.summary import RunSummary
+    from neuroarm_ros.cli.monitor import Monitor
 
 __all__ = ['add_arguments', 'choose_domain', 'DOMAIN_RANGE', 'HELP', 'run']
 
@@ -223,6 +223,7 @@ def _monitor(node, plan: RunPlan, reporter: Reporter) -> Monitor:
     A goal the posture network refuses (outside the arm's workspace) starts no reach.
     """
     from neuroarm_ros.bag.summary import reach_criteria
+    from neuroarm_ros.cli.monitor import Monitor
     return Monitor(node, plan, reporter, samples=True, criteria=reach_criteria(plan.params),
                    arm=_run_arm(plan.params))
 

@@ -173,7 +173,7 @@ class Arm:
         """
         if margin not in self._workspace:
             # the raster depends on the segment lengths and the soft ranges only: arms of the
-            # same geometry share it (0.3 s to build; a node process forked from one that has
+            # same geometry share it (0.05 s to build; a node process forked from one that has
             # built it does not build it again)
             key = (self.skeleton.lengths.tobytes(), self.soft_range.tobytes(), float(margin))
             if key not in _WORKSPACES:
@@ -184,9 +184,16 @@ class Arm:
     def _raster(self, margin: float) -> tuple[np.ndarray, float, np.ndarray]:
         """The raster of :meth:`workspace`, built (read-only arrays)."""
         n = 64
-        axes = [np.linspace(lo + margin, hi - margin, n) for lo, hi in self.soft_range]
-        grid = np.stack(np.meshgrid(*axes, indexing='ij'), axis=-1).reshape(-1, 3)
-        pts = self.skeleton.hand(grid)
+        q1, q2, q3 = (np.linspace(lo + margin, hi - margin, n) for lo, hi in self.soft_range)
+        # the hand of every grid point (Skeleton.hand) from the absolute link angles on the
+        # grid's axes: sin and cos of n + n^2 + n^3 angles rather than 3 n^3
+        phi1 = q1[:, None, None]
+        phi2 = phi1 + q2[None, :, None]
+        phi3 = phi2 + q3[None, None, :]
+        length = self.skeleton.lengths
+        x = length[0] * np.sin(phi1) + length[1] * np.sin(phi2) + length[2] * np.sin(phi3)
+        z = -(length[0] * np.cos(phi1) + length[1] * np.cos(phi2) + length[2] * np.cos(phi3))
+        pts = np.stack((x.reshape(-1), z.reshape(-1)), axis=-1)
         cell = 0.01
         origin = np.array([-self.skeleton.reach, -self.skeleton.reach]) - cell
         idx = np.floor((pts - origin) / cell).astype(int)

@@ -16,6 +16,7 @@ overlay.
 
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass
 import math
 import os
@@ -81,22 +82,32 @@ def safe_load(text):
     return yaml.load(text, Loader=_LOADER)  # noqa: S506 - a safe loader
 
 
+#: The mappings :func:`load_yaml` parsed, by the text of their file: a process reads each
+#: config file every time but parses a text once, and the node processes forked from one
+#: that loaded the arm (``neuroarm run``'s zygote) parse nothing (libyaml's constructor is
+#: Python: 30-40 ms for body.yaml and network.yaml, in each of six processes).
+_PARSED: dict[str, dict] = {}
+
+
 def load_yaml(path: str | os.PathLike) -> dict:
-    """Read a YAML mapping; one-line :class:`ConfigError` on any failure."""
+    """Read a YAML mapping (a new copy each call); one-line :class:`ConfigError` on any failure."""
     path = Path(path)
     try:
         text = path.read_text()
     except OSError as exc:
         raise ConfigError(f'{path}: cannot read: {exc.strerror}') from None
-    try:
-        data = safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, 'problem_mark', None)
-        where = f' at line {mark.line + 1}' if mark is not None else ''
-        raise ConfigError(f'{path}: not valid YAML{where}') from None
-    if not isinstance(data, dict):
-        raise ConfigError(f'{path}: expected a mapping at the top level')
-    return data
+    data = _PARSED.get(text)
+    if data is None:
+        try:
+            data = safe_load(text)
+        except yaml.YAMLError as exc:
+            mark = getattr(exc, 'problem_mark', None)
+            where = f' at line {mark.line + 1}' if mark is not None else ''
+            raise ConfigError(f'{path}: not valid YAML{where}') from None
+        if not isinstance(data, dict):
+            raise ConfigError(f'{path}: expected a mapping at the top level')
+        _PARSED[text] = data
+    return copy.deepcopy(data)
 
 
 def _is_entry(node: Any) -> bool:
