@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: Apache-2.0
 """The compiled single steps (model/compiled_step.py) compute what the numpy steps compute.
 
-The arms here take the compiled backend explicitly (model/backend.py); an Arm alone is numpy.
+Both are a model/backend.py ``Steps`` of an arm, chosen by ``steps_for``; an Arm is numpy.
 """
 
 from __future__ import annotations
@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 from neuroarm_ros.model import Arm, backend, compiled, compiled_step, load_arm, PlantState
+from neuroarm_ros.model.backend import NumpySteps, Steps
 from neuroarm_ros.model.compiled_step import CompiledSteps
 from neuroarm_ros.model.config import config_dir, load_network
 from neuroarm_ros.model.pipeline import simulate_pipeline
@@ -24,28 +25,26 @@ __all__: list[str] = []
 pytestmark = pytest.mark.skipif(not backend.available(), reason='numba is not installed')
 
 
-def _compiled(arm: Arm) -> Arm:
-    return backend.prepared(arm, 'compiled')
-
-
 SHIPPED = load_arm()
 ROUND4 = load_arm(config_dir() / 'variants' / 'body_round4.yaml',
                   config_dir() / 'variants' / 'network_round4.yaml')
-ARM = _compiled(SHIPPED)
+ARM = SHIPPED
 ARMS = {
     'shipped': ARM,                                  # delta_clock goal
-    'round4': _compiled(ROUND4),                     # delta_clock sequence
-    'round4 goal clock': _compiled(Arm(ROUND4.body, dataclasses.replace(ROUND4.network,
-                                                                        delta_clock='goal'))),
-    'no gravity': _compiled(SHIPPED.ablated('gravity')),
-    'no passive': _compiled(SHIPPED.ablated('passive')),
-    'round4 no gravity': _compiled(ROUND4.ablated('gravity')),
+    'round4': ROUND4,                                # delta_clock sequence
+    'round4 goal clock': Arm(ROUND4.body, dataclasses.replace(ROUND4.network,
+                                                              delta_clock='goal')),
+    'no gravity': SHIPPED.ablated('gravity'),
+    'no passive': SHIPPED.ablated('passive'),
+    'round4 no gravity': ROUND4.ablated('gravity'),
 }
 
 
-def _numpy(arm: Arm) -> Arm:
-    """The same model with the compiled steps switched off."""
-    return backend.prepared(arm, 'numpy')
+def _both(arm: Arm) -> tuple[Steps, Steps]:
+    """The arm's compiled and numpy steps."""
+    fast, slow = backend.steps_for(arm, 'compiled'), backend.steps_for(arm, 'numpy')
+    assert isinstance(fast, CompiledSteps) and isinstance(slow, NumpySteps)
+    return fast, slow
 
 
 def _close(fast: np.ndarray, slow: np.ndarray, rtol: float) -> None:
@@ -75,24 +74,38 @@ def _samples(arm: Arm, n: int, seed: int):
 
 
 def _check_steps(arm: Arm, n: int = 60, seed: int = 1) -> None:
-    slow = _numpy(arm)
-    assert arm.steps is not None and slow.steps is None
+    fast, slow = _both(arm)
     for state, y, u, hand, t_fb, goal, t, w, origin, elapsed, qd in _samples(arm, n, seed):
-        fast_p = arm.plant_step(state, y)
+        fast_p = fast.plant_step(state, y)
         slow_p = slow.plant_step(state, y)
+        assert isinstance(fast_p, PlantState) and isinstance(slow_p, PlantState)
         for a, b in zip(fast_p, slow_p):
             _close(a, b, 1e-12)
-        fast_o = arm.plant_outputs(state)
+        np.testing.assert_array_equal(slow_p.q, arm.plant_step(state, y).q)   # the Arm's
+        assert not np.array_equal(fast_p.qd, state.qd)     # the step moved the plant
+        fast_o = fast.plant_outputs(state)
         slow_o = slow.plant_outputs(state)
+        assert fast_o._fields == slow_o._fields
         for name, a, b in zip(fast_o._fields, fast_o, slow_o):
             scale = 1e-12 * max(1.0, np.abs(b).max())      # forces are hundreds of N
             np.testing.assert_allclose(a, b, rtol=1e-12, atol=scale, err_msg=name)
         args = (u, state.q, hand, t_fb, goal, t, w)
-        fast_u = arm.posture_step(*args, origin=origin, elapsed=elapsed, qd=qd)
+        fast_u = fast.posture_step(*args, origin=origin, elapsed=elapsed, qd=qd)
         slow_u = slow.posture_step(*args, origin=origin, elapsed=elapsed, qd=qd)
         assert np.all(np.isfinite(slow_u))
         _close(fast_u, slow_u, 1e-12)
         assert not np.array_equal(fast_u, u)            # the step moved u
+
+
+def test_dt_none_is_the_arms_tick():
+    fast, slow = _both(ARM)
+    state, y, u, hand, t_fb, goal, t, w, _, _, _ = next(_samples(ARM, 1, seed=2))
+    args = (u, state.q, hand, t_fb, goal, t, w)
+    for steps in (fast, slow):
+        np.testing.assert_array_equal(steps.plant_step(state, y).q,
+                                      steps.plant_step(state, y, ARM.dt).q)
+        np.testing.assert_array_equal(steps.posture_step(*args), steps.posture_step(*args, ARM.dt))
+        assert not np.array_equal(steps.posture_step(*args), steps.posture_step(*args, 2 * ARM.dt))
 
 
 @pytest.mark.parametrize('name', ARMS)
@@ -101,30 +114,31 @@ def test_single_steps_equal_numpy(name):
 
 
 def test_single_steps_equal_numpy_with_damping(damped_network):
-    arm = _compiled(Arm(ARM.body, load_network(damped_network)))
+    arm = Arm(ARM.body, load_network(damped_network))
     assert arm.network.damping == 1.0
     _check_steps(arm, seed=5)
     # The damping term reaches the compiled step: without qd the result differs.
+    fast, _ = _both(arm)
     state, _, u, hand, t_fb, goal, t, w, _, _, _ = next(_samples(arm, 1, seed=9))
     args = (u, state.q, hand, t_fb, goal, t, w)
-    assert not np.allclose(arm.posture_step(*args, qd=state.qd), arm.posture_step(*args))
+    assert not np.allclose(fast.posture_step(*args, qd=state.qd), fast.posture_step(*args))
 
 
 @pytest.mark.parametrize('name', ['shipped', 'round4', 'round4 goal clock'])
 def test_clock_options_reach_the_compiled_step(name):
     """kappa_max caps kappa, and the delta clock follows elapsed only with 'sequence'."""
     arm = ARMS[name]
-    slow = _numpy(arm)
+    fast, slow = _both(arm)
     assert arm.posture.kappa(3.0) == arm.network.kappa_max
     state, _, u, hand, t_fb, goal, _, w, origin, _, qd = next(_samples(arm, 1, seed=3))
     for t in (0.0, 0.004, 0.9, 3.0, 6.0):
         for elapsed in (0.0, 2.5):
             args = (u, state.q, hand, t_fb, goal, t, w)
-            _close(arm.posture_step(*args, origin=origin, elapsed=elapsed, qd=qd),
+            _close(fast.posture_step(*args, origin=origin, elapsed=elapsed, qd=qd),
                    slow.posture_step(*args, origin=origin, elapsed=elapsed, qd=qd), 1e-12)
     args = (u, state.q, hand, t_fb, goal, 0.2, w)
-    moved = not np.array_equal(arm.posture_step(*args, elapsed=0.0),
-                               arm.posture_step(*args, elapsed=2.5))
+    moved = not np.array_equal(fast.posture_step(*args, elapsed=0.0),
+                               fast.posture_step(*args, elapsed=2.5))
     assert moved == (arm.network.delta_clock == 'sequence')
 
 
@@ -140,46 +154,62 @@ def test_one_second_of_the_pipeline_equals_numpy(name):
         _close(getattr(fast, field), getattr(slow, field), 1e-9)
 
 
-def test_batched_arguments_and_no_goal_use_numpy():
-    slow = _numpy(ARM)
+def test_the_arm_computes_with_numpy_whatever_the_steps():
+    """Making steps leaves the arm as it was: no backend attribute, batches stay numpy."""
+    before = dict(vars(ARM))
+    _both(ARM)
+    assert vars(ARM).keys() == before.keys() and not hasattr(ARM, 'steps')
     state = ARM.rest_state()
     batch = PlantState(*(np.stack((x, x)) for x in state))
     y = np.full(8, 0.3)
-    np.testing.assert_array_equal(ARM.plant_step(batch, y).q, slow.plant_step(batch, y).q)
+    stepped = ARM.plant_step(batch, y)
+    np.testing.assert_array_equal(stepped.q[0], stepped.q[1])
+    np.testing.assert_array_equal(stepped.q[0], NumpySteps(ARM).plant_step(state, y).q)
     assert ARM.plant_outputs(batch).F.shape == (2, 8)
     hand = ARM.skeleton.hand(state.q)
-    args = (state.q + 0.1, state.q, hand, np.ones(3), None, 0.1, 6.3)
-    np.testing.assert_array_equal(ARM.posture_step(*args), slow.posture_step(*args))
+    u = ARM.posture_step(state.q + 0.1, state.q, hand, np.ones(3), None, 0.1, 6.3)
+    assert u.shape == (3,) and np.all(np.isfinite(u))            # before any goal
 
 
-def test_the_switch(monkeypatch):
-    """The default backend follows NEUROARM_COMPILED_STEPS; the caller's arm is never changed."""
-    arm = load_arm()
-    assert arm.steps is None                                     # an Arm alone: numpy
+def test_the_default_and_the_switch(monkeypatch):
+    """The default backend is compiled (numba here) unless NEUROARM_COMPILED_STEPS is 0."""
+    monkeypatch.delenv(backend.ENV, raising=False)
+    assert backend.default() == 'compiled'
+    assert isinstance(backend.steps_for(ARM), CompiledSteps)
     monkeypatch.setenv(backend.ENV, '0')
-    assert backend.default() == 'numpy' and backend.prepared(arm) is arm
+    assert backend.default() == 'numpy'
+    assert isinstance(backend.steps_for(ARM), NumpySteps)
+    assert isinstance(backend.steps_for(ARM, 'compiled'), CompiledSteps)   # explicit wins
     monkeypatch.setenv(backend.ENV, '1')
-    assert isinstance(backend.prepared(arm).steps, CompiledSteps)
-    monkeypatch.delenv(backend.ENV)
-    fast = backend.prepared(arm)
-    assert isinstance(fast.steps, CompiledSteps) and arm.steps is None
-    assert backend.prepared(fast) is fast and backend.prepared(fast, 'numpy').steps is None
-    with pytest.raises(ValueError, match='unknown step backend'):
-        backend.prepared(arm, 'cuda')
+    assert isinstance(backend.steps_for(ARM), CompiledSteps)
 
 
-def test_the_nodes_and_the_pipeline_take_the_default():
+@pytest.mark.parametrize('name', ['cuda', 'Numpy', ''])
+def test_an_unknown_backend_is_one_line(name):
+    with pytest.raises(ValueError, match='unknown step backend') as info:
+        backend.steps_for(ARM, name)
+    assert '\n' not in str(info.value) and 'numpy, compiled' in str(info.value)
+
+
+def test_the_nodes_and_the_pipeline_take_the_default(monkeypatch):
+    """Lockstep equals the pipeline: both step with the default (numba here, or the switch)."""
     from neuroarm_ros.nodes.motoneuron_network import MotoneuronNetwork
     from neuroarm_ros.nodes.plant import Plant
     from neuroarm_ros.nodes.posture_network import PostureNetwork
     assert Plant.STEPS is None and PostureNetwork.STEPS is None
     assert MotoneuronNetwork.STEPS == 'numpy'          # it steps nothing compiled
+    runs = {name: simulate_pipeline(ARM, (0.5, 0.1), 0.1, backend=name).u
+            for name in backend.BACKENDS}
+    assert not np.array_equal(runs['numpy'], runs['compiled'])   # rounding tells them apart
+    for switch, name in (('1', 'compiled'), ('0', 'numpy')):
+        monkeypatch.setenv(backend.ENV, switch)
+        np.testing.assert_array_equal(simulate_pipeline(ARM, (0.5, 0.1), 0.1).u, runs[name])
 
 
 def test_an_arm_loads_no_compiler():
-    """Building an Arm imports no numba: commands that only read the model start fast."""
-    code = ('import sys; from neuroarm_ros.model import load_arm; load_arm(); '
-            'print("numba" in sys.modules)')
+    """Building an Arm, or its numpy steps, imports no numba: model readers start fast."""
+    code = ('import sys; from neuroarm_ros.model import backend, load_arm; '
+            'backend.steps_for(load_arm(), "numpy"); print("numba" in sys.modules)')
     out = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
                          check=True)
     assert out.stdout.strip() == 'False'

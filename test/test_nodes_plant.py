@@ -17,7 +17,7 @@ from sensor_msgs.msg import JointState
 from std_srvs.srv import SetBool, Trigger
 from visualization_msgs.msg import MarkerArray
 
-from neuroarm_ros.model import load_arm, PlantState
+from neuroarm_ros.model import backend, load_arm, PlantState
 from neuroarm_ros.nodes.diagnostics import parse_status
 from neuroarm_ros.nodes.pacing import HOPS
 from neuroarm_ros.nodes.plant import Plant
@@ -175,32 +175,32 @@ def test_reset_returns_to_rest_at_time_zero_and_pause_holds(ros, arm):
     np.testing.assert_allclose(first.position, arm.rest_posture(), atol=1e-12)
 
 
-class _DivergingArm:
-    """The real arm, except that plant_step returns NaN from the 5th step on."""
+class _DivergingSteps:
+    """The arm's default steps, except that plant_step returns NaN from the 5th step on."""
 
     def __init__(self, arm):
-        self._arm = arm
-        self.steps = 0
+        self._steps = backend.steps_for(arm)
+        self.plant_outputs = self._steps.plant_outputs
+        self.posture_step = self._steps.posture_step
+        self.count = 0
         self.fail = True
 
-    def __getattr__(self, name):
-        return getattr(self._arm, name)
-
     def plant_step(self, state, y, dt=None):
-        self.steps += 1
-        if self.fail and self.steps >= 5:
+        self.count += 1
+        if self.fail and self.count >= 5:
             nan = np.full(3, np.nan)
             return PlantState(nan, nan, np.full(8, np.nan))
-        return self._arm.plant_step(state, y, dt)
+        return self._steps.plant_step(state, y, dt)
 
 
 def test_diverged_state_is_never_published_plant_holds_and_reports(ros, arm):
     js = ros.probe(JointState, 'joint_states', SIGNAL_QOS)
     diagnostics = ros.probe(DiagnosticArray, 'diagnostics', 10)
-    bad_arm = _DivergingArm(arm)
-    plant = ros.add(Plant(bad_arm, context=ros.context,
+    bad = _DivergingSteps(arm)
+    plant = ros.add(Plant(arm, steps=bad, context=ros.context,
                           parameter_overrides=[Parameter('mode', value='realtime'),
                                                Parameter('start_subscribers', value=0)]))
+    assert plant.steps is bad
     ros.start()
     assert ros.wait_for(lambda: plant.diverged, 5.0)
     time.sleep(0.1)
@@ -208,7 +208,7 @@ def test_diverged_state_is_never_published_plant_holds_and_reports(ros, arm):
     assert all(np.all(np.isfinite(m.position)) for m in js.messages)
     assert max(stamp_ns(m.header.stamp) for m in js.messages) == 4 * DT
     assert diagnostics.wait(1, 5.0, where=lambda m: m.status[0].level == DiagnosticStatus.ERROR)
-    bad_arm.fail = False
+    bad.fail = False
     ros.call(Trigger, 'reset', Trigger.Request())
     assert ros.wait_for(lambda: plant.k >= 5, 5.0) and not plant.diverged
 

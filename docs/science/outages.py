@@ -17,11 +17,14 @@ from __future__ import annotations
 import numpy as np
 
 from neuroarm_ros.model import load_arm
+from neuroarm_ros.model.backend import steps_for
 from neuroarm_ros.model.config import config_dir
+from neuroarm_ros.model.goal_epoch import GoalEpoch
 from neuroarm_ros.model.pipeline import pipeline_tick, PipelineState
 
 ARM = load_arm(config_dir() / 'variants' / 'body_round4.yaml',
                config_dir() / 'variants' / 'network_round4.yaml')
+STEPS = steps_for(ARM)     # the single-sample steps, with the nodes' default backend
 HOLD = 0.05          # s: the plant's command_timeout
 
 
@@ -36,21 +39,21 @@ def outage(goal, gap: float, anew: bool, kill: float = 0.7, total: float = 10.0)
     k_set, elapsed = 0, 0.0
     for k in range(int(total / dt)):
         if k_kill <= k < k_back:             # no motoneurons: the posture network goes on
-            out = ARM.plant_outputs(s.plant)
+            out = STEPS.plant_outputs(s.plant)
             t_fb = ARM.feedback_torque(out.T, s.y)
-            s.u = ARM.posture_step(s.u, s.plant.q, out.hand, t_fb, goal, (k - k_set) * dt, w,
-                                   origin=origin, elapsed=elapsed)
+            s.u = STEPS.posture_step(s.u, s.plant.q, out.hand, t_fb, goal, (k - k_set) * dt, w,
+                                     origin=origin, elapsed=elapsed)
             if k >= k_kill + int(HOLD / dt):
                 s.y = np.zeros(8)
-            s.plant = ARM.plant_step(s.plant, s.y)
+            s.plant = STEPS.plant_step(s.plant, s.y)
             continue
         if k == k_back:
             s.v = np.zeros(8)                # a new motoneuron network
             if anew:
                 k_set, elapsed = k, k * dt
-                w = ARM.weight(goal, ARM.plant_outputs(s.plant).hand)
+                w = ARM.weight(goal, STEPS.plant_outputs(s.plant).hand)
                 origin = ARM.posture_origin(s.u)
-        pipeline_tick(ARM, s, goal, (k - k_set) * dt, w, origin, elapsed)
+        pipeline_tick(ARM, STEPS, s, GoalEpoch(goal, w, origin, k_set * dt, elapsed))
     return float(np.linalg.norm(ARM.skeleton.hand(s.plant.q) - goal))
 
 

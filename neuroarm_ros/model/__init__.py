@@ -5,7 +5,8 @@
 Parts, one module each: config (loading and validation), skeleton (Eq. 1),
 passive_torque (Eq. 2-3), muscles (Eq. 4-6), posture (Eq. 9-11, 10*),
 motoneuron (Eq. 12-14), arm (the assembled model), reference (the coupled RK4
-solver), pipeline (the stamped-tick solver the node graph equals), metrics.
+solver), pipeline (the stamped-tick solver the node graph equals), backend (the
+single-sample steps a tick, numpy or compiled), metrics.
 """
 
 from neuroarm_ros.model.arm import Arm, load_arm, PlantOutputs, PlantState

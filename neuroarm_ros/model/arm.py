@@ -4,7 +4,10 @@
 
 :class:`Arm` is what nodes and solvers hold. Its ``*_step`` methods advance one
 part of the model by one RK4 step with the other parts' signals held, which is
-exactly what each node of the graph computes per tick.
+exactly what each node of the graph computes per tick. They compute with numpy, on one
+sample or a batch; where one sample is stepped a tick (the nodes, the pipeline) the
+caller chooses how through :mod:`neuroarm_ros.model.backend` (numpy, or the same steps
+compiled).
 """
 
 from __future__ import annotations
@@ -86,9 +89,6 @@ class Arm:
         self.soft_range = np.stack((self.passive.k3, self.passive.k6), axis=-1)   # (3, 2)
         self._rest = None
         self._workspace: dict = {}
-        #: The single-sample steps of the compiled backend (model/backend.py gives them),
-        #: None: numpy.
-        self.steps = None
 
     # --- plant: Eq. 1-6 ---------------------------------------------------------------------
     def plant_rate(self, q: np.ndarray, qd: np.ndarray, a: np.ndarray,
@@ -101,9 +101,6 @@ class Arm:
     def plant_step(self, state: PlantState, y: np.ndarray, dt: float | None = None) -> PlantState:
         """One RK4 step of Eq. 1 and 6 over ``dt`` with the motor command y held."""
         dt = self.dt if dt is None else dt
-        if self.steps is not None and np.ndim(state.q) == 1 and np.ndim(y) == 1:
-            x = self.steps.plant_step(state.q, state.qd, state.a, y, dt)
-            return PlantState(x[0:3], x[3:6], x[6:14])
 
         def f(_t: float, x: np.ndarray) -> np.ndarray:
             return np.concatenate(self.plant_rate(x[..., 0:3], x[..., 3:6], x[..., 6:14], y),
@@ -115,8 +112,6 @@ class Arm:
 
     def plant_outputs(self, state: PlantState) -> PlantOutputs:
         """Hand point, muscle forces and torques, joint points of a plant state."""
-        if self.steps is not None and np.ndim(state.q) == 1:
-            return PlantOutputs(*self.steps.plant_outputs(state.q, state.qd, state.a))
         forces = self.muscles.forces(state.a, state.q, state.qd)
         return PlantOutputs(self.skeleton.hand(state.q), forces, self.muscles.torque(forces),
                             self.skeleton.joint_points(state.q))
@@ -287,9 +282,6 @@ class Arm:
         ``qd``: the joint velocities held with q (the damping term of N; None: still).
         """
         dt = self.dt if dt is None else dt
-        if self.steps is not None and goal is not None and np.ndim(u) == 1 and np.ndim(q) == 1:
-            return self.steps.posture_step(u, q, hand, t_fb, goal, t_goal, w, dt, origin,
-                                           elapsed, qd)
         q_torque = self.posture.held_torque(q, qd)            # q and qd are held
 
         def f(t: float, x: np.ndarray) -> np.ndarray:

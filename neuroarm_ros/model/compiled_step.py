@@ -16,10 +16,10 @@ the RK4 stages by the solver's own stage functions, so the formulas live once.
   the ``kappa_max`` cap; the delta origin; the damping term b qd of N).
 * :meth:`CompiledSteps.plant_outputs`: :meth:`Arm.plant_outputs` (hand, F, T, joints).
 
-**The backend.** An :class:`Arm` computes with numpy; :mod:`neuroarm_ros.model.backend`
-gives it a :class:`CompiledSteps` where one sample is stepped a tick (the nodes, the
-pipeline), and with None (or for batched arguments, or before any goal) the Arm computes
-with numpy.
+**The backend.** This is the ``compiled`` backend of :mod:`neuroarm_ros.model.backend`:
+:class:`CompiledSteps` implements its :class:`~neuroarm_ros.model.backend.Steps` protocol,
+and :func:`~neuroarm_ros.model.backend.steps_for` makes it where one sample is stepped a
+tick (the nodes, the pipeline). An :class:`Arm` itself always computes with numpy.
 
 The results equal numpy's to rounding (the compiled exp, sin and cos are within 1 ulp of
 libm; ``test/test_model_compiled_step.py``). This module holds no kernel: numba's cache
@@ -32,60 +32,68 @@ from __future__ import annotations
 
 import numpy as np
 
+from neuroarm_ros.model.arm import Arm, PlantOutputs, PlantState
 from neuroarm_ros.model.compiled import (
     _plant_outputs, _plant_step, _posture_step, kernel_parameters)
 
 __all__ = ['CompiledSteps', 'compile_steps']
 
 
-# --- what an Arm holds ------------------------------------------------------------------
+# --- the compiled backend ---------------------------------------------------------------
 class CompiledSteps:
     """An arm's constants as the kernels read them, and its steps on single samples.
 
-    Each method takes and returns what the Arm method of the same name does, for one sample
-    ((3,) q, (8,) y, ...); the Arm calls them (docs in :mod:`neuroarm_ros.model.arm`).
+    The ``compiled`` :class:`~neuroarm_ros.model.backend.Steps`: each method takes and
+    returns what the Arm method of the same name does, for one sample ((3,) q, (8,) y, a
+    (2,) goal); ``dt`` None is the arm's tick.
     """
 
-    def __init__(self, arm):
+    def __init__(self, arm: Arm):
         """Pack the arm's constants (:func:`compiled.kernel_parameters`, the time functions)."""
         self.params = kernel_parameters(arm)
+        self.dt = float(arm.dt)
         p = arm.network
         self.clock = np.array([p.delta, p.delta_exponent, p.kappa, p.kappa_exponent,
                                p.kappa_max, 1.0 if p.delta_clock == 'sequence' else 0.0,
                                p.go_time, p.go_exponent])
 
-    def plant_step(self, q, qd, a, y, dt: float) -> np.ndarray:
-        """Return q, qd, a (14,) one RK4 step of Eq. 1-6 later, y held (:meth:`Arm.plant_step`)."""
-        return _plant_step(np.concatenate((q, qd, a, y)).astype(float, copy=False),
-                           float(dt), *self.params)
+    def plant_step(self, state: PlantState, y: np.ndarray,
+                   dt: float | None = None) -> PlantState:
+        """One RK4 step of Eq. 1-6 with y held (:meth:`Arm.plant_step`)."""
+        x = _plant_step(np.concatenate((state.q, state.qd, state.a, y)).astype(float, copy=False),
+                        self.dt if dt is None else float(dt), *self.params)
+        return PlantState(x[0:3], x[3:6], x[6:14])
 
-    def posture_step(self, u, q, hand, t_fb, goal, t_goal: float, w, dt: float,
-                     origin=None, elapsed: float = 0.0, qd=None) -> np.ndarray:
-        """Return u one RK4 step of Eq. 10* later (:meth:`Arm.posture_step`, a goal set)."""
+    def posture_step(self, u: np.ndarray, q: np.ndarray, hand: np.ndarray, t_fb: np.ndarray,
+                     goal: np.ndarray, t_goal: float, w: float, dt: float | None = None,
+                     origin: np.ndarray | None = None, elapsed: float = 0.0,
+                     qd: np.ndarray | None = None) -> np.ndarray:
+        """Return u one RK4 step of Eq. 10* later, a goal in force (:meth:`Arm.posture_step`)."""
         x = np.concatenate((u, q, hand, t_fb, goal, _ZERO3 if origin is None else origin,
                             _ZERO3 if qd is None else qd)).astype(float, copy=False)
         body, joints, muscles, network = self.params
-        return _posture_step(x, float(t_goal), float(w), float(elapsed), float(dt),
-                             self.clock, body, joints, muscles, network)
+        return _posture_step(x, float(t_goal), float(w), float(elapsed),
+                             self.dt if dt is None else float(dt), self.clock, body, joints,
+                             muscles, network)
 
-    def plant_outputs(self, q, qd, a) -> tuple[np.ndarray, ...]:
-        """(hand (2,), F (8,), T (3,), joints (4, 2)) of a state (:meth:`Arm.plant_outputs`)."""
-        out = _plant_outputs(np.concatenate((q, qd, a)).astype(float, copy=False),
+    def plant_outputs(self, state: PlantState) -> PlantOutputs:
+        """Hand (2,), F (8,), T (3,), joints (4, 2) of a state (:meth:`Arm.plant_outputs`)."""
+        out = _plant_outputs(np.concatenate((state.q, state.qd, state.a)).astype(float,
+                                                                                 copy=False),
                              self.params[0], self.params[2])
         joints = np.zeros((4, 2))
         joints[1:] = out[13:19].reshape(3, 2)
-        return out[17:19].copy(), out[0:8], out[8:11], joints
+        return PlantOutputs(out[17:19].copy(), out[0:8], out[8:11], joints)
 
 
 _ZERO3 = np.zeros(3)
 
 
-def compile_steps(arm) -> None:
+def compile_steps(arm: Arm) -> None:
     """Compile the kernels on ``arm``'s constants (or load them from numba's cache)."""
     steps = CompiledSteps(arm)
     state = arm.rest_state()
-    y = np.zeros(8)
-    steps.plant_step(state.q, state.qd, state.a, y, arm.dt)
-    steps.plant_outputs(state.q, state.qd, state.a)
+    steps.plant_step(state, np.zeros(8))
+    steps.plant_outputs(state)
     hand = arm.skeleton.hand(state.q)
-    steps.posture_step(state.q, state.q, hand, np.zeros(3), hand, 0.0, 1.0, arm.dt)
+    steps.posture_step(state.q, state.q, hand, np.zeros(3), hand, 0.0, 1.0)

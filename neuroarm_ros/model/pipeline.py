@@ -26,7 +26,9 @@ origin (docs/MODEL.md "The delta term"), and e, the delta clock at t_set ("The d
 
 The node graph computes exactly this, message for message (every message stamped with the
 tick of its content, neuroarm_ros/nodes/tickjoin.py): in lockstep, and in realtime however
-many deadlines it misses, it equals :func:`simulate_pipeline` to 1e-9.
+many deadlines it misses, it equals :func:`simulate_pipeline` to 1e-9. Both step the plant
+and the posture network through the same backend, :mod:`neuroarm_ros.model.backend`'s
+default (numpy or compiled, one :class:`~neuroarm_ros.model.backend.Steps` protocol).
 """
 
 from __future__ import annotations
@@ -35,8 +37,8 @@ from dataclasses import replace
 
 import numpy as np
 
-from neuroarm_ros.model import backend as steps_backend
 from neuroarm_ros.model.arm import Arm, PlantState
+from neuroarm_ros.model.backend import Steps, steps_for
 from neuroarm_ros.model.delays import LoopDelays, pipeline_delays
 from neuroarm_ros.model.goal_epoch import GoalEpoch
 from neuroarm_ros.model.reference import initial_state, start_elapsed, Trajectory
@@ -94,22 +96,28 @@ class PipelineState:
                 del store[j]
 
 
-def pipeline_tick(arm: Arm, s: PipelineState, epoch: GoalEpoch) -> np.ndarray:
-    """Advance the pipeline by one tick in place under the goal ``epoch``; return N_{k+1}."""
+def pipeline_tick(arm: Arm, steps: Steps, s: PipelineState, epoch: GoalEpoch) -> np.ndarray:
+    """Advance the pipeline by one tick in place under the goal ``epoch``; return N_{k+1}.
+
+    ``steps``: the arm's single-sample plant and posture steps
+    (:func:`~neuroarm_ros.model.backend.steps_for`), as the plant and posture network nodes
+    hold them.
+    """
     d, k = s.delays, s.k
     s.torque_at(arm, 0, epoch.w)        # N_0 from the initial u, before u moves
     seen = s.plant_at(d.read_tick(k, 'afferent'))
-    out = arm.plant_outputs(seen)
+    out = steps.plant_outputs(seen)
     y_then = s.command_at(d.read_tick(k, 'afferent', 'efferent'))   # the command T_fb ran on
     t_fb = arm.feedback_torque(out.T, y_then)
-    s.u = arm.posture_step(s.u, seen.q, out.hand, t_fb, epoch.goal, epoch.since(k * arm.dt),
-                           epoch.w, origin=epoch.origin, elapsed=epoch.elapsed, qd=seen.qd)
+    s.u = steps.posture_step(s.u, seen.q, out.hand, t_fb, epoch.goal,
+                             epoch.since(k * arm.dt), epoch.w, origin=epoch.origin,
+                             elapsed=epoch.elapsed, qd=seen.qd)
     n = arm.torque_command(s.u, seen.q, epoch.w, seen.qd)
     n_seen = n if d.internal == 0 else s.torque_at(arm, d.read_tick(k, 'internal'), epoch.w)
     s.v = arm.motoneuron_step(s.v, n_seen, t_fb, y_then=y_then)
     s.y = arm.motor_command(s.v)
     y_seen = s.y if d.efferent == 0 else s.command_at(d.read_tick(k, 'efferent'))
-    s.plant = arm.plant_step(s.plant, y_seen)
+    s.plant = steps.plant_step(s.plant, y_seen)
     s._record(n)
     return n
 
@@ -132,11 +140,12 @@ def simulate_pipeline(arm: Arm, goal, duration: float, start=None,
             step from it is the first with the new goal, w from the hand the network sees
             then, the origin from u then, the delta clock continuing the sequence
             (:class:`GoalEpoch`).
-        backend: the step backend (:mod:`neuroarm_ros.model.backend`); None: the default,
-            which the plant and posture network nodes step with, so that lockstep computes
-            what the pipeline does.
+        backend: the backend of the single-sample steps (:func:`steps_for
+            <neuroarm_ros.model.backend.steps_for>`); None: the default, which the plant
+            and posture network nodes step with, so that lockstep computes what the
+            pipeline does.
     """
-    arm = steps_backend.prepared(arm, backend)
+    steps = steps_for(arm, backend)
     goal = np.asarray(goal, dtype=float)
     delays = arm.delays if delays is None else delays
     x0 = initial_state(arm, start, delays=delays)    # a held posture: the model's delays
@@ -147,17 +156,17 @@ def simulate_pipeline(arm: Arm, goal, duration: float, start=None,
     epoch = replace(GoalEpoch.begin(arm, goal, arm.skeleton.hand(s.plant.q), s.u, 0.0),
                     elapsed=elapsed)
     pending = {int(tick): np.asarray(g, dtype=float) for tick, g in switches}
-    steps = int(round(duration / arm.dt))
-    rec = np.empty((steps + 1, SIZE))
+    ticks = int(round(duration / arm.dt))
+    rec = np.empty((ticks + 1, SIZE))
     rec[0] = x0
-    for k in range(steps):
+    for k in range(ticks):
         if k in pending and k > 0:
             seen = s.plant_at(delays.read_tick(k, 'afferent'))
             epoch = GoalEpoch.begin(arm, pending[k], arm.skeleton.hand(seen.q), s.u,
                                     k * arm.dt, epoch)
-        pipeline_tick(arm, s, epoch)
+        pipeline_tick(arm, steps, s, epoch)
         rec[k + 1] = np.concatenate((s.plant.q, s.plant.qd, s.plant.a, s.u, s.v))
     q, qd, a, v = rec[:, Q], rec[:, QD], rec[:, A], rec[:, V]
-    return Trajectory(np.arange(steps + 1) * arm.dt, q, qd, a, rec[:, U], v,
+    return Trajectory(np.arange(ticks + 1) * arm.dt, q, qd, a, rec[:, U], v,
                       arm.motor_command(v), arm.skeleton.hand(q), arm.muscles.forces(a, q, qd),
                       goal, elapsed, delays)

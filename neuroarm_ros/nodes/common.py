@@ -16,7 +16,7 @@ import os
 import signal
 import sys
 import time
-from typing import Any
+from typing import Any, TYPE_CHECKING
 
 import rclpy
 from rclpy.clock import Clock, ClockType
@@ -32,6 +32,9 @@ from neuroarm_ros.nodes.diagnostics import Diagnostics
 from neuroarm_ros.nodes.pacing import realtime_refusal
 from neuroarm_ros.nodes.params import declare, ParameterError, ParamSpec
 from neuroarm_ros.nodes.simtime import dt_ns
+
+if TYPE_CHECKING:
+    from neuroarm_ros.model.backend import Steps
 
 __all__ = ['ArmNode', 'COMMON_PARAMS', 'MODES', 'StartupError', 'make_executor', 'run_node',
            'STEADY', 'STOP_POLL']
@@ -71,17 +74,19 @@ class ArmNode(Node):
     NAME = ''
     #: The node's own parameters (besides COMMON_PARAMS).
     PARAMS: tuple[ParamSpec, ...] = ()
-    #: The step backend of the node's arm (model/backend.py): ``numpy``, or None for the
-    #: default (compiled where numba is installed), which the nodes that step the model one
-    #: sample a tick take.
+    #: The backend of the node's single-sample steps ``self.steps`` (model/backend.py):
+    #: ``numpy``, or None for the default (compiled where numba is installed), which the
+    #: nodes that step the plant or the posture network one sample a tick take.
     STEPS: str | None = 'numpy'
 
-    def __init__(self, arm=None, **kwargs: Any):
+    def __init__(self, arm=None, steps: Steps | None = None, **kwargs: Any):
         """Declare parameters, load the model (unless ``arm`` is given), start diagnostics.
 
         Args:
             arm: a model :class:`~neuroarm_ros.model.Arm` to use instead of loading one
                 (tests, several nodes in one process).
+            steps: the arm's single-sample steps to use instead of those of the backend
+                :attr:`STEPS` (a test's stand-in).
             **kwargs: passed to :class:`rclpy.node.Node` (``context``, ``namespace``,
                 ``parameter_overrides``, ``cli_args``, ``node_name``).
 
@@ -105,14 +110,18 @@ class ArmNode(Node):
                 message = f'{self.get_name()}: {exc}'
                 self.destroy_node()
                 raise StartupError(message) from None
-        from neuroarm_ros.model import backend
-        arm = backend.prepared(arm, self.STEPS)
         refusal = realtime_refusal(self.p['mode'], arm)
         if refusal:
             message = f'{self.get_name()}: {refusal}'
             self.destroy_node()
             raise StartupError(message)
         self.arm = arm
+        if steps is None:
+            from neuroarm_ros.model import backend
+            steps = backend.steps_for(arm, self.STEPS)
+        #: The single-sample plant and posture steps (a model/backend.py ``Steps``), chosen
+        #: once here: what the node steps one sample a tick with.
+        self.steps = steps
         arm.reachable((0.0, 0.0))    # build the workspace raster now, not at the first goal
         self.dt = float(arm.dt)
         self.dt_ns = dt_ns(self.dt)

@@ -7,8 +7,10 @@ Tick k: the plant holds state s_k at simulation time t_k = k dt and publishes, s
 ``clock`` and (at most ``marker_rate``) ``arm_markers``. It then steps to s_{k+1} with the
 motor command y of tick :func:`~neuroarm_ros.nodes.tickjoin.command_tick` (k) = k + 1 - e
 (e the efferent delay in ticks; before tick 0: tick 0) held over the step
-(:meth:`Arm.plant_step`). Commands that come early wait in a buffer for their step. When it
-steps is the business of its pacer (:mod:`neuroarm_ros.nodes.pacing`, docs/TIMING.md):
+(:meth:`Arm.plant_step`, by the node's ``steps``, compiled where numba is:
+:mod:`neuroarm_ros.model.backend`). Commands that come early wait in a buffer for their
+step. When it steps is the business of its pacer (:mod:`neuroarm_ros.nodes.pacing`,
+docs/TIMING.md):
 
 * ``realtime``: a steady 200 Hz wall timer marks each tick's deadline, on a fixed schedule.
   The plant steps at the deadline if the command of the step is here; otherwise it counts a
@@ -247,7 +249,7 @@ class Plant(ArmNode):
         self.k = 0
         self.t_ns = 0
         self.state = self.arm.rest_state()
-        self.outputs = self.arm.plant_outputs(self.state)
+        self.outputs = self.steps.plant_outputs(self.state)
         if stepped or not reset:
             self.commands.restart(synced=not reset)
         self._pre: _Prepared | None = None      # realtime: the step prepared on arrival
@@ -348,7 +350,7 @@ class Plant(ArmNode):
         return HOPS[2]
 
     def _step(self, y: np.ndarray, stale: bool = False) -> bool:
-        """Advance to s_{k+1} by Arm.plant_step with y held, publish tick k+1; False if stopped."""
+        """Advance to s_{k+1} by plant_step with y held, publish tick k+1; False if stopped."""
         if not self._can_step():
             return False
         state, outputs = self._precomputed(y)
@@ -395,8 +397,8 @@ class Plant(ArmNode):
         pre = self._pre
         if pre is not None and pre.tick == self.k and pre.y is y:
             return pre.state, pre.outputs
-        state = self.arm.plant_step(self.state, y, self.dt)
-        return state, self.arm.plant_outputs(state)
+        state = self.steps.plant_step(self.state, y, self.dt)
+        return state, self.steps.plant_outputs(state)
 
     def _prepare(self, y: np.ndarray) -> None:
         """Realtime: step as soon as the command of tick k is here; the timer only publishes.
@@ -405,8 +407,8 @@ class Plant(ArmNode):
         one the plant steps with), but the tick goes out at the timer instant, which gives
         the loop ~1 ms more slack.
         """
-        state = self.arm.plant_step(self.state, y, self.dt)
-        self._pre = _Prepared(self.k, y, state, self.arm.plant_outputs(state))
+        state = self.steps.plant_step(self.state, y, self.dt)
+        self._pre = _Prepared(self.k, y, state, self.steps.plant_outputs(state))
 
     # --- inputs -----------------------------------------------------------------------------
     def _on_command(self, data: bytes) -> None:

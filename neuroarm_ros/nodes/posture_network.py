@@ -380,9 +380,9 @@ class PostureNetwork(ArmNode):
             self._apply_goal(m - 1, hand, self.epoch)      # the step from m - 1 is its first
         epoch = self.epoch
         t_fb = arm.feedback_torque(torque, y)
-        self.u = arm.posture_step(self.u, q, hand, t_fb, epoch.goal,
-                                  epoch.since((m - 1) * self.dt), epoch.w, self.dt,
-                                  epoch.origin, epoch.elapsed, qd)
+        self.u = self.steps.posture_step(self.u, q, hand, t_fb, epoch.goal,
+                                         epoch.since((m - 1) * self.dt), epoch.w, self.dt,
+                                         epoch.origin, epoch.elapsed, qd)
         self._publish(m, arm.torque_command(self.u, q, epoch.w, qd))
         join.done(m)
         self.inputs.tick()
