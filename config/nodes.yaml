@@ -41,3 +41,18 @@ goal_publisher:
     goal_lead: 0.2          # s simulation, from the hand state that ended a reach to the next goal
     loop: false
     exit_when_done: false
+
+bag_recorder:              # the recorder takes the /** names too, and has no use for them
+  ros__parameters:
+    bag: ''                  # path of the bag directory; '' = bags/<local time> below the working directory
+    storage: mcap            # mcap | sqlite3 (mcap: what Jazzy's ros2 bag record writes)
+    topics: []               # names to record; [] = the graph's topic table (neuroarm_ros/interface.py)
+    compression: ''          # '' | zstd (MCAP chunks, about 3x smaller)
+    regex: ''                # also record discovered topics whose full name matches; '' = none
+    all_topics: false        # record every discovered topic (hidden ones excepted)
+    split_duration: 0.0      # s of message time per file; 0 = one file
+    split_size: 0            # bytes per file; 0 = one file
+    flush_interval: 0.25     # s wall between seals of data to disk: a crash loses at most this (bag/writer.py DEFAULT_FLUSH_INTERVAL)
+    depth: 1000              # messages a topic's subscription queue holds: the signals' publisher depth (5 s at 200 Hz, docs/INTERFACE.md Topics)
+    executor: events         # events | single (rclpy's EventsExecutor: about 2x the throughput, docs/TIMING.md)
+    discovery_period: 0.5    # s wall between graph discoveries (regex, all_topics, topics outside the table)

@@ -237,6 +237,19 @@ def test_services_of_the_plant(nodes):
         assert f'`{service}` ({kind}' in text
 
 
+def _assert_documented(text: str, value, where) -> None:
+    """``text``, a default of a parameter table, spells ``value``."""
+    text = text.strip("'")
+    if isinstance(value, bool):
+        assert text == str(value).lower(), where
+    elif isinstance(value, (int, float)):
+        assert float(text) == value, where
+    elif isinstance(value, str):
+        assert text == value, where
+    else:
+        assert text == json.dumps(list(value)), where
+
+
 def test_parameter_table_is_what_the_nodes_declare(nodes):
     rows = _table('## Parameters')
     documented: dict[str, dict[str, str]] = {}
@@ -251,15 +264,32 @@ def test_parameter_table_is_what_the_nodes_declare(nodes):
         want = {**common, **documented.get(name, {})}
         assert set(declared) == set(want), name
         for key, value in declared.items():
-            text = want[key].strip("'")
-            if isinstance(value, bool):
-                assert text == str(value).lower(), (name, key)
-            elif isinstance(value, (int, float)):
-                assert float(text) == value, (name, key)
-            elif isinstance(value, str):
-                assert text == value, (name, key)
-            else:
-                assert text == json.dumps(list(value)), (name, key)
+            _assert_documented(want[key], value, (name, key))
+
+
+def test_recorder_parameter_table_is_what_it_declares(ros_context, tmp_path):
+    """The recorder's table: its ParamSpecs in order, each default as declared (nodes.yaml)."""
+    from rclpy.parameter import Parameter
+
+    from neuroarm_ros.nodes.bag_recorder import BagRecorder
+    from neuroarm_ros.nodes.params import node_defaults
+    rows = _table('### The recorder')
+    assert [row[0] for row in rows] == [spec.name for spec in BagRecorder.PARAMS]
+    defaults = node_defaults(interface.RECORDER)
+    # a bag of its own (the default is a new directory below the working directory)
+    node = BagRecorder(context=ros_context,
+                       parameter_overrides=[Parameter('bag', value=str(tmp_path / 'b'))])
+    try:
+        declared = {k: v.value for k, v in node._parameters.items()
+                    if k not in INFRASTRUCTURE_PARAMS}
+        assert set(declared) == {row[0] for row in rows}
+        for name, default, *_ in rows:
+            _assert_documented(default, defaults[name], name)
+            if name != 'bag':
+                _assert_documented(default, declared[name], name)
+    finally:
+        node.close()
+        node.destroy_node()
 
 
 def test_foxglove_layout_uses_topics_that_exist():

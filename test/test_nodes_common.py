@@ -16,6 +16,7 @@ import yaml
 from neuroarm_ros import interface
 from neuroarm_ros.model import load_arm
 from neuroarm_ros.model.config import config_dir
+from neuroarm_ros.nodes.bag_recorder import BagRecorder
 from neuroarm_ros.nodes.common import COMMON_PARAMS, StartupError
 from neuroarm_ros.nodes.convert import (
     goal_from_msg, GoalRejected, JointStateReader, JointStateWriter, MessageRejected)
@@ -29,6 +30,8 @@ from neuroarm_ros.nodes.simtime import dt_ns, set_stamp, stamp_ns, to_time
 
 NAMES = ('shoulder', 'elbow', 'wrist')
 NODE_CLASSES = (Plant, PostureNetwork, MotoneuronNetwork, GoalPublisher)
+#: Every node run_node runs: the graph's and the recorder (which accepts COMMON_PARAMS).
+PROCESS_CLASSES = (*NODE_CLASSES, BagRecorder)
 
 
 @pytest.fixture(scope='module')
@@ -113,7 +116,7 @@ def test_goal_refused(arm, msg, match):
         goal_from_msg(msg, arm)
 
 
-@pytest.mark.parametrize('cls', NODE_CLASSES)
+@pytest.mark.parametrize('cls', PROCESS_CLASSES)
 def test_every_parameter_has_one_default_in_nodes_yaml(cls):
     defaults = node_defaults(cls.NAME)
     declared = {spec.name for spec in COMMON_PARAMS + cls.PARAMS}
@@ -134,17 +137,19 @@ def test_nodes_yaml_holds_exactly_one_default_for_every_param_spec():
     """Each ParamSpec of each node has one default in config/nodes.yaml, and nothing else is.
 
     Common parameters in the ``/**`` section, a node's own in its section, never both; no
-    section of a node the graph does not have; no parameter no node declares.
+    section of a node the graph (and its recorder) does not have; no parameter no node
+    declares.
     """
     text = (config_dir() / 'nodes.yaml').read_text(encoding='utf-8')
     doc = yaml.load(text, Loader=_UniqueKeyLoader)
     sections = {name: (section or {}).get('ros__parameters') for name, section in doc.items()}
     assert {cls.NAME for cls in NODE_CLASSES} == set(interface.NODE_NAMES)
-    assert set(sections) == {'/**', *interface.NODE_NAMES}
+    assert BagRecorder.NAME == interface.RECORDER
+    assert set(sections) == {'/**', *interface.NODE_NAMES, interface.RECORDER}
     assert all(isinstance(params, dict) for params in sections.values()), sections
     common = [spec.name for spec in COMMON_PARAMS]
     assert sorted(sections['/**']) == sorted(common) and len(set(common)) == len(common)
-    for cls in NODE_CLASSES:
+    for cls in PROCESS_CLASSES:
         own = [spec.name for spec in cls.PARAMS]
         assert len(set(own)) == len(own), f'{cls.NAME}: a ParamSpec given twice'
         assert not set(own) & set(common), f'{cls.NAME}: shadows a common parameter'
@@ -177,6 +182,7 @@ def test_node_declares_defaults_with_descriptors(ros_context, arm, cls):
     (Plant, 'command_timeout', 'soon', 'command_timeout'),
     (PostureNetwork, 'max_goal_rate', 0.0, 'max_goal_rate'),
     (GoalPublisher, 'goal', [5.0, 5.0], 'outside the reachable workspace'),
+    (GoalPublisher, 'goal', 5.0, 'goal must be a list'),
     (GoalPublisher, 'goals_file', '/nonexistent/goals.yaml', 'cannot read goals'),
     (MotoneuronNetwork, 'network_config', '/nonexistent/network.yaml', 'motoneuron_network'),
     (PostureNetwork, 'network_config', str(config_dir() / 'variants' / 'network_round4.yaml'),

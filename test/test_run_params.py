@@ -18,6 +18,8 @@ __all__: list[str] = []
      'plant has: body_config, catch_up_window, command_timeout, duration'),
     ('/**:\n  ros__parameters:\n    no_such_param: 1\n', "section '/**'",
      'no node of the graph has it'),
+    ('bag_recorder:\n  ros__parameters:\n    no_such_param: 1\n', "section 'bag_recorder'",
+     'bag_recorder has: all_topics, bag, body_config, compression'),
 ])
 def test_run_refuses_an_unknown_name_before_starting(tmp_path, capsys, text, where, who):
     params = tmp_path / 'p.yaml'
@@ -32,7 +34,8 @@ def test_known_names_pass(tmp_path):
     from neuroarm_ros.cli.run_plan import check_params_file
     params = tmp_path / 'p.yaml'
     params.write_text('plant:\n  ros__parameters:\n    duration: 2.0\n'
-                      'bag_recorder:\n  ros__parameters:\n    storage: mcap\n')
+                      'bag_recorder:\n  ros__parameters:\n    storage: mcap\n'
+                      '    mode: lockstep\n')
     assert check_params_file(str(params)) == {}
 
 

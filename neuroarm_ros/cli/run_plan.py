@@ -80,7 +80,10 @@ def check_params_file(path: str) -> dict:
 
 
 def known_parameters(node: str) -> set[str]:
-    """The parameter names node ``node`` of the graph declares (its table and the common)."""
+    """The parameter names node ``node`` (of the graph, or the recorder) takes.
+
+    Its table and the common ones (which the recorder accepts and has no use for).
+    """
     import importlib
 
     from neuroarm_ros.nodes.common import COMMON_PARAMS
@@ -95,11 +98,11 @@ def _check_names(path: str, node: str, params: dict) -> None:
     if name == '**':
         known = set().union(*(known_parameters(n) for n in NODES))
         who = 'no node of the graph has it'
-    elif name in NODES:
+    elif name in (*NODES, RECORDER):
         known = known_parameters(name)
         who = f'{name} has: {", ".join(sorted(known))}'
     else:
-        return          # the recorder's, or a node of another graph sharing the file
+        return          # a node of another graph sharing the file
     unknown = sorted(k for k in params if k not in known and k != 'use_sim_time')
     if unknown:
         raise UsageError(f'--params {path}: unknown parameter {unknown[0]!r} in section '

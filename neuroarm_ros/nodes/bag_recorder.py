@@ -13,12 +13,17 @@ is up is missed; ``topics`` replaces that list, ``regex`` and ``all_topics`` add
 topics found by graph discovery (types and QoS taken from their publishers, as
 ``ros2 bag record`` does). The offered QoS of the publishers goes to the metadata.
 
+Parameters: :attr:`BagRecorder.PARAMS`, defaults in the ``bag_recorder`` section of
+config/nodes.yaml, declared and refused as every node's (:mod:`neuroarm_ros.nodes.params`);
+the names given to every node (``mode``, ...) it accepts and has no use for. ``main`` is
+:func:`neuroarm_ros.nodes.common.run_node`'s, as every node's.
+
 SIGINT and SIGTERM: the node keeps taking messages until its queue has been quiet for about
 0.2 s (20 turns of its executor in a row without a message), or for two such turns once no
 publisher of its topics is left (the graph's nodes go only once the recorder has
 acknowledged their last messages: what they sent is in its queue), at most
-``drain_timeout`` (3 s); then it closes the bag (summary, footer, metadata.yaml). Turns, not
-wall time: a recorder held off the CPU still finds and takes what its queue holds.
+:data:`DRAIN_TIMEOUT` (3 s); then it closes the bag (summary, footer, metadata.yaml). Turns,
+not wall time: a recorder held off the CPU still finds and takes what its queue holds.
 
 Resets: a reset of the plant puts simulation time back to 0. The recorder marks each in
 the bag: metadata.yaml's ``custom_data`` entry ``epoch_starts_ns`` lists the bag times
@@ -30,29 +35,26 @@ from __future__ import annotations
 
 from pathlib import Path
 import re
-import signal
 import struct
 import sys
 import time
 
-from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
-from rcl_interfaces.msg import ParameterType
-import rclpy
 from rclpy.executors import ExternalShutdownException
-from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-from rclpy.signals import SignalHandlerOptions
 
 from neuroarm_ros import phases
 from neuroarm_ros.bag.analysis import EPOCH_STARTS_KEY
 from neuroarm_ros.bag.errors import BagError
 from neuroarm_ros.bag.metadata import make_qos
-from neuroarm_ros.bag.writer import BagWriter, DEFAULT_FLUSH_INTERVAL, STORAGES
+from neuroarm_ros.bag.writer import BagWriter, STORAGES
 from neuroarm_ros.interface import qos_kind, QosKind, RECORDER, TOPICS
-from neuroarm_ros.nodes.compose import make_executor, STOP_POLL
+from neuroarm_ros.nodes.common import COMMON_PARAMS, ProcessNode, run_node, StartupError
+from neuroarm_ros.nodes.compose import EXECUTORS
+from neuroarm_ros.nodes.params import ParamSpec
 from neuroarm_ros.nodes.qos import profile as qos_profile
 
-__all__ = ['BagRecorder', 'GRAPH_TOPICS', 'default_bag_path', 'main']
+__all__ = ['BagRecorder', 'DRAIN_IDLE_TURNS', 'DRAIN_IDLE_TURNS_ALONE', 'DRAIN_TIMEOUT',
+           'DRAIN_TURN', 'GRAPH_TOPICS', 'default_bag_path', 'main']
 
 _STAMP = struct.Struct('<iI')
 
@@ -78,29 +80,85 @@ def _ros_to_rosbags_type(name: str) -> str:
     return name if '/msg/' in name else name.replace('/', '/msg/', 1)
 
 
-class BagRecorder(Node):
+def _storage_refused(value: str) -> str | None:
+    if value not in STORAGES:
+        return f'storage {value!r} unknown; expected {" or ".join(STORAGES)}'
+    return None
+
+
+def _regex_refused(value: str) -> str | None:
+    try:
+        re.compile(value)
+    except re.error as exc:
+        return f'regex {value!r} is invalid: {exc}'
+    return None
+
+
+class BagRecorder(ProcessNode):
     """Record topics into a rosbag2 bag; see the module docstring.
 
-    Parameters (ROS): ``bag`` (path, default ``bags/<time>``), ``storage`` (mcap|sqlite3),
-    ``compression`` ('' or zstd), ``topics`` (names; default the graph's table),
-    ``regex`` (also record discovered
-    topics whose full name matches), ``all_topics`` (record every discovered topic),
-    ``split_duration`` (s, 0 = none), ``split_size`` (bytes, 0 = none), ``flush_interval``
-    (s, bounds the loss on a crash), ``depth`` (subscription queue), ``discovery_period`` (s).
+    Its parameters are :attr:`PARAMS` (all read-only), defaults in config/nodes.yaml.
     """
 
+    NAME = RECORDER
+    PARAMS = (
+        ParamSpec('bag', 'string', '[path] bag directory ("" = bags/<local time> below the '
+                  'working directory); an existing path is never overwritten', read_only=True),
+        ParamSpec('storage', 'string', 'storage: mcap or sqlite3', read_only=True,
+                  check=_storage_refused),
+        ParamSpec('topics', 'string_array',
+                  "[topic names] topics to record, relative names in the node's namespace "
+                  '([] = the graph topic table)', read_only=True),
+        ParamSpec('compression', 'string',
+                  "'zstd' compresses MCAP chunks (about 3x smaller); '' = none",
+                  read_only=True),
+        ParamSpec('regex', 'string',
+                  '[regular expression] also record discovered topics whose full name matches '
+                  '("" = none)', read_only=True, check=_regex_refused),
+        ParamSpec('all_topics', 'bool', 'record every discovered topic (hidden ones excepted)',
+                  read_only=True),
+        ParamSpec('split_duration', 'double',
+                  '[s] message time after which a new file starts (0 = never)',
+                  low=0.0, high=1e9, read_only=True),
+        ParamSpec('split_size', 'integer', '[bytes] size after which a new file starts '
+                  '(0 = never)', low=0, high=2**62, read_only=True),
+        ParamSpec('flush_interval', 'double',
+                  '[s] wall time between seals of data to disk; bounds the loss on a crash',
+                  low=0.01, high=1.0, read_only=True),
+        ParamSpec('depth', 'integer', '[messages] subscription queue depth a topic',
+                  low=1, high=100000, read_only=True),
+        ParamSpec('executor', 'string',
+                  'events (rclpy EventsExecutor, measured about 2x the throughput) or single',
+                  choices=EXECUTORS, read_only=True),
+        ParamSpec('discovery_period', 'double',
+                  '[s] wall time between graph discoveries, for regex, all_topics and topics '
+                  'not in the graph topic table', low=0.05, high=60.0, read_only=True),
+    )
+    #: A bag the recorder cannot write, or a refused parameter, exits 1.
+    REFUSED_STATUS = 1
+
     def __init__(self, **kwargs) -> None:
-        """Declare parameters, open the bag and subscribe to the configured topics."""
-        super().__init__(RECORDER, **kwargs)
-        self._declare()
-        p = self._params()
-        self.writer = BagWriter(
-            p['bag'], storage=p['storage'], split_duration=p['split_duration'] or None,
-            split_size=p['split_size'] or None, flush_interval=p['flush_interval'],
-            compression=p['compression'] or None,
-            custom_data={'recorder': 'neuroarm_ros bag_recorder',
-                         'namespace': self.get_namespace()})
-        self.writer.open()
+        """Declare parameters, open the bag and subscribe to the configured topics.
+
+        Raises:
+            StartupError: a refused parameter, or a bag that cannot be written (one line).
+        """
+        super().__init__(self.PARAMS, accepted={spec.name for spec in COMMON_PARAMS},
+                         **kwargs)
+        p = self.p
+        try:
+            self.writer = BagWriter(
+                p['bag'] or str(default_bag_path()), storage=p['storage'],
+                split_duration=p['split_duration'] or None,
+                split_size=p['split_size'] or None, flush_interval=p['flush_interval'],
+                compression=p['compression'] or None,
+                custom_data={'recorder': 'neuroarm_ros bag_recorder',
+                             'namespace': self.get_namespace()})
+            self.writer.open()
+        except BagError as exc:
+            message = f'{self.get_name()}: {exc}'
+            self.destroy_node()
+            raise StartupError(message) from None
         self.depth = p['depth']
         self.regex = re.compile(p['regex']) if p['regex'] else None
         self.all_topics = p['all_topics']
@@ -116,7 +174,8 @@ class BagRecorder(Node):
         # joint_states last: the plant's start gate waits for this subscription, and a
         # participant announces its subscriptions in the order they are made, over one
         # reliable channel, so once the plant has it, it has every other one of ours too
-        names = sorted(p['topics'] or list(GRAPH_TOPICS),
+        topics = [t for t in p['topics'] if t]
+        names = sorted(topics or list(GRAPH_TOPICS),
                        key=lambda n: n.rsplit('/', 1)[-1] == 'joint_states')
         for name in names:
             full = self.resolve_topic_name(name)
@@ -130,56 +189,6 @@ class BagRecorder(Node):
             self.create_timer(p['discovery_period'], self._discover)
         self.get_logger().info(
             f'recording {len(self._subs)} topics to {self.writer.path} ({p["storage"]})')
-
-    # -- parameters -----------------------------------------------------------------------
-
-    def _declare(self) -> None:
-        def desc(text, ptype, **kw):
-            return ParameterDescriptor(description=text, type=ptype, read_only=True, **kw)
-        s, d, i, b = (ParameterType.PARAMETER_STRING, ParameterType.PARAMETER_DOUBLE,
-                      ParameterType.PARAMETER_INTEGER, ParameterType.PARAMETER_BOOL)
-        self.declare_parameter('bag', '', desc('bag directory; empty: bags/<local time>', s))
-        self.declare_parameter('storage', 'mcap', desc('storage: mcap or sqlite3', s))
-        self.declare_parameter(
-            'topics', [''], desc('topics to record; empty: the graph topic table',
-                                 ParameterType.PARAMETER_STRING_ARRAY))
-        self.declare_parameter('compression', '', desc(
-            "'zstd' compresses MCAP chunks (about 3x smaller); empty: none", s))
-        self.declare_parameter('regex', '', desc('also record discovered topics matching', s))
-        self.declare_parameter('all_topics', False, desc('record every discovered topic', b))
-        self.declare_parameter('split_duration', 0.0, desc(
-            'new file after this message-time span, s (0: never)', d,
-            floating_point_range=[FloatingPointRange(from_value=0.0, to_value=1e9)]))
-        self.declare_parameter('split_size', 0, desc(
-            'new file after this many bytes (0: never)', i,
-            integer_range=[IntegerRange(from_value=0, to_value=2**62, step=1)]))
-        self.declare_parameter('flush_interval', DEFAULT_FLUSH_INTERVAL, desc(
-            'seal data to disk every this many s; bounds the loss on a crash', d,
-            floating_point_range=[FloatingPointRange(from_value=0.01, to_value=1.0)]))
-        self.declare_parameter('depth', 1000, desc(
-            'subscription queue depth, messages', i,
-            integer_range=[IntegerRange(from_value=1, to_value=100000, step=1)]))
-        self.declare_parameter('executor', 'events', desc(
-            'events (rclpy EventsExecutor, measured about 2x the throughput) or single', s))
-        self.declare_parameter('discovery_period', 0.5, desc(
-            'graph discovery period for regex/all_topics, s', d,
-            floating_point_range=[FloatingPointRange(from_value=0.05, to_value=60.0)]))
-
-    def _params(self) -> dict:
-        p = {name: self.get_parameter(name).value for name in (
-            'bag', 'storage', 'compression', 'topics', 'regex', 'all_topics',
-            'split_duration', 'split_size',
-            'flush_interval', 'depth', 'discovery_period')}
-        p['topics'] = [t for t in (p['topics'] or []) if t]
-        p['bag'] = p['bag'] or str(default_bag_path())
-        if p['storage'] not in STORAGES:
-            raise BagError(f'storage {p["storage"]!r} unknown; expected mcap or sqlite3')
-        if p['regex']:
-            try:
-                re.compile(p['regex'])
-            except re.error as exc:
-                raise BagError(f'regex {p["regex"]!r} is invalid: {exc}') from None
-        return p
 
     # -- subscriptions --------------------------------------------------------------------
 
@@ -266,6 +275,23 @@ class BagRecorder(Node):
             f'{len(counts)} topics')
         return self.writer.path
 
+    def on_stop(self, executor) -> None:
+        """Once stopped: take what is in flight (:func:`_drain`), close the bag, end the spin.
+
+        The hook of :func:`~neuroarm_ros.nodes.common.run_node` between the stop and
+        ``destroy_node``; phases ``drained`` and ``closed``. The bag is closed however the
+        drain ends.
+        """
+        try:
+            _drain(self, executor, DRAIN_TIMEOUT)
+        except (KeyboardInterrupt, ExternalShutdownException):
+            pass
+        finally:
+            phases.mark(self.NAME, 'drained')
+            self.close()
+            phases.mark(self.NAME, 'closed')
+            executor.shutdown()
+
 
 #: Turns of the executor in a row that brought no message (each waits up to
 #: :data:`DRAIN_TURN` s) after which a stopping recorder has taken what was in flight:
@@ -277,6 +303,9 @@ DRAIN_IDLE_TURNS = 20
 DRAIN_IDLE_TURNS_ALONE = 2
 #: s an executor turn of the drain waits for a message.
 DRAIN_TURN = 0.01
+#: s a stopping recorder drains at most: more than the nodes' FLUSH_TIMEOUT
+#: (:mod:`neuroarm_ros.nodes.common`), so their last messages come in.
+DRAIN_TIMEOUT = 3.0
 
 
 def _drain(node: BagRecorder, executor, timeout: float) -> None:
@@ -298,50 +327,8 @@ def _drain(node: BagRecorder, executor, timeout: float) -> None:
 
 
 def main(args: list[str] | None = None) -> int:
-    """Run the recorder until SIGINT/SIGTERM; return the exit status."""
-    stop = {'signal': None}
-
-    def on_signal(signum, _frame):
-        stop['signal'] = signum
-
-    phases.mark(RECORDER, 'main')
-    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
-    phases.mark(RECORDER, 'rclpy_init')
-    signal.signal(signal.SIGINT, on_signal)
-    signal.signal(signal.SIGTERM, on_signal)
-    try:
-        node = BagRecorder()
-    except (BagError, rclpy.exceptions.ParameterException) as exc:
-        print(f'bag_recorder: {exc}', file=sys.stderr)
-        rclpy.try_shutdown()
-        return 1
-    try:
-        executor = make_executor(kind=node.get_parameter('executor').value)
-    except ValueError as exc:
-        print(f'bag_recorder: {exc}', file=sys.stderr)
-        node.close()
-        node.destroy_node()
-        rclpy.try_shutdown()
-        return 1
-    executor.add_node(node)
-    phases.mark(RECORDER, 'constructed')
-    drain_timeout = 3.0     # > the nodes' FLUSH_TIMEOUT: their last messages come in
-    try:
-        while stop['signal'] is None:
-            executor.spin_once(timeout_sec=STOP_POLL)
-        phases.mark(RECORDER, 'stopping')
-        _drain(node, executor, drain_timeout)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        phases.mark(RECORDER, 'drained')
-        node.close()
-        phases.mark(RECORDER, 'closed')
-        executor.shutdown()
-        node.destroy_node()
-        rclpy.try_shutdown()
-        phases.mark(RECORDER, 'exit')
-    return 0
+    """Run the recorder until SIGINT/SIGTERM; return the exit status (1: refused to start)."""
+    return run_node(BagRecorder, args)
 
 
 if __name__ == '__main__':

@@ -2,15 +2,20 @@
 # SPDX-License-Identifier: Apache-2.0
 """What every neuroarm node shares: the arm model, its parameters, diagnostics, ``main``.
 
-:class:`ArmNode` declares the parameters common to all nodes (``mode``, ``body_config``,
-``network_config``), then the node's own table, loads the arm model and starts the 1 Hz
-diagnostics timer (steady wall clock, so it ticks also while the simulation is paused).
-:func:`run_node` is the body of every node's ``main``: one line and exit status 2 for a
-refused parameter or configuration, a clean shutdown on Ctrl-C or SIGTERM.
+:class:`ProcessNode` is a node that is the main of its process: it declares its parameter
+table (:mod:`neuroarm_ros.nodes.params`) and says what it does once stopped
+(:meth:`ProcessNode.on_stop`). :class:`ArmNode`, the base of the graph's nodes, declares the
+parameters common to all nodes (``mode``, ``body_config``, ``network_config``), then the
+node's own table, loads the arm model and starts the 1 Hz diagnostics timer (steady wall
+clock, so it ticks also while the simulation is paused); the bag recorder is a
+:class:`ProcessNode` without an arm. :func:`run_node` is the body of every node's ``main``
+(the recorder's too): one line and exit status 2 (the recorder's: 1) for a refused parameter
+or configuration, a clean shutdown on Ctrl-C or SIGTERM.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable, Collection, Sequence
 import gc
 import os
 import signal
@@ -33,8 +38,8 @@ from neuroarm_ros.nodes.pacing import realtime_refusal
 from neuroarm_ros.nodes.params import declare, ParameterError, ParamSpec
 from neuroarm_ros.nodes.simtime import dt_ns
 
-__all__ = ['ArmNode', 'COMMON_PARAMS', 'MODES', 'StartupError', 'make_executor', 'run_node',
-           'STEADY', 'STOP_POLL']
+__all__ = ['ArmNode', 'COMMON_PARAMS', 'flush', 'MODES', 'ProcessNode', 'StartupError',
+           'make_executor', 'run_node', 'STEADY', 'STOP_POLL']
 
 #: Timing modes of the graph (plant parameter ``mode``, shared by all nodes).
 MODES = ('realtime', 'lockstep')
@@ -64,20 +69,74 @@ class StartupError(ValueError):
 FLUSH_TIMEOUT = 2.0
 
 
-class ArmNode(Node):
-    """Base of the neuroarm nodes: parameters from config/nodes.yaml, the arm, diagnostics."""
+class ProcessNode(Node):
+    """A node that is the main of its process (:func:`run_node`): its parameters, its stop.
+
+    Its parameters are declared from ``specs`` with their defaults from config/nodes.yaml
+    (:func:`~neuroarm_ros.nodes.params.declare`); ``self.p`` holds the values in force.
+    What :func:`run_node` reads besides: :attr:`REFUSED_STATUS`, ``p['executor']`` if the
+    node has that parameter (else :func:`make_executor`'s choice), ``p['mode']`` and
+    ``p['realtime_priority']`` if it has those (its scheduling), :attr:`finished`,
+    :attr:`exit_code`, and :meth:`on_stop`.
+    """
 
     #: Default node name, also the section of config/nodes.yaml with the defaults.
     NAME = ''
-    #: The node's own parameters (besides COMMON_PARAMS).
+    #: The node's own parameters (an ArmNode's besides COMMON_PARAMS).
     PARAMS: tuple[ParamSpec, ...] = ()
+    #: Exit status of :func:`run_node` when the node refuses to start (StartupError).
+    REFUSED_STATUS = 2
+
+    def __init__(self, specs: Sequence[ParamSpec], *,
+                 on_change: Callable[[dict[str, Any]], None] | None = None,
+                 accepted: Collection[str] = (), **kwargs: Any):
+        """Make the node (named ``node_name`` or :attr:`NAME`) and declare ``specs``.
+
+        Args:
+            specs: its parameter table.
+            on_change: called with ``{name: value}`` after accepted run-time changes.
+            accepted: names it accepts at start-up without declaring them
+                (:func:`~neuroarm_ros.nodes.params.declare`).
+            **kwargs: passed to :class:`rclpy.node.Node`.
+
+        Raises:
+            StartupError: a parameter value is refused (the node is destroyed).
+        """
+        name = kwargs.pop('node_name', None) or self.NAME
+        super().__init__(name, **kwargs)
+        #: Completed when the node has finished its work (goal sequence done, ...).
+        self.finished = Future()
+        self.exit_code = 0
+        try:
+            self.p = declare(self, self.NAME, specs, on_change=on_change, accepted=accepted)
+        except ParameterError as exc:
+            self.destroy_node()
+            raise StartupError(str(exc)) from None
+
+    def on_stop(self, executor) -> None:
+        """What the node does once it stopped spinning, before :func:`run_node` destroys it.
+
+        Called after the stop (a signal, a shutdown, :attr:`finished`) and the ``stopping``
+        phase, with the executor that spun the node; it shuts ``executor`` down. By default
+        it does so first, then waits for the node's reliable subscribers to acknowledge its
+        last messages (:func:`flush`), phase ``flushed``. The bag recorder drains its queue
+        and closes the bag instead.
+        """
+        executor.shutdown(timeout_sec=1.0)
+        flush(self)
+        phases.mark(self.NAME, 'flushed')
+
+
+class ArmNode(ProcessNode):
+    """Base of the neuroarm nodes: parameters from config/nodes.yaml, the arm, diagnostics."""
+
     #: The step backend of the node's arm (model/backend.py): ``numpy``, or None for the
     #: default (compiled where numba is installed), which the nodes that step the model one
     #: sample a tick take.
     STEPS: str | None = 'numpy'
 
     def __init__(self, arm=None, **kwargs: Any):
-        """Declare parameters, load the model (unless ``arm`` is given), start diagnostics.
+        """Declare COMMON_PARAMS and PARAMS, load the model (unless ``arm``), start diagnostics.
 
         Args:
             arm: a model :class:`~neuroarm_ros.model.Arm` to use instead of loading one
@@ -88,14 +147,7 @@ class ArmNode(Node):
         Raises:
             StartupError: a parameter value or a config file is refused.
         """
-        name = kwargs.pop('node_name', None) or self.NAME
-        super().__init__(name, **kwargs)
-        try:
-            self.p = declare(self, self.NAME, COMMON_PARAMS + self.PARAMS,
-                             on_change=self._params_changed)
-        except ParameterError as exc:
-            self.destroy_node()
-            raise StartupError(str(exc)) from None
+        super().__init__(COMMON_PARAMS + self.PARAMS, on_change=self._params_changed, **kwargs)
         if arm is None:
             from neuroarm_ros.model import load_arm
             try:
@@ -118,9 +170,6 @@ class ArmNode(Node):
         self.dt_ns = dt_ns(self.dt)
         self.lockstep = self.p['mode'] == 'lockstep'
         self.diagnostics = Diagnostics(self)
-        #: Completed when the node has finished its work (goal sequence done, ...).
-        self.finished = Future()
-        self.exit_code = 0
         self._diag_timer = self.create_timer(
             1.0, lambda: self.publish_diagnostics(periodic=True), clock=STEADY)
 
@@ -152,10 +201,10 @@ def flush(node: Node, timeout: float = FLUSH_TIMEOUT) -> bool:
     return acked
 
 
-def _ask_for_priority(node: ArmNode) -> None:
+def _ask_for_priority(node: ProcessNode) -> None:
     """Realtime: schedule this process SCHED_RR at ``realtime_priority`` if permitted."""
-    prio = node.p['realtime_priority']
-    if node.p['mode'] != 'realtime' or not prio:
+    prio = node.p.get('realtime_priority')
+    if node.p.get('mode') != 'realtime' or not prio:
         return
     try:
         # every thread: the executor's and the middleware's (which receive the messages)
@@ -166,15 +215,20 @@ def _ask_for_priority(node: ArmNode) -> None:
                                'normal scheduling')
 
 
-def run_node(node_class: type[ArmNode], args: list[str] | None = None) -> int:
+def run_node(node_class: type[ProcessNode], args: list[str] | None = None) -> int:
     """Create ``node_class`` and spin it until shutdown; return the exit status.
 
-    Status 2 and one line on stderr for a refused parameter or config file; 0 after Ctrl-C,
-    SIGTERM or the node finishing its work; the node's ``exit_code`` otherwise.
+    Status :attr:`~ProcessNode.REFUSED_STATUS` (2; the recorder's 1) and one line on stderr
+    for a refused parameter or config file; else the node's ``exit_code`` (0 after Ctrl-C,
+    SIGTERM or the node finishing its work). SIGINT and SIGTERM stop the spin between
+    callbacks (no exception inside one, no traceback); then the node's
+    :meth:`~ProcessNode.on_stop`, and it is destroyed. Phases (:mod:`neuroarm_ros.phases`):
+    ``main``, ``rclpy_init``, ``constructed``, ``stopping``, those of ``on_stop``, ``exit``.
     """
-    phases.mark(node_class.NAME, 'main')
+    name = node_class.NAME
+    phases.mark(name, 'main')
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
-    phases.mark(node_class.NAME, 'rclpy_init')
+    phases.mark(name, 'rclpy_init')
     stop = []
 
     def on_signal(signum, _frame):
@@ -185,12 +239,12 @@ def run_node(node_class: type[ArmNode], args: list[str] | None = None) -> int:
     try:
         node = node_class()
     except StartupError as exc:
-        print(f'{node_class.NAME}: error: {exc}', file=sys.stderr)
+        print(f'{name}: error: {exc}', file=sys.stderr)
         rclpy.try_shutdown()
-        return 2
-    executor = make_executor()
+        return node_class.REFUSED_STATUS
+    executor = make_executor(kind=node.p.get('executor'))
     executor.add_node(node)
-    phases.mark(node_class.NAME, 'constructed')
+    phases.mark(name, 'constructed')
     # what start-up made (modules, the model, the workspace raster) lives as long as the
     # process: out of the garbage collector's sight, so its passes stay short
     gc.freeze()
@@ -203,11 +257,11 @@ def run_node(node_class: type[ArmNode], args: list[str] | None = None) -> int:
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
-        phases.mark(node_class.NAME, 'stopping')
-        executor.shutdown(timeout_sec=1.0)
-        flush(node)
-        phases.mark(node_class.NAME, 'flushed')
-        node.destroy_node()
-        rclpy.try_shutdown()
-        phases.mark(node_class.NAME, 'exit')
+        phases.mark(name, 'stopping')
+        try:
+            node.on_stop(executor)
+        finally:
+            node.destroy_node()
+            rclpy.try_shutdown()
+            phases.mark(name, 'exit')
     return node.exit_code

@@ -9,12 +9,13 @@ at run time); the default of every parameter lives once, in the ``ros__parameter
 registers one set-parameters callback that refuses bad values with a reason, at start-up
 (raising :class:`ParameterError`) and at run time (``SetParametersResult``). A parameter
 given at start-up (``--params-file``, ``-p``) that the node does not have is refused too,
-naming the ones it has: a misspelt name is never ignored.
+naming the ones it has: a misspelt name is never ignored (the names given to every node,
+which a node without use for them accepts, excepted).
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Collection, Sequence
 import math
 from pathlib import Path
 from typing import Any, NamedTuple
@@ -35,7 +36,10 @@ _TYPES = {
     'string': ParameterType.PARAMETER_STRING,
     'bool': ParameterType.PARAMETER_BOOL,
     'double_array': ParameterType.PARAMETER_DOUBLE_ARRAY,
+    'string_array': ParameterType.PARAMETER_STRING_ARRAY,
 }
+#: The array types: an empty default is declared dynamically typed (rclpy types [] as bytes).
+_ARRAYS = ('double_array', 'string_array')
 
 
 class ParameterError(ValueError):
@@ -47,7 +51,7 @@ class ParamSpec(NamedTuple):
 
     Attributes:
         name: parameter name.
-        type: one of double, integer, string, bool, double_array.
+        type: one of double, integer, string, bool, double_array, string_array.
         description: meaning, with the unit in brackets, e.g. ``'[s] command timeout'``.
         low, high: inclusive range for double and integer (None: unbounded).
         choices: accepted strings, for string parameters (empty: any).
@@ -90,9 +94,15 @@ class ParamSpec(NamedTuple):
                 return f'{self.name} must be >= {self.low}, got {value}'
             if self.high is not None and value > self.high:
                 return f'{self.name} must be <= {self.high}, got {value}'
-        if self.type == 'double_array' and not all(
-                isinstance(v, float) and math.isfinite(v) for v in value):
-            return f'{self.name} must be finite numbers, got {list(value)}'
+        if self.type in _ARRAYS:
+            # declared dynamically typed if the default is empty: any type can come
+            if isinstance(value, (str, bytes)) or not hasattr(value, '__iter__'):
+                return f'{self.name} must be a list, got {value!r}'
+            if self.type == 'double_array' and not all(
+                    isinstance(v, float) and math.isfinite(v) for v in value):
+                return f'{self.name} must be finite numbers, got {list(value)}'
+            if self.type == 'string_array' and not all(isinstance(v, str) for v in value):
+                return f'{self.name} must be strings, got {list(value)}'
         if self.choices and value not in self.choices:
             return f'{self.name} must be one of {", ".join(self.choices)}, got {value!r}'
         if self.check is not None:
@@ -120,7 +130,8 @@ def node_defaults(node_name: str, path: Path | None = None) -> dict[str, Any]:
 
 
 def declare(node: Node, node_name: str, specs: Sequence[ParamSpec],
-            on_change: Callable[[dict[str, Any]], None] | None = None) -> dict[str, Any]:
+            on_change: Callable[[dict[str, Any]], None] | None = None,
+            accepted: Collection[str] = ()) -> dict[str, Any]:
     """Declare ``specs`` on ``node`` with their defaults; return the values in force.
 
     Args:
@@ -128,6 +139,9 @@ def declare(node: Node, node_name: str, specs: Sequence[ParamSpec],
         node_name: the section of config/nodes.yaml holding the defaults.
         specs: the node's parameter table.
         on_change: called with ``{name: value}`` after accepted run-time changes.
+        accepted: names the node accepts at start-up without declaring them: those given
+            to every node (``neuroarm run``'s ``mode``, a parameters file's ``/**``
+            section), for a node that has no use for them.
 
     Raises:
         ParameterError: a value given at start-up is refused (one line, names the value).
@@ -157,17 +171,17 @@ def declare(node: Node, node_name: str, specs: Sequence[ParamSpec],
         if spec.type == 'double_array':
             default = [float(v) for v in default]
         descriptor = spec.descriptor()
-        if spec.type == 'double_array' and not default:
-            # rclpy types [] as a byte array; let the override bring its double array
+        if spec.type in _ARRAYS and not default:
+            # rclpy types [] as a byte array; let the override bring its array
             descriptor.dynamic_typing = True
         try:
             param = node.declare_parameter(spec.name, default, descriptor)
         except ParameterException as exc:
             raise ParameterError(f'{node.get_name()}: {_one_line(exc, spec)}') from None
         values[spec.name] = param.value
-        if spec.type == 'double_array':
+        if spec.type in _ARRAYS:
             values[spec.name] = [] if param.value is None else list(param.value)
-    unknown = unknown_overrides(node, by_name)
+    unknown = unknown_overrides(node, {*by_name, *accepted})
     if unknown:
         raise ParameterError(
             f'{node.get_name()}: unknown parameter {unknown[0]!r}'
