@@ -21,7 +21,12 @@ from neuroarm_ros.cli.run_plan import node_arguments, NODES, RECORDER, RunPlan
 from neuroarm_ros.cli.supervisor import Child, child_env, start_ros, stop_children
 
 __all__ = ['arm_figures', 'arm_namespaces', 'Graph', 'GraphArm', 'lockstep_in_process',
-           'lockstep_processes', 'realtime', 'totals']
+           'lockstep_processes', 'realtime', 'RESET_RESEND', 'RESET_TIMEOUT', 'totals']
+
+#: s after which a plant that has not answered the bench's reset is asked again.
+RESET_RESEND = 1.0
+#: s the bench waits in all for every plant to answer its reset.
+RESET_TIMEOUT = 30.0
 
 
 def arm_namespaces(arms: int) -> list[str]:
@@ -134,7 +139,13 @@ class Graph:
                 return
 
     def reset(self) -> None:
-        """Reset every plant, as nearly together as the calls go; note when each answered."""
+        """Reset every plant, as nearly together as the calls go; note when each answered.
+
+        A plant that has not answered within :data:`RESET_RESEND` s is asked again (a reset
+        more changes nothing the bench measures): Fast DDS drops a service's response when
+        the client's response reader has not matched within 100 ms (ros2/rmw_fastrtps#467),
+        which a loaded machine makes happen. :data:`RESET_TIMEOUT` s in all.
+        """
         from std_srvs.srv import Trigger
         calls = []
         for arm in self.arms:
@@ -142,16 +153,23 @@ class Graph:
             if not client.wait_for_service(timeout_sec=10.0):
                 raise RuntimeError(f'plant reset service not available in {arm.namespace}')
             calls.append((arm, client))
-        futures = [(arm, client.call_async(Trigger.Request())) for arm, client in calls]
-        deadline = time.monotonic() + 5.0
-        while any(not arm.reset_wall for arm, _ in futures) and time.monotonic() < deadline:
+        futures = {arm.namespace: [client.call_async(Trigger.Request())] for arm, client in calls}
+        start = asked = time.monotonic()
+        while any(not arm.reset_wall for arm, _ in calls):
+            now = time.monotonic()
+            if now - start > RESET_TIMEOUT:
+                late = [arm.namespace for arm, _ in calls if not arm.reset_wall]
+                raise RuntimeError(f'plant reset did not answer in {", ".join(late)} '
+                                   f'within {RESET_TIMEOUT:g} s')
+            if now - asked > RESET_RESEND:
+                for arm, client in calls:
+                    if not arm.reset_wall:
+                        futures[arm.namespace].append(client.call_async(Trigger.Request()))
+                asked = now
             self.executor.spin_once(timeout_sec=0.01)
-            for arm, future in futures:
-                if future.done() and not arm.reset_wall:
+            for arm, _ in calls:
+                if not arm.reset_wall and any(f.done() for f in futures[arm.namespace]):
                     arm.reset_wall = time.monotonic()
-        late = [arm.namespace for arm, _ in futures if not arm.reset_wall]
-        if late:
-            raise RuntimeError(f'plant reset did not answer in {", ".join(late)}')
 
     def close(self) -> None:
         """Stop the node processes, then the monitors' nodes and their context."""
