@@ -226,3 +226,16 @@ def test_the_kernels_are_defined_beside_the_parts_they_call():
     assert kernels
     for kernel in kernels:
         assert kernel.py_func.__code__.co_filename == compiled.__file__, kernel
+
+
+def test_warm_up_of_the_steps_skips_numbas_blas_probe():
+    # a fresh process, as a node's: the steps load without scipy.linalg, which imports after
+    script = ('import sys\n'
+              'from neuroarm_ros.model import backend\n'
+              'backend.warm_up()\n'
+              'print("scipy.linalg" in sys.modules, "scipy.linalg.cython_blas" in sys.modules)\n'
+              'import scipy.linalg.cython_blas\n'
+              'print(scipy.linalg.cython_blas is not None)\n')
+    out = subprocess.run([sys.executable, '-c', script], capture_output=True, text=True,
+                         timeout=300, check=True).stdout.split()
+    assert out == ['False', 'False', 'True']

@@ -283,6 +283,9 @@ def _run_processes(plan: RunPlan, reporter: Reporter, stop: StopSignals,
             phases.mark('run', 'forked')
         for child in children:
             watchdog.watch(child)
+        if zygote is not None:
+            # forked as soon as the zygote has preloaded, while this process makes its node
+            zygote.request(specs, env)
         context = start_ros(plan.log_level)
         node = Node('neuroarm_run', namespace=plan.namespace, context=context)
         monitor = _monitor(node, plan, reporter)
@@ -292,7 +295,7 @@ def _run_processes(plan: RunPlan, reporter: Reporter, stop: StopSignals,
         phases.mark('run', 'monitor')
         if zygote is not None:
             # forked by the zygote, which preloaded them while this process made its plan
-            # and its own node (so that node is there, and discovered, as the nodes start);
+            # and its own node (the plant's start gate waits for that node's subscriptions);
             # if the zygote cannot, they start as new interpreters (this process runs rclpy)
             children = (zygote.start_children(specs, env, reporter)
                         or start_children(specs, env, reporter, fork=False))

@@ -379,11 +379,12 @@ _PR_SET_CHILD_SUBREAPER = 36
 class Zygote:
     """A process forked at the start of a run that preloads the nodes and forks them on request.
 
-    ``neuroarm run`` makes it once its modules are imported (the zygote shares them), before
-    it checks its arguments, loads the model and makes its own node (0.3-0.4 s), so that the
-    preload (:func:`preload`: rclpy, the node modules, the model, numba's compiled steps;
-    0.7-0.8 s) runs meanwhile, on the other core. Once the plan is made,
-    :meth:`start_children` sends it the nodes' command lines and environment; it forks each
+    ``neuroarm run`` makes it as soon as its verb is known (``cli.run`` imports little),
+    before it checks its arguments, loads the model and makes its own node, so that the
+    preload (:func:`preload`: rclpy, the node modules, the model, numba's compiled steps)
+    runs meanwhile, on the other core. Once the plan is made, :meth:`request` sends it the
+    nodes' command lines and environment, and :meth:`start_children` takes the nodes once
+    the run's own node is made; the zygote forks each
     node as :func:`_fork` does (a session of its own, ``module.main()`` run as ``-m`` would)
     and sends back their pids and output pipes (descriptors over a Unix socket), then exits.
     This process is the nodes' subreaper (``PR_SET_CHILD_SUBREAPER``): once the zygote has
@@ -415,21 +416,43 @@ class Zygote:
         theirs.close()
         self.pid = pid
         self._done = False
+        self._asked: list[list[str]] | None = None
+
+    def request(self, specs: list[tuple[str, list[str]]], env: dict) -> bool:
+        """Ask the zygote to fork ``(name, argv)`` nodes in ``env`` as soon as it has preloaded.
+
+        Returns at once (False if the zygote is gone); :meth:`start_children` with the same
+        ``specs`` takes the nodes. Meanwhile this process makes its own node: the plant's
+        start gate waits for it as for every subscriber it counts.
+        """
+        if self._done or self._asked is not None:
+            return False
+        self._asked = [argv for _, argv in specs]
+        try:
+            self._sock.sendall(json.dumps({'argvs': self._asked, 'env': dict(env)}).encode())
+        except OSError:
+            self._done = True
+            self._reap()
+            return False
+        return True
 
     def start_children(self, specs: list[tuple[str, list[str]]], env: dict,
                        reporter: Reporter) -> list[Child] | None:
         """Have the zygote fork ``(name, argv)`` nodes in ``env``; relay their output.
 
+        Sends the request unless :meth:`request` did, then waits for the zygote's answer.
+
         Returns:
-            The children, or None if the zygote could not (it died, or was used already):
-            the caller starts them itself then.
+            The children, or None if the zygote could not (it died, was used already, or
+            was asked for other nodes): the caller starts them itself then.
         """
-        if self._done:
+        if self._asked is None:
+            self.request(specs, env)
+        if self._done or self._asked != [argv for _, argv in specs]:
+            self.close()
             return None
         self._done = True
         try:
-            self._sock.sendall(json.dumps({'argvs': [argv for _, argv in specs],
-                                           'env': dict(env)}).encode())
             data, fds, _, _ = socket.recv_fds(self._sock, 1 << 16, len(specs))
             pids = json.loads(data) if data else None
         except (OSError, ValueError):

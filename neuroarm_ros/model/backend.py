@@ -26,8 +26,11 @@ batch solver (:mod:`neuroarm_ros.model.compiled`).
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+import contextlib
 import importlib.util
 import os
+import sys
 import time
 from typing import Protocol
 
@@ -127,11 +130,40 @@ def warm_up(arm: Arm | None = None, steps: bool = True, batch: bool = False) -> 
     """
     if not available():
         return 0.0
-    from neuroarm_ros.model import compiled, compiled_step
     t0 = time.perf_counter()
-    arm = load_arm() if arm is None else arm
-    if steps:
-        compiled_step.compile_steps(arm)
-    if batch:
-        compiled.compile_solver(arm)
+    with _no_blas_probe(steps and not batch):
+        from neuroarm_ros.model import compiled, compiled_step
+        arm = load_arm() if arm is None else arm
+        if steps:
+            compiled_step.compile_steps(arm)
+        if batch:
+            compiled.compile_solver(arm)
     return time.perf_counter() - t0
+
+
+#: What numba imports to learn whether BLAS is there, when its array-math registry is first
+#: loaded (numba/np/arraymath.py ``_check_blas``): it brings in all of scipy.linalg.
+_BLAS_PROBE = 'scipy.linalg.cython_blas'
+
+
+@contextlib.contextmanager
+def _no_blas_probe(wanted: bool) -> Iterator[None]:
+    """Load numba's registries, if ``wanted`` and not yet done, without its BLAS probe.
+
+    The step kernels call no BLAS routine (no ``np.dot``, ``@`` or ``np.linalg``), and the
+    probe's import of scipy.linalg was 0.3-0.5 s of the 1.3 s in which a node process (the
+    run's zygote) loaded the compiled steps (2026-12-21, this 2-core machine). Within the
+    block the probe finds no module and numba goes without BLAS in this process: a kernel
+    compiled here later that calls BLAS is refused ("scipy 0.16+ is required"), so only the
+    steps' warm-up asks for it. scipy.linalg itself imports as ever after the block.
+    """
+    if not wanted or 'numba.np.arraymath' in sys.modules or 'scipy.linalg' in sys.modules:
+        yield
+        return
+    sys.modules.setdefault(_BLAS_PROBE, None)
+    try:
+        import numba.np.arraymath  # noqa: F401  (the registry that probes)
+        yield
+    finally:
+        if sys.modules.get(_BLAS_PROBE, False) is None:
+            del sys.modules[_BLAS_PROBE]
