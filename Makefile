@@ -35,9 +35,11 @@ TEST_JOBS ?= auto
 XDIST = $(if $(filter 0,$(TEST_JOBS)),,-n $(TEST_JOBS) --dist loadfile)
 
 # `make install` marks .venv AMENT_IGNORE so that ament_flake8 and colcon do not walk into it,
-# and byte-compiles this package as pip does what it installs: with PYTHONDONTWRITEBYTECODE
-# set nothing is compiled later, and every node process would compile its modules at start
-# (0.3 s a process; a stale .pyc is recompiled in memory, never used).
+# and byte-compiles this package. What uv installs is byte-compiled where
+# PYTHONDONTWRITEBYTECODE is set (nothing would be compiled later, and every node process
+# would compile its modules at start: 0.3 s a process; a stale .pyc is recompiled in memory,
+# never used); else Python writes each module's .pyc when it is first imported, and the
+# 7,000 files of the installed packages are not compiled ahead (15-25 s; pip compiles them).
 # What `make install` puts into .venv besides this package and its install_requires.
 # setuptools < 80: colcon-ros drives `setup.py install/develop`, which setuptools 80 changed.
 # flake8 + plugins and pydocstyle: what ament_flake8 / ament_pep257 import (the ROS wheels do
@@ -66,6 +68,7 @@ LINT_PKGS := flake8==7.0.0 pydocstyle==6.3.0 flake8-builtins==2.1.0 \
 # environment are handed to it. Should uv fail, pip installs instead; INSTALLER=pip uses pip.
 INSTALLER ?= uv
 UV_PKG := uv==0.13.8
+UV_COMPILE = $(if $(PYTHONDONTWRITEBYTECODE),--compile-bytecode)
 UV_ENV = $(if $(PIP_INDEX_URL),UV_INDEX_URL='$(PIP_INDEX_URL)') \
 	$(if $(PIP_EXTRA_INDEX_URL),UV_EXTRA_INDEX_URL='$(PIP_EXTRA_INDEX_URL)') \
 	$(if $(PIP_FIND_LINKS),UV_FIND_LINKS='$(PIP_FIND_LINKS)') \
@@ -104,7 +107,7 @@ $(STAMP): $(PY) setup.py setup.cfg package.xml Makefile
 	@if [ "$(INSTALLER)" = uv ] && $(PIP) install --progress-bar off $(UV_PKG) \
 	       > $(VENV)/install.log 2>&1; then \
 	  echo 'make install: by uv, about 20 s ($(UV_PKG); INSTALLER=pip: by pip, 1-3 min)'; \
-	  $(UV_ENV) $(VENV)/bin/uv pip install --python $(PY) --compile-bytecode \
+	  $(UV_ENV) $(VENV)/bin/uv pip install --python $(PY) $(UV_COMPILE) \
 	    $(ROS_PKGS) $(TOOL_PKGS) $(LINT_PKGS) -e . >> $(VENV)/install.log 2>&1 \
 	  || { tail -n 30 $(VENV)/install.log >&2; echo 'make install: uv failed; pip instead'; \
 	       $(PIP) install --progress-bar off $(ROS_PKGS) $(TOOL_PKGS) $(LINT_PKGS) -e . \
