@@ -6,9 +6,9 @@ Chaos (:mod:`neuroarm_ros.nodes.chaos`) sleeps a seeded random 0-3 ms before eve
 a node handles or publishes, stalls one event in 200 for up to 150 ms (three times the
 plant's ``lockstep_timeout`` here), and takes the plant's start gate and resends at random
 moments. The scenario (:mod:`neuroarm_ros.cli.bench_determinism`) pauses mid-reach, resets
-the plant while paused, and runs a two-goal sequence; in process, a network is then killed
-and restarted mid-run and the plant reset once more. No verdict depends on speed: every
-wait is for an event, with a generous timeout.
+the plant while paused, and runs a two-goal sequence; then the motoneuron network is killed
+and restarted mid-run (in process its node, as processes its process) and the plant reset
+once more. No verdict depends on speed: every wait is for an event, with a generous timeout.
 """
 
 from __future__ import annotations
@@ -72,6 +72,26 @@ def test_processes_lockstep_under_chaos_equal_the_pipeline_through_pauses_and_a_
         ros_domain_id):
     outcome = bd.process_run('21:3:150', domain_id=ros_domain_id)
     assert outcome.ok, outcome
+
+
+def test_processes_network_process_killed_and_restarted_then_reset_equals_the_pipeline(
+        ros_domain_id, arm):
+    """The motoneuron network's process gets SIGKILL mid-run and a new one is started."""
+    outcome, restarted = bd.process_restart_run('31:3:150', domain_id=ros_domain_id)
+    assert outcome.ok, outcome
+    assert isinstance(restarted, tuple), restarted
+    ok, error, detail = bd.check_restart(arm, *restarted)
+    assert ok, (error, detail)
+
+
+def test_the_bench_runs_on_a_domain_reserved_for_it_unless_given_one():
+    from domain_coordinator import domain_id
+    with bd.bench_domain(None) as (domain, how):
+        assert how == 'reserved' and 1 <= domain <= 100
+        with domain_id() as other:       # the bench's is held while it runs
+            assert other != domain
+    with bd.bench_domain(173) as given:
+        assert given == (173, 'given')
 
 
 def test_segments_split_at_resets_and_a_resend_that_differs_fails():

@@ -16,9 +16,9 @@ import sys
 # The model (numpy, numba) is imported by the functions that need it: every verb imports this
 # module, and ``neuroarm inspect`` or ``--help`` should not wait seconds for numba.
 
-__all__ = ['add_delay_arguments', 'delay_seconds', 'finite_float', 'nonnegative_float',
-           'nonnegative_int', 'one_line_errors', 'positive_float', 'positive_int',
-           'with_delays']
+__all__ = ['add_delay_arguments', 'delay_seconds', 'domain_id', 'finite_float',
+           'nonnegative_float', 'nonnegative_int', 'one_line_errors', 'positive_float',
+           'positive_int', 'with_delays']
 
 
 def finite_float(text: str) -> float:
@@ -68,6 +68,17 @@ def nonnegative_int(text: str) -> int:
     value = _whole(text)
     if value < 0:
         raise argparse.ArgumentTypeError(f'{text!r} must be >= 0')
+    return value
+
+
+def domain_id(text: str) -> int:
+    """A ROS domain id, 0 to 232."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f'not an integer: {text!r}') from None
+    if not 0 <= value <= 232:
+        raise argparse.ArgumentTypeError(f'ROS domain id must be in 0..232, got {text!r}')
     return value
 
 

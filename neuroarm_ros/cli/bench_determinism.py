@@ -10,15 +10,34 @@ during which the plant is reset, and the whole sequence again after the reset. E
 with the first goal, those after it with the second goal switched in at the tick of its
 stamp. The bench counts the runs that differed (goal: none). A run as processes is
 ``neuroarm run``; ``--in-process`` composes the graph in this process, one executor.
-``--restart`` (in process) goes on after the passes (:func:`kill_and_restart`): a reset, the
-motoneuron network killed 30 ticks into the run and a new one started, another reset; the
-ticks before the kill and the whole pass after the last reset must be the pipeline's too
-(:func:`check_restart`).
+
+``--restart`` goes on after the passes: a reset, the motoneuron network killed 30 ticks into
+the run and a new one started, another reset; the ticks before the kill and the whole pass
+after the last reset must be the pipeline's too (:func:`check_restart`). In process
+(:func:`kill_and_restart`) the node is destroyed and a new one added to the executor. As
+processes (:func:`process_restart_run`) the graph is ``neuroarm run``'s plan started by this
+process (:class:`NodeProcesses`: the same command lines and environment, each node a new
+interpreter in a session of its own, as ``neuroarm run`` with ``NEUROARM_FORK=0``), so
+that one node can be killed without ending the run: the motoneuron network's process gets
+SIGKILL, the plant is paused at once (a new interpreter takes a second or more to start, in
+which a stale plant would step on to the end of its pass), a new process is started with
+the same command line, and once its motor commands are on the graph the plant resumes
+(:func:`kill_and_restart_processes`).
+
+Every run of a bench is on one ROS domain: the one ``--domain`` gives, else one reserved
+for the bench with ``domain_coordinator`` (1 to 100, free of every other process that
+reserves its domain so, as the test suite's do), not ``ROS_DOMAIN_ID``: a graph of someone
+else's on the same domain (a reset, a goal) would make a run differ. Without
+``domain_coordinator`` installed, ``ROS_DOMAIN_ID`` if set, else one of ``neuroarm run``'s
+range at random. The output names the domain.
 """
 
 from __future__ import annotations
 
 import argparse
+from collections.abc import Iterator
+import contextlib
+import io
 import json
 import math
 import os
@@ -31,10 +50,12 @@ from typing import NamedTuple
 
 import numpy as np
 
-from neuroarm_ros.cli.args import nonnegative_float, positive_int
+from neuroarm_ros.cli.args import domain_id, nonnegative_float, positive_int
 
-__all__ = ['add_arguments', 'check', 'check_restart', 'GOALS', 'in_process_run',
-           'kill_and_restart', 'Outcome', 'process_run', 'run', 'Scenario', 'segments']
+__all__ = ['add_arguments', 'bench_domain', 'check', 'check_restart', 'GOALS',
+           'in_process_run', 'kill_and_restart', 'kill_and_restart_processes',
+           'NodeProcesses', 'Outcome', 'process_restart_run', 'process_run', 'run', 'Scenario',
+           'segments']
 
 #: The goal sequence of every run: (x, z) m, frame shoulder.
 GOALS = ((0.45, 0.20), (0.40, -0.30))
@@ -307,6 +328,21 @@ def _only_timed_out_goals(status: int, output: str) -> bool:
         'was not reached' in ln for ln in failed)
 
 
+def _scenario_files(tmp: str, scenario: Scenario) -> tuple[Path, Path]:
+    """Write the run's ``--params`` and ``--goals`` files into ``tmp``; return their paths."""
+    params, goals = Path(tmp) / 'params.yaml', Path(tmp) / 'goals.yaml'
+    params.write_text(scenario.plant_params())
+    goals.write_text('frame: shoulder\ngoals:\n' + ''.join(
+        f'  - [{x}, {z}]\n' for x, z in GOALS))
+    return params, goals
+
+
+def _run_arguments(params: Path, goals: Path, scenario: Scenario) -> list[str]:
+    """The ``neuroarm run`` arguments of a scenario run."""
+    return ['run', '--mode', 'lockstep', '--goals', str(goals), '--duration',
+            str(scenario.duration), '--no-record', '--params', str(params)]
+
+
 def process_run(chaos: str, scenario: Scenario = Scenario(), timeout: float = 300.0,
                 domain_id: int | None = None) -> Outcome:
     """One scenario run of ``neuroarm run --mode lockstep`` with ``NEUROARM_CHAOS=chaos``.
@@ -323,24 +359,20 @@ def process_run(chaos: str, scenario: Scenario = Scenario(), timeout: float = 30
     arm = load_arm()
     dt_ns = int(round(arm.dt * 1e9))
     started = time.monotonic()
-    domain = int(os.environ.get('ROS_DOMAIN_ID', '0')) if domain_id is None else domain_id
+    domain = _domain_or_env(domain_id)
     context = Context()
     rclpy.init(context=context, domain_id=domain)
     harness = RosHarness(context)
     with tempfile.TemporaryDirectory(prefix='neuroarm_determinism_') as tmp:
-        params, goals = Path(tmp) / 'params.yaml', Path(tmp) / 'goals.yaml'
-        params.write_text(scenario.plant_params())
-        goals.write_text('frame: shoulder\ngoals:\n' + ''.join(
-            f'  - [{x}, {z}]\n' for x, z in GOALS))
+        params, goals = _scenario_files(tmp, scenario)
         env = dict(os.environ, ROS_DOMAIN_ID=str(domain), **{ENV: chaos})
         proc = None
         try:
             js, goal_probe = _probes(harness)
             harness.start()
             proc = subprocess.Popen(
-                [sys.executable, '-m', 'neuroarm_ros.cli.main', 'run', '--mode', 'lockstep',
-                 '--goals', str(goals), '--duration', str(scenario.duration), '--no-record',
-                 '--params', str(params)], env=env, stdout=subprocess.PIPE,
+                [sys.executable, '-m', 'neuroarm_ros.cli.main',
+                 *_run_arguments(params, goals, scenario)], env=env, stdout=subprocess.PIPE,
                 stderr=subprocess.PIPE, text=True)
             _drive(harness, js, _latest_tick(js, dt_ns), scenario,
                    lambda: proc.poll() is not None, timeout)
@@ -369,6 +401,224 @@ def process_run(chaos: str, scenario: Scenario = Scenario(), timeout: float = 30
                     proc.kill()
                     proc.wait()
             harness.close()
+
+
+def _domain_or_env(domain: int | None) -> int:
+    """``domain``, or this process's ROS_DOMAIN_ID (0 if unset)."""
+    return int(os.environ.get('ROS_DOMAIN_ID', '0')) if domain is None else domain
+
+
+class NodeProcesses:
+    """The nodes of a ``neuroarm run`` plan as processes of this one, each restartable.
+
+    Each node is started as ``neuroarm run`` starts it (:func:`~neuroarm_ros.cli.run_plan.
+    node_command`, in ``env``), a new interpreter in a session of its own whose output is
+    kept (:class:`~neuroarm_ros.cli.supervisor.Child`), watched by a
+    :class:`~neuroarm_ros.cli.supervisor.Watchdog` in case this process dies first.
+    """
+
+    def __init__(self, plan, env: dict, reporter):
+        """Start the nodes of ``plan`` (in its start order)."""
+        from neuroarm_ros.cli.run_plan import node_command
+        from neuroarm_ros.cli.supervisor import start_children, Watchdog
+        self.env = env
+        self.reporter = reporter
+        self.commands = {name: node_command(plan, name) for name in plan.nodes}
+        self.watchdog = Watchdog()
+        self.children: dict = {}
+        try:
+            for child in start_children(list(self.commands.items()), env, reporter,
+                                        fork=False):
+                self.children[child.name] = child
+                self.watchdog.watch(child)
+        except BaseException:
+            self.close()
+            raise
+
+    def exited(self) -> str | None:
+        """What a node that exited said last (None while every node runs)."""
+        for child in self.children.values():
+            if child.proc.poll() is not None:
+                child.join_output()
+                return (f'{child.name} exited with status {child.proc.returncode}: '
+                        + ' | '.join(list(child.tail)[-3:]))
+        return None
+
+    def kill(self, name: str) -> None:
+        """SIGKILL node ``name``'s process group and reap it."""
+        import signal
+        child = self.children.pop(name)
+        child.signal(signal.SIGKILL)
+        child.proc.wait(timeout=10.0)
+        child.join_output()
+
+    def start(self, name: str) -> None:
+        """Start node ``name`` anew, with the command line and environment of the first."""
+        from neuroarm_ros.cli.supervisor import Child
+        self.children[name] = Child(name, self.commands[name], self.env, self.reporter)
+        self.watchdog.watch(self.children[name])
+
+    def close(self) -> None:
+        """Stop the nodes (SIGINT, then SIGKILL) and the watchdog."""
+        from neuroarm_ros.cli.supervisor import stop_children
+        stop_children(list(self.children.values()))
+        self.watchdog.close()
+
+
+def _plan(params: Path, goals: Path, scenario: Scenario):
+    """The :class:`~neuroarm_ros.cli.run_plan.RunPlan` ``neuroarm run`` makes of a scenario run."""
+    from neuroarm_ros.cli.run import add_arguments as run_arguments
+    from neuroarm_ros.cli.run_plan import plan_from_args
+    parser = argparse.ArgumentParser(prog='neuroarm run')
+    run_arguments(parser)
+    return plan_from_args(parser.parse_args(_run_arguments(params, goals, scenario)[1:]))
+
+
+def process_restart_run(chaos: str, scenario: Scenario = Scenario(), timeout: float = 300.0,
+                        domain_id: int | None = None) -> tuple[Outcome, tuple | None]:
+    """A scenario run of the graph as processes, then :func:`kill_and_restart_processes`.
+
+    The nodes are those of ``neuroarm run`` with the arguments of :func:`process_run`, as
+    :class:`NodeProcesses`, with ``NEUROARM_CHAOS=chaos``; the probes, the service calls and
+    the run's own monitor of the plant's diagnostics (:class:`~neuroarm_ros.cli.monitor.
+    Monitor`, a joint_states subscriber the plant waits for as in ``neuroarm run``) are this
+    process's, on ``domain_id`` (None: this process's ROS_DOMAIN_ID).
+
+    Returns:
+        (the Outcome of the passes, what :func:`kill_and_restart_processes` returned, None
+        if the passes did not finish, or a TimeoutError's message if it did not).
+    """
+    import rclpy
+    from rclpy.context import Context
+
+    from neuroarm_ros.cli.monitor import Monitor
+    from neuroarm_ros.cli.reporter import Reporter
+    from neuroarm_ros.cli.supervisor import child_env
+    from neuroarm_ros.model import load_arm
+    from neuroarm_ros.nodes.chaos import ENV
+    from neuroarm_ros.testing import RosHarness
+    arm = load_arm()
+    dt_ns = int(round(arm.dt * 1e9))
+    started = time.monotonic()
+    domain = _domain_or_env(domain_id)
+    context = Context()
+    rclpy.init(context=context, domain_id=domain)
+    harness = RosHarness(context)
+    graph = None
+    with tempfile.TemporaryDirectory(prefix='neuroarm_determinism_') as tmp:
+        params, goals = _scenario_files(tmp, scenario)
+        try:
+            plan = _plan(params, goals, scenario)
+            env = dict(child_env(plan.network), ROS_DOMAIN_ID=str(domain), **{ENV: chaos})
+            reporter = Reporter(io.StringIO())
+            js, goal_probe = _probes(harness)
+            monitor = Monitor(harness.helper, plan, reporter, arm=arm)
+            harness.start()
+            graph = NodeProcesses(plan, env, reporter)
+            _drive(harness, js, _latest_tick(js, dt_ns), scenario,
+                   lambda: graph.exited() is not None, timeout)
+            if not harness.wait_for(lambda: graph.exited() or monitor.plant is not None and (
+                    monitor.plant.finished and monitor.plant.resets == 1), timeout) \
+                    or graph.exited():
+                return Outcome(False, math.inf, f'unfinished: {graph.exited() or "plant "}'
+                               f'{_plant_state(monitor)}', time.monotonic() - started), None
+            _wait_complete(harness, js, dt_ns, scenario, arm)
+            ok, error, detail = check(arm, _stamped(js, dt_ns),
+                                      _switch_tick(goal_probe.messages, dt_ns), scenario)
+            outcome = Outcome(ok, error, detail, time.monotonic() - started)
+            try:
+                extra = kill_and_restart_processes(harness, graph, monitor, js, goal_probe,
+                                                   scenario, timeout)
+            except TimeoutError as exc:
+                extra = f'unfinished: {exc}'
+            return outcome, extra
+        except (TimeoutError, AssertionError) as exc:
+            return Outcome(False, math.inf, f'{type(exc).__name__}: {exc}',
+                           time.monotonic() - started), None
+        finally:
+            if graph is not None:
+                graph.close()
+            harness.close()
+
+
+def _plant_state(monitor) -> str:
+    """The plant's last status, in short (for a run that did not finish)."""
+    p = monitor.plant
+    if p is None:
+        return 'sent no diagnostics'
+    return (f'at tick {p.tick} (resets {p.resets}, stale {p.stale}, paused {p.paused}, '
+            f'finished {p.finished})')
+
+
+def kill_and_restart_processes(harness, graph: NodeProcesses, monitor, js, goals,
+                               scenario: Scenario = Scenario(), timeout: float = 120.0
+                               ) -> tuple[int, list, int | None]:
+    """After the passes (as processes): as :func:`kill_and_restart`, the node a process.
+
+    The plant is reset and runs to tick ``scenario.reset_at``; the motoneuron network's
+    process is killed there (SIGKILL to its process group) and the plant paused at once, so
+    that it does not run stale to the end of its pass while a new interpreter starts. A new
+    process with the same command line is started; once its motor_command publisher is on
+    the graph the plant resumes, and once the commands are back the plant is reset again and
+    runs its pass. The plant is followed through ``monitor`` (its diagnostics; made with the
+    run's ``arm``).
+
+    Returns:
+        (the plant's tick when it was paused after the kill, joint_states (tick, q) in
+        arrival order since the first reset here, the tick of the second goal after the
+        last reset).
+
+    Raises:
+        TimeoutError: a step of it did not happen within ``timeout`` s, or a node exited.
+    """
+    from std_srvs.srv import SetBool, Trigger
+
+    motoneuron = 'motoneuron_network'
+
+    def wait(what: str, condition, seconds: float = timeout) -> None:
+        def met() -> bool:
+            return graph.exited() is not None or (
+                monitor.plant is not None and condition(monitor.plant))
+        if not harness.wait_for(met, seconds) or graph.exited():
+            raise TimeoutError(f'kill and restart: {graph.exited() or what} (plant '
+                               f'{_plant_state(monitor)})')
+
+    def call(srv, name: str, request) -> None:
+        if not harness.call(srv, name, request, timeout).success:
+            raise TimeoutError(f'kill and restart: the {name} call failed')
+
+    def publishers() -> set:
+        return {bytes(info.endpoint_gid) for info in
+                harness.helper.get_publishers_info_by_topic('motor_command')}
+    arm = monitor.arm
+    dt_ns = int(round(arm.dt * 1e9))
+    tick = _latest_tick(js, dt_ns)
+    resets = monitor.plant.resets
+    js.clear()
+    goals.clear()
+    call(Trigger, 'reset', Trigger.Request())
+    wait(f'no tick {scenario.reset_at} after the reset',
+         lambda p: p.resets == resets + 1 and tick() >= scenario.reset_at)
+    graph.kill(motoneuron)
+    call(SetBool, 'pause', SetBool.Request(data=True))
+    wait('the plant did not pause', lambda p: p.paused)
+    killed_at = monitor.plant.tick
+    old = publishers()
+    graph.start(motoneuron)
+    wait('the new motoneuron network did not publish motor_command',
+         lambda p: bool(publishers() - old))
+    call(SetBool, 'pause', SetBool.Request(data=False))
+    wait('the motor commands did not come back',
+         lambda p: not p.paused and not p.stale and p.tick > killed_at + 5
+         or p.finished and p.stale)
+    if monitor.plant.stale:
+        raise TimeoutError('kill and restart: the plant ran stale to the end of its pass')
+    call(Trigger, 'reset', Trigger.Request())
+    wait('the pass after the last reset did not finish',
+         lambda p: p.resets == resets + 2 and p.finished)
+    steps = int(round(scenario.duration / arm.dt))
+    harness.wait_for(lambda: len(segments(_stamped(js, dt_ns))[-1]) >= steps + 1, 10.0)
+    return killed_at, _stamped(js, dt_ns), _switch_tick(goals.messages, dt_ns)
 
 
 def in_process_run(context, arm, scenario: Scenario = Scenario(), timeout: float = 300.0,
@@ -454,19 +704,67 @@ def _in_process(context, arm, restart: bool) -> Outcome:
 
     def after(harness, nodes, js, goals):
         try:
-            return check_restart(arm, *kill_and_restart(harness, nodes, js, goals))
+            return kill_and_restart(harness, nodes, js, goals)
         except TimeoutError as exc:
-            return False, math.inf, f'unfinished: {exc}'
+            return f'unfinished: {exc}'
     # the SingleThreadedExecutor: the EventsExecutor may still call into a destroyed node
-    outcome, extra = in_process_run(context, arm, after=after, events=False)
-    if extra is None:
+    return _with_restart(arm, *in_process_run(context, arm, after=after, events=False),
+                         started)
+
+
+def _with_restart(arm, outcome: Outcome, restarted: tuple | str | None,
+                  started: float) -> Outcome:
+    """The verdict of a run and its kill and restart (what ``kill_and_restart*`` returned).
+
+    ``restarted``: None if the passes did not finish, a message if the kill and restart did
+    not.
+    """
+    if restarted is None:
         return outcome
-    ok, error, detail = extra
     wall = time.monotonic() - started
-    if detail.startswith('unfinished'):
-        return Outcome(False, math.inf, f'{detail} (after: {outcome.detail})', wall)
+    if isinstance(restarted, str):
+        return Outcome(False, math.inf, f'{restarted} (after: {outcome.detail})', wall)
+    ok, error, detail = check_restart(arm, *restarted)
     return Outcome(outcome.ok and ok, max(outcome.error, error),
                    f'{outcome.detail}; then {detail}', wall)
+
+
+def _processes(chaos: str, domain: int, restart: bool) -> Outcome:
+    """One run as processes; with ``restart``, the kill and restart after it, both checked."""
+    if not restart:
+        return process_run(chaos, domain_id=domain)
+    from neuroarm_ros.model import load_arm
+    started = time.monotonic()
+    return _with_restart(load_arm(), *process_restart_run(chaos, domain_id=domain), started)
+
+
+@contextlib.contextmanager
+def bench_domain(given: int | None) -> Iterator[tuple[int, str]]:
+    """The bench's ROS domain: ``given``, else one reserved while the bench runs.
+
+    Yields:
+        ``(domain, how)``: how is ``given``, ``reserved`` (``domain_coordinator``), or,
+        without ``domain_coordinator``, ``ROS_DOMAIN_ID`` or ``random``
+        (:func:`neuroarm_ros.cli.run.choose_domain`).
+    """
+    if given is not None:
+        yield given, 'given'
+        return
+    try:
+        from domain_coordinator import domain_id as reserve
+    except ImportError:
+        from neuroarm_ros.cli.run import choose_domain
+        domain, chosen = choose_domain(dict(os.environ))
+        yield int(domain), 'random' if chosen else 'ROS_DOMAIN_ID'
+        return
+    # entered and left by hand: its generator would take an OSError of the bench's for a
+    # port in use and try the next domain
+    reservation = reserve()
+    domain = reservation.__enter__()
+    try:
+        yield domain, 'reserved'
+    finally:
+        reservation.__exit__(None, None, None)
 
 
 # --- the verb -------------------------------------------------------------------------------
@@ -483,48 +781,34 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--in-process', action='store_true',
                         help='compose the graph in this process (default: neuroarm run)')
     parser.add_argument('--restart', action='store_true',
-                        help='in process, then a reset, the motoneuron network killed and '
-                             'a new one started, another reset: those ticks too')
+                        help='after the passes a reset, the motoneuron network (in process: '
+                             'its node; as processes: its process, SIGKILL) killed and a new '
+                             'one started, another reset: those ticks too')
+    parser.add_argument('--domain', type=domain_id, metavar='ID',
+                        help='ROS domain of the runs (default: one reserved for the bench '
+                             'with domain_coordinator, not $ROS_DOMAIN_ID)')
     parser.add_argument('--json', action='store_true', help='print one JSON object')
 
 
 def run(args: argparse.Namespace) -> int:
     """Run the chaos runs; exit 0 if none differed from the pipeline, else 1."""
-    import rclpy
-    from rclpy.context import Context
-
     from neuroarm_ros import network
-    from neuroarm_ros.model import load_arm
-    from neuroarm_ros.nodes.chaos import ChaosSpec, ENV
     network.apply()
-    results = []
-    for i in range(args.runs):
-        spec = str(ChaosSpec(args.seed + i, args.chaos_ms, args.stall_ms))
-        if args.in_process or args.restart:
-            os.environ[ENV] = spec
-            context = Context()
-            rclpy.init(context=context, domain_id=int(os.environ.get('ROS_DOMAIN_ID', '0')))
-            try:
-                outcome = _in_process(context, load_arm(), args.restart)
-            finally:
-                context.try_shutdown()
-                os.environ.pop(ENV, None)
-        else:
-            outcome = process_run(spec)
-        results.append((spec, outcome))
+    with bench_domain(args.domain) as (domain, how):
         if not args.json:
-            print(f'run {i + 1}/{args.runs} chaos {spec}: '
-                  f'{"equal" if outcome.ok else "DIFFERED"} (max |dq| {outcome.error:.3g} rad; '
-                  f'{outcome.detail}; {outcome.wall_s:.1f} s)', flush=True)
+            print(f'neuroarm bench determinism: ROS domain {domain} ({how}); '
+                  f'{"in process" if args.in_process else "as processes"}'
+                  + (', the motoneuron network killed and restarted' if args.restart else ''),
+                  flush=True)
+        results = _runs(args, domain)
     unfinished = sum(o.detail.startswith(('unfinished', 'TimeoutError', 'TimeoutExpired'))
                      for _, o in results)
     differed = sum(not o.ok for _, o in results) - unfinished
     if args.json:
         print(json.dumps({'runs': len(results), 'differed': differed,
-                          'unfinished': unfinished,
+                          'unfinished': unfinished, 'domain': domain, 'domain_from': how,
                           'chaos_ms': args.chaos_ms, 'stall_ms': args.stall_ms,
-                          'in_process': args.in_process or args.restart,
-                          'restart': args.restart,
+                          'in_process': args.in_process, 'restart': args.restart,
                           'results': [{'chaos': s, 'ok': o.ok,
                                        'max_error_rad': o.error if math.isfinite(o.error)
                                        else None,
@@ -534,3 +818,32 @@ def run(args: argparse.Namespace) -> int:
         print(f'{differed} of {len(results)} chaos runs differed from the pipeline'
               + (f'; {unfinished} did not finish in time' if unfinished else ''))
     return 0 if differed == unfinished == 0 else 1
+
+
+def _runs(args: argparse.Namespace, domain: int) -> list[tuple[str, Outcome]]:
+    """The runs of ``args`` on ``domain``, each printed as it ends (without ``--json``)."""
+    import rclpy
+    from rclpy.context import Context
+
+    from neuroarm_ros.model import load_arm
+    from neuroarm_ros.nodes.chaos import ChaosSpec, ENV
+    results = []
+    for i in range(args.runs):
+        spec = str(ChaosSpec(args.seed + i, args.chaos_ms, args.stall_ms))
+        if args.in_process:
+            os.environ[ENV] = spec
+            context = Context()
+            rclpy.init(context=context, domain_id=domain)
+            try:
+                outcome = _in_process(context, load_arm(), args.restart)
+            finally:
+                context.try_shutdown()
+                os.environ.pop(ENV, None)
+        else:
+            outcome = _processes(spec, domain, args.restart)
+        results.append((spec, outcome))
+        if not args.json:
+            print(f'run {i + 1}/{args.runs} chaos {spec}: '
+                  f'{"equal" if outcome.ok else "DIFFERED"} (max |dq| {outcome.error:.3g} rad; '
+                  f'{outcome.detail}; {outcome.wall_s:.1f} s)', flush=True)
+    return results

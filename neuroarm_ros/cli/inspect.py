@@ -28,7 +28,7 @@ import time
 
 from neuroarm_ros import network as net
 from neuroarm_ros.cli.args import (
-    finite_float, nonnegative_int, one_line_errors, positive_float, positive_int)
+    domain_id, finite_float, nonnegative_int, one_line_errors, positive_float, positive_int)
 
 __all__ = ['HELP', 'add_arguments', 'run']
 
@@ -102,16 +102,6 @@ class _StopSignals:
 # --- argparse types -------------------------------------------------------------------------
 
 
-def _domain_id(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f'not an integer: {text!r}') from None
-    if not 0 <= value <= 232:
-        raise argparse.ArgumentTypeError(f'ROS domain id must be in 0..232, got {text!r}')
-    return value
-
-
 def _namespace(text: str) -> str:
     from rclpy.validate_namespace import validate_namespace
     ns = text if text.startswith('/') else '/' + text
@@ -149,7 +139,7 @@ def _add_common(parser: argparse.ArgumentParser, default) -> None:
     group.add_argument('--namespace', '-n', type=_namespace, default=default('/'),
                        metavar='NS', help='resolve relative topic names under NS '
                        '(topics: list only topics under NS)')
-    group.add_argument('--domain', type=_domain_id, default=default(None), metavar='ID',
+    group.add_argument('--domain', type=domain_id, default=default(None), metavar='ID',
                        help='ROS domain id (default: $ROS_DOMAIN_ID or 0)')
     group.add_argument('--timeout', type=positive_float, default=default(None), metavar='S',
                        help='give up after S seconds: a one-line error and exit status 1 '

@@ -48,7 +48,7 @@ from neuroarm_ros import phases
 from neuroarm_ros.cli.args import finite_float, one_line_errors, positive_float
 from neuroarm_ros.cli.monitor import Monitor
 from neuroarm_ros.cli.reporter import Reporter
-from neuroarm_ros.cli.run_plan import (node_arguments, NODES, overrides, plan_from_args,
+from neuroarm_ros.cli.run_plan import (node_command, NODES, overrides, plan_from_args,
                                        RECORDER, RunPlan, UsageError)
 from neuroarm_ros.cli.supervisor import (can_fork, check_boundary, Child, child_env, preload,
                                          recorder_available, start_children, start_ros,
@@ -271,8 +271,7 @@ def _run_processes(plan: RunPlan, reporter: Reporter, stop: StopSignals,
     status = 0
     try:
         modules = [interface.node_info(name).module for name in names]
-        specs = [(name, [sys.executable, '-m', module, *node_arguments(plan, name),
-                         '--log-level', plan.log_level]) for name, module in zip(names, modules)]
+        specs = [(name, node_command(plan, name)) for name in names]
         if zygote is None:
             # forked from this process (rclpy, numba and the node modules imported once, for
             # all of them) before it starts rclpy itself
@@ -341,9 +340,8 @@ def _run_in_process(plan: RunPlan, reporter: Reporter, stop: StopSignals,
     recorder = None
     if plan.record:
         if recorder_available():
-            argv = [sys.executable, '-m', interface.RECORDER_NODE.module,
-                    *node_arguments(plan, RECORDER), '--log-level', plan.log_level]
-            recorder = Child(RECORDER, argv, child_env(plan.network), reporter)
+            recorder = Child(RECORDER, node_command(plan, RECORDER), child_env(plan.network),
+                             reporter)
         else:
             reporter.line('neuroarm run: recorder not installed; running without recording')
     context = start_ros(plan.log_level)

@@ -6,7 +6,8 @@
 goals against the workspace, the network, an existing ``--bag``) and builds the
 :class:`RunPlan`; :func:`overrides` and :func:`node_arguments` give each node the
 parameters the plan sets (:func:`neuroarm_ros.interface.run_overrides`), as Parameters or
-as ``--ros-args``. ``neuroarm bench graph`` starts its processes from a plan too.
+as ``--ros-args``, and :func:`node_command` its command line. ``neuroarm bench graph`` and
+``neuroarm bench determinism`` start their processes from a plan too.
 """
 
 from __future__ import annotations
@@ -18,8 +19,8 @@ from typing import NamedTuple
 from neuroarm_ros import interface
 from neuroarm_ros import network as net
 
-__all__ = ['check_params_file', 'known_parameters', 'node_arguments', 'NODES', 'overrides',
-           'plan_from_args', 'RECORDER', 'RunPlan', 'UsageError']
+__all__ = ['check_params_file', 'known_parameters', 'node_arguments', 'node_command', 'NODES',
+           'overrides', 'plan_from_args', 'RECORDER', 'RunPlan', 'UsageError']
 
 #: The graph's nodes, in start order (the plant last, so the networks are listening).
 NODES = interface.NODE_NAMES
@@ -202,3 +203,10 @@ def node_arguments(plan: RunPlan, name: str) -> list[str]:
     for key, value in overrides(plan, name).items():
         argv += ['-p', f'{key}:={_param_text(value)}']
     return argv
+
+
+def node_command(plan: RunPlan, name: str) -> list[str]:
+    """The command line of node ``name``'s process: ``python -m <module> --ros-args ...``."""
+    import sys
+    return [sys.executable, '-m', interface.node_info(name).module,
+            *node_arguments(plan, name), '--log-level', plan.log_level]

@@ -99,11 +99,12 @@ def _report_access(foxglove) -> None:
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """The options of ``neuroarm view``."""
-    from neuroarm_ros.cli.inspect import _domain_id, _namespace
+    from neuroarm_ros.cli.args import domain_id
+    from neuroarm_ros.cli.inspect import _namespace
     one_line_errors(parser)
     parser.add_argument('--namespace', '-n', type=_namespace, default='/', metavar='NS',
                         help='the arm shown first (default /; the page lists every arm)')
-    parser.add_argument('--domain', type=_domain_id, metavar='ID',
+    parser.add_argument('--domain', type=domain_id, metavar='ID',
                         help='ROS domain id of the graph (default: $ROS_DOMAIN_ID or 0)')
     parser.add_argument('--port', type=_port, default=_env('NEUROARM_VIEW_PORT', 8080, _port),
                         help='port of the page on 127.0.0.1 (default $NEUROARM_VIEW_PORT or '
