@@ -68,8 +68,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     determinism = sub.add_parser(
         'determinism', help='lockstep under chaos, run after run: how many differ from the '
         'pipeline', description='Runs lockstep graphs under chaos mode (NEUROARM_CHAOS) through '
-        'a goal sequence with pauses and a reset and counts the runs not equal to '
-        'simulate_pipeline to 1e-9 (goal: none). Exit 0 if none differed, 1 otherwise.')
+        'a goal sequence with pauses and a reset, on a ROS domain reserved for them, and '
+        'counts the runs not equal to simulate_pipeline to 1e-9 (goal: none). Exit 0 if none '
+        'differed, 1 otherwise.')
     from neuroarm_ros.cli import bench_determinism
     bench_determinism.add_arguments(determinism)
     startup = sub.add_parser('startup', help='start and stop latency of neuroarm run',

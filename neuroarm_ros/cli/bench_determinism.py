@@ -37,6 +37,7 @@ from __future__ import annotations
 import argparse
 from collections.abc import Iterator
 import contextlib
+import functools
 import io
 import json
 import math
@@ -120,7 +121,6 @@ def check(arm, stamped: list[tuple[int, np.ndarray]], switch: int | None,
         switch: the tick the second goal took effect at, after the reset (None: never).
         scenario: the run's scenario.
     """
-    from neuroarm_ros.model.pipeline import simulate_pipeline
     runs = segments(stamped)
     steps = int(round(scenario.duration / arm.dt))
     if len(runs) != 2:
@@ -141,9 +141,8 @@ def check(arm, stamped: list[tuple[int, np.ndarray]], switch: int | None,
         # reset is not the scenario's (which goal the new run starts with is a race)
         return False, math.inf, (f'the first pass ran to tick {max(before)}, past the first '
                                  f"goal's timeout (tick {timed_out}) before the reset")
-    first = simulate_pipeline(arm, np.array(GOALS[0]), scenario.duration)
-    both = simulate_pipeline(arm, np.array(GOALS[0]), scenario.duration,
-                             switches=[(switch, np.array(GOALS[1]))])
+    first = _pipeline(arm, scenario.duration, GOALS[0])
+    both = _pipeline(arm, scenario.duration, GOALS[0], switch)
     worst = 0.0
     for got, ref in ((before, first), (after, both)):
         ticks = sorted(got)
@@ -221,7 +220,6 @@ def check_restart(arm, killed_at: int, stamped: list[tuple[int, np.ndarray]],
     stamp); after the last reset every tick of the pass is the pipeline's with the first
     goal and the second switched in at ``switch``.
     """
-    from neuroarm_ros.model.pipeline import simulate_pipeline
     runs = segments(stamped)
     steps = int(round(scenario.duration / arm.dt))
     if len(runs) != 2:
@@ -236,9 +234,8 @@ def check_restart(arm, killed_at: int, stamped: list[tuple[int, np.ndarray]],
         return False, math.inf, f'second goal at tick {switch} after the last reset'
     if sorted(again) != list(range(steps + 1)):
         return False, math.inf, f'after the last reset {len(again)} of {steps + 1} ticks'
-    second = simulate_pipeline(arm, np.array(GOALS[1]), scenario.duration)
-    both = simulate_pipeline(arm, np.array(GOALS[0]), scenario.duration,
-                             switches=[(switch, np.array(GOALS[1]))])
+    second = _pipeline(arm, scenario.duration, GOALS[1])
+    both = _pipeline(arm, scenario.duration, GOALS[0], switch)
     worst, first_bad = 0.0, None
     for got, ref, span in ((cut, second, ticks), (again, both, range(steps + 1))):
         for k in span:
@@ -251,6 +248,18 @@ def check_restart(arm, killed_at: int, stamped: list[tuple[int, np.ndarray]],
               f'{len(again)} after the last reset, second goal at tick {switch}'
               + ('' if ok else f'; first difference at {first_bad}'))
     return ok, worst, detail
+
+
+@functools.lru_cache(maxsize=8)
+def _pipeline(arm, duration: float, goal: tuple[float, float], switch: int | None = None):
+    """The pipeline's run from ``goal``, the second goal switched in at tick ``switch``.
+
+    :func:`~neuroarm_ros.model.pipeline.simulate_pipeline` (``switch`` None: no switch),
+    kept for the next check of the same run (:func:`check`, then :func:`check_restart`).
+    """
+    from neuroarm_ros.model.pipeline import simulate_pipeline
+    return simulate_pipeline(arm, np.array(goal), duration, switches=(
+        () if switch is None else [(switch, np.array(GOALS[1]))]))
 
 
 def _switch_tick(goals: list, dt_ns: int) -> int | None:
@@ -411,10 +420,11 @@ def _domain_or_env(domain: int | None) -> int:
 class NodeProcesses:
     """The nodes of a ``neuroarm run`` plan as processes of this one, each restartable.
 
-    Each node is started as ``neuroarm run`` starts it (:func:`~neuroarm_ros.cli.run_plan.
-    node_command`, in ``env``), a new interpreter in a session of its own whose output is
-    kept (:class:`~neuroarm_ros.cli.supervisor.Child`), watched by a
-    :class:`~neuroarm_ros.cli.supervisor.Watchdog` in case this process dies first.
+    Each node is started with the command line ``neuroarm run`` gives it
+    (:func:`~neuroarm_ros.cli.run_plan.node_command`) in ``env``, a new interpreter in a
+    session of its own whose output is kept (:class:`~neuroarm_ros.cli.supervisor.Child`),
+    watched by a :class:`~neuroarm_ros.cli.supervisor.Watchdog` in case this process dies
+    first.
     """
 
     def __init__(self, plan, env: dict, reporter):
@@ -475,14 +485,15 @@ def _plan(params: Path, goals: Path, scenario: Scenario):
 
 
 def process_restart_run(chaos: str, scenario: Scenario = Scenario(), timeout: float = 300.0,
-                        domain_id: int | None = None) -> tuple[Outcome, tuple | None]:
+                        domain_id: int | None = None) -> tuple[Outcome, tuple | str | None]:
     """A scenario run of the graph as processes, then :func:`kill_and_restart_processes`.
 
     The nodes are those of ``neuroarm run`` with the arguments of :func:`process_run`, as
     :class:`NodeProcesses`, with ``NEUROARM_CHAOS=chaos``; the probes, the service calls and
-    the run's own monitor of the plant's diagnostics (:class:`~neuroarm_ros.cli.monitor.
-    Monitor`, a joint_states subscriber the plant waits for as in ``neuroarm run``) are this
-    process's, on ``domain_id`` (None: this process's ROS_DOMAIN_ID).
+    the run's own monitor of the plant's diagnostics
+    (:class:`~neuroarm_ros.cli.monitor.Monitor`, a joint_states subscriber the plant waits
+    for as in ``neuroarm run``) are this process's, on ``domain_id`` (None: this process's
+    ROS_DOMAIN_ID).
 
     Returns:
         (the Outcome of the passes, what :func:`kill_and_restart_processes` returned, None
@@ -520,8 +531,9 @@ def process_restart_run(chaos: str, scenario: Scenario = Scenario(), timeout: fl
             if not harness.wait_for(lambda: graph.exited() or monitor.plant is not None and (
                     monitor.plant.finished and monitor.plant.resets == 1), timeout) \
                     or graph.exited():
-                return Outcome(False, math.inf, f'unfinished: {graph.exited() or "plant "}'
-                               f'{_plant_state(monitor)}', time.monotonic() - started), None
+                why = graph.exited() or f'plant {_plant_state(monitor)}'
+                return Outcome(False, math.inf, f'unfinished: {why}',
+                               time.monotonic() - started), None
             _wait_complete(harness, js, dt_ns, scenario, arm)
             ok, error, detail = check(arm, _stamped(js, dt_ns),
                                       _switch_tick(goal_probe.messages, dt_ns), scenario)
@@ -722,7 +734,9 @@ def _with_restart(arm, outcome: Outcome, restarted: tuple | str | None,
     if restarted is None:
         return outcome
     wall = time.monotonic() - started
-    if isinstance(restarted, str):
+    if isinstance(restarted, str):          # unfinished: a run that differed before counts
+        if not outcome.ok:
+            return Outcome(False, outcome.error, f'{outcome.detail}; then {restarted}', wall)
         return Outcome(False, math.inf, f'{restarted} (after: {outcome.detail})', wall)
     ok, error, detail = check_restart(arm, *restarted)
     return Outcome(outcome.ok and ok, max(outcome.error, error),
