@@ -440,16 +440,16 @@ class Zygote:
                        reporter: Reporter) -> list[Child] | None:
         """Have the zygote fork ``(name, argv)`` nodes in ``env``; relay their output.
 
-        Sends the request unless :meth:`request` did, then waits for the zygote's answer.
+        Sends the request unless :meth:`request` did (with these ``specs``), then waits for
+        the zygote's answer.
 
         Returns:
-            The children, or None if the zygote could not (it died, was used already, or
-            was asked for other nodes): the caller starts them itself then.
+            The children, or None if the zygote could not (it died, or was used already):
+            the caller starts them itself then.
         """
         if self._asked is None:
             self.request(specs, env)
-        if self._done or self._asked != [argv for _, argv in specs]:
-            self.close()
+        if self._done:
             return None
         self._done = True
         try:
