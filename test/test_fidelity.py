@@ -111,6 +111,13 @@ ROW_FIELDS = {'name', 'claim', 'goal_set', 'delay', 'measured', 'target', 'low',
               'unit', 'source', 'passed', 'failing', 'count', 'shortfall', 'detail'}
 
 
+def _variant(body: str, network: str | None = None):
+    """The arm of config/variants/body_<body>.yaml and network_<network or body>.yaml."""
+    variants = config_dir() / 'variants'
+    return load_arm(variants / f'body_{body}.yaml',
+                    variants / f'network_{network or body}.yaml')
+
+
 @pytest.fixture(scope='module')
 def shipped():
     """The scorecard of the shipped configuration on both goal sets."""
@@ -175,8 +182,7 @@ def test_efference_copy_candidate_scorecard_is_pinned(shipped):
     It misses 38 / 40 where the shipped set misses 41 / 42: from held postures every reach
     has one speed peak (zero and 30 ms) and a held posture is an equilibrium; it is slower.
     """
-    arm = load_arm(config_dir() / 'variants' / 'body_predicted.yaml',
-                   config_dir() / 'variants' / 'network_predicted.yaml')
+    arm = _variant('predicted')
     assert arm.network.feedback == 'predicted'
     card = scorecard(arm, goal_set='all')
     assert card.to_dict()['misses_by_set'] == {'fitted': 38, 'held-out': 40}
@@ -198,8 +204,7 @@ def test_go_signal_candidate_scorecard_is_pinned(shipped):
     rest rows round 5 fails too; but its reaches from rest have two speed peaks (round 5:
     one), and its 30 cm reaches' first lobe ends in 0.32-0.36 s, under the 0.5 s target.
     """
-    arm = load_arm(config_dir() / 'variants' / 'body_go_damped.yaml',
-                   config_dir() / 'variants' / 'network_go_damped.yaml')
+    arm = _variant('go_damped')
     assert arm.network.go_time > 0 and arm.network.damping > 0
     card = scorecard(arm, goal_set='all')
     assert card.to_dict()['misses_by_set'] == {'fitted': 36, 'held-out': 38}
@@ -225,8 +230,7 @@ def test_slow_direction_candidate_scorecard_is_pinned():
     gravity-ablated reaches from rest no longer land, and the 30 cm reaches still end their
     first lobe of speed under 0.4 s.
     """
-    arm = load_arm(config_dir() / 'variants' / 'body_go_slow.yaml',
-                   config_dir() / 'variants' / 'network_go_slow.yaml')
+    arm = _variant('go_slow')
     assert 0.0 < arm.network.kappa_hand_share < 0.1 and arm.network.go_time > 0
     card = scorecard(arm, goal_set='all')
     assert card.to_dict()['misses_by_set'] == {'fitted': 38, 'held-out': 40}
@@ -245,8 +249,7 @@ def test_strong_slow_direction_candidate_scorecard_is_pinned():
     The share held at 0.2 or more: one speed peak in every reach from rest, a held posture
     an equilibrium (early speed under 2 % of the peak), but 30 cm reaches of 1.35-1.54 s.
     """
-    arm = load_arm(config_dir() / 'variants' / 'body_go_slow_strong.yaml',
-                   config_dir() / 'variants' / 'network_go_slow_strong.yaml')
+    arm = _variant('go_slow_strong')
     assert arm.network.kappa_hand_share > 0.2
     card = scorecard(arm, goal_set='all')
     assert card.to_dict()['misses_by_set'] == {'fitted': 40, 'held-out': 42}
@@ -265,8 +268,7 @@ def test_muscle_viscosity_candidate_scorecard_is_pinned():
     the delayed loop: (f)'s extra speed peaks stay, and it misses 42 / 41 where (f) misses
     36 / 38.
     """
-    arm = load_arm(config_dir() / 'variants' / 'body_go_viscous.yaml',
-                   config_dir() / 'variants' / 'network_go_damped.yaml')
+    arm = _variant('go_viscous', network='go_damped')
     assert arm.body.max_velocity == pytest.approx(0.6) and arm.network.go_time > 0
     card = scorecard(arm, goal_set='all')
     assert card.to_dict()['misses_by_set'] == {'fitted': 42, 'held-out': 41}
@@ -284,8 +286,7 @@ def test_stiff_strong_share_candidate_scorecard_is_pinned():
     posture an equilibrium; but 30 cm reaches of 1.1-1.25 s and straight paths
     (thesis.curvature fails). It misses 36 / 38, as (f).
     """
-    arm = load_arm(config_dir() / 'variants' / 'body_go_strong_stiff.yaml',
-                   config_dir() / 'variants' / 'network_go_strong_stiff.yaml')
+    arm = _variant('go_strong_stiff')
     assert arm.network.kappa_hand_share > 0.4 and arm.network.damping > 3.0
     card = scorecard(arm, goal_set='all')
     assert card.to_dict()['misses_by_set'] == {'fitted': 36, 'held-out': 38}
@@ -307,8 +308,7 @@ def test_curved_strong_share_candidate_scorecard_is_pinned():
     curved on the fitted set (thesis.curvature, which the stiff fit fails); but 30 cm reaches
     slower still (1.3-1.45 s). It misses 34 / 36.
     """
-    arm = load_arm(config_dir() / 'variants' / 'body_go_strong_curved.yaml',
-                   config_dir() / 'variants' / 'network_go_strong_curved.yaml')
+    arm = _variant('go_strong_curved')
     assert 0.3 <= arm.network.kappa_hand_share <= 0.6
     card = scorecard(arm, goal_set='all')
     assert card.to_dict()['misses_by_set'] == {'fitted': 34, 'held-out': 36}

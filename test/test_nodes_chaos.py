@@ -102,15 +102,23 @@ def test_segments_split_at_resets_and_a_resend_that_differs_fails():
     assert np.isnan(runs[0][1]).all()
 
 
-def test_check_fails_a_run_shifted_by_one_tick(arm):
-    """The failure this mode was built to find: a run one tick late from tick 4 on."""
+def _references(arm, goal: int):
+    """The scenario, its ticks, the switch tick, and two pipeline runs.
+
+    Of GOALS[goal] alone, and of the goal sequence (GOALS[1] switched in at tick 130).
+    """
     from neuroarm_ros.model.pipeline import simulate_pipeline
     scenario = bd.Scenario()
-    steps = int(round(scenario.duration / arm.dt))
     switch = 130
-    first = simulate_pipeline(arm, np.array(bd.GOALS[0]), scenario.duration)
+    alone = simulate_pipeline(arm, np.array(bd.GOALS[goal]), scenario.duration)
     both = simulate_pipeline(arm, np.array(bd.GOALS[0]), scenario.duration,
                              switches=[(switch, np.array(bd.GOALS[1]))])
+    return scenario, int(round(scenario.duration / arm.dt)), switch, alone, both
+
+
+def test_check_fails_a_run_shifted_by_one_tick(arm):
+    """The failure this mode was built to find: a run one tick late from tick 4 on."""
+    scenario, steps, switch, first, both = _references(arm, 0)
     before = [(k, first.q[k]) for k in range(40)]
     after = [(k, both.q[k]) for k in range(steps + 1)]
     ok, error, _ = bd.check(arm, before + after, switch, scenario)
@@ -122,13 +130,7 @@ def test_check_fails_a_run_shifted_by_one_tick(arm):
 
 def test_check_restart_fails_a_run_that_starts_late_before_the_kill(arm):
     """The failure the kill-and-restart check was built to find: q4 = q5 before the kill."""
-    from neuroarm_ros.model.pipeline import simulate_pipeline
-    scenario = bd.Scenario()
-    steps = int(round(scenario.duration / arm.dt))
-    switch = 130
-    second = simulate_pipeline(arm, np.array(bd.GOALS[1]), scenario.duration)
-    both = simulate_pipeline(arm, np.array(bd.GOALS[0]), scenario.duration,
-                             switches=[(switch, np.array(bd.GOALS[1]))])
+    scenario, steps, switch, second, both = _references(arm, 1)
     cut = [(k, second.q[k]) for k in range(40)]
     again = [(k, both.q[k]) for k in range(steps + 1)]
     ok, error, _ = bd.check_restart(arm, 35, cut + again, switch, scenario)

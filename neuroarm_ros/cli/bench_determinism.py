@@ -359,19 +359,9 @@ def process_run(chaos: str, scenario: Scenario = Scenario(), timeout: float = 30
     The probes and the service calls are this process's, on ``domain_id`` (None: this
     process's ROS_DOMAIN_ID).
     """
-    import rclpy
-    from rclpy.context import Context
-
-    from neuroarm_ros.model import load_arm
     from neuroarm_ros.nodes.chaos import ENV
-    from neuroarm_ros.testing import RosHarness
-    arm = load_arm()
-    dt_ns = int(round(arm.dt * 1e9))
     started = time.monotonic()
-    domain = _domain_or_env(domain_id)
-    context = Context()
-    rclpy.init(context=context, domain_id=domain)
-    harness = RosHarness(context)
+    arm, dt_ns, domain, harness = _session(domain_id)
     with tempfile.TemporaryDirectory(prefix='neuroarm_determinism_') as tmp:
         params, goals = _scenario_files(tmp, scenario)
         env = dict(os.environ, ROS_DOMAIN_ID=str(domain), **{ENV: chaos})
@@ -415,6 +405,25 @@ def process_run(chaos: str, scenario: Scenario = Scenario(), timeout: float = 30
 def _domain_or_env(domain: int | None) -> int:
     """``domain``, or this process's ROS_DOMAIN_ID (0 if unset)."""
     return int(os.environ.get('ROS_DOMAIN_ID', '0')) if domain is None else domain
+
+
+def _session(domain_id: int | None):
+    """What a run of processes starts with: the model, its tick in ns, the domain, a harness.
+
+    The harness (:class:`~neuroarm_ros.testing.RosHarness`, the probes' and the service
+    calls' node) is on a context of its own, on ``domain_id`` (None: ROS_DOMAIN_ID); the
+    caller closes it.
+    """
+    import rclpy
+    from rclpy.context import Context
+
+    from neuroarm_ros.model import load_arm
+    from neuroarm_ros.testing import RosHarness
+    arm = load_arm()
+    domain = _domain_or_env(domain_id)
+    context = Context()
+    rclpy.init(context=context, domain_id=domain)
+    return arm, int(round(arm.dt * 1e9)), domain, RosHarness(context)
 
 
 class NodeProcesses:
@@ -499,22 +508,12 @@ def process_restart_run(chaos: str, scenario: Scenario = Scenario(), timeout: fl
         (the Outcome of the passes, what :func:`kill_and_restart_processes` returned, None
         if the passes did not finish, or a TimeoutError's message if it did not).
     """
-    import rclpy
-    from rclpy.context import Context
-
     from neuroarm_ros.cli.monitor import Monitor
     from neuroarm_ros.cli.reporter import Reporter
     from neuroarm_ros.cli.supervisor import child_env
-    from neuroarm_ros.model import load_arm
     from neuroarm_ros.nodes.chaos import ENV
-    from neuroarm_ros.testing import RosHarness
-    arm = load_arm()
-    dt_ns = int(round(arm.dt * 1e9))
     started = time.monotonic()
-    domain = _domain_or_env(domain_id)
-    context = Context()
-    rclpy.init(context=context, domain_id=domain)
-    harness = RosHarness(context)
+    arm, dt_ns, domain, harness = _session(domain_id)
     graph = None
     with tempfile.TemporaryDirectory(prefix='neuroarm_determinism_') as tmp:
         params, goals = _scenario_files(tmp, scenario)
