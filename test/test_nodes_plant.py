@@ -203,6 +203,9 @@ def test_diverged_state_is_never_published_plant_holds_and_reports(ros, arm):
     assert plant.steps is bad
     ros.start()
     assert ros.wait_for(lambda: plant.diverged, 5.0)
+    # tick 4, the last finite one, reaches the probe however late the scheduler delivers
+    # it; a tick after it, were one published, would have 0.1 s more to arrive
+    assert js.wait(1, 5.0, where=lambda m: stamp_ns(m.header.stamp) == 4 * DT)
     time.sleep(0.1)
     assert plant.k == 4
     assert all(np.all(np.isfinite(m.position)) for m in js.messages)
